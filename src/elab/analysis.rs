@@ -1,0 +1,893 @@
+//! Analysis blocks: `simulate`, `modes`, `sensitivity`, `optimize`, their settings, the
+//! outputs they name and the peak objectives.
+
+use super::props::{key, Check, Got, Key, Props};
+use super::scope::Kind;
+use super::Elab;
+use crate::diag::Diagnostic;
+use crate::model::*;
+use crate::syntax::ast;
+use crate::units::Dim;
+use std::collections::HashMap;
+
+const SIMULATE_KEYS: &[Key] = &[
+    key("until", "the end time, in s"),
+    key("start", "the start time, in s"),
+    key("rtol", "the relative tolerance"),
+    key("atol", "the absolute tolerance"),
+    key("grid", "the output interval, in s"),
+    key("dofs", "`torsional`, `planar` or `spatial`"),
+    key("initial", "`rest` or `steady`"),
+    key(
+        "outputs",
+        "a list of outputs such as [torque(safety), speed(n1)]",
+    ),
+];
+const MODES_KEYS: &[Key] = &[
+    key("count", "the number of modes"),
+    key("dofs", "`torsional`, `planar` or `spatial`"),
+    key("plot", "a list of mode numbers to plot"),
+];
+const SENSITIVITY_KEYS: &[Key] = &[
+    key("simulation", "the `simulate` block to run"),
+    key(
+        "objective",
+        "peaks(OUTPUT^2, ..., count = N, window = T0 .. T1)",
+    ),
+    key(
+        "increase",
+        "the relative increase of each parameter, such as 10 %",
+    ),
+];
+const OPTIMIZE_KEYS: &[Key] = &[
+    key("simulation", "the `simulate` block to run"),
+    key("max_iterations", "the iteration limit"),
+    key(
+        "move_limit",
+        "the initial move limit relative to the nominal, such as 20 %",
+    ),
+    key(
+        "tolerance",
+        "the smallest move limit, relative, such as 0.1 %",
+    ),
+];
+const STATEMENTS: &[&str] = &["@vary", "@minimize"];
+
+impl<'a> Elab<'a> {
+    fn analysis_blocks(&self) -> Vec<&'a ast::Block> {
+        self.mods[0]
+            .file
+            .entries
+            .iter()
+            .filter_map(|e| match &e.kind {
+                ast::EntryKind::Block(b)
+                    if matches!(
+                        b.kind.name.as_str(),
+                        "simulate" | "modes" | "sensitivity" | "optimize"
+                    ) =>
+                {
+                    Some(b)
+                }
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// Records the DOF sets the analyses ask for, before the elements are checked.
+    pub(crate) fn analysis_dofs(&mut self) {
+        for b in self.analysis_blocks() {
+            for e in Self::body_of(b) {
+                if let ast::EntryKind::Property { key, value } = &e.kind {
+                    if key.name == "dofs" {
+                        if let ast::ExprKind::Name(p) = &value.kind {
+                            let d = match p.text().as_str() {
+                                "torsional" => DofSet::Torsional,
+                                "planar" => DofSet::Planar,
+                                "spatial" => DofSet::Spatial,
+                                _ => continue,
+                            };
+                            self.use_dofs(d, format!("{} `{}`", b.kind.name, Self::name_of(b)));
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    pub(crate) fn lower_analyses(&mut self) {
+        let blocks = self.analysis_blocks();
+        let mut sims: HashMap<String, usize> = HashMap::new();
+        for b in blocks.iter().filter(|b| b.kind.name == "simulate") {
+            if let Some(s) = self.simulate(b) {
+                sims.insert(s.name.clone(), self.m.analyses.len());
+                self.m.analyses.push(Analysis::Simulate(s));
+            }
+        }
+        let sim_count = blocks.iter().filter(|b| b.kind.name == "simulate").count();
+        for b in blocks.iter().filter(|b| b.kind.name != "simulate") {
+            let a = match b.kind.name.as_str() {
+                "modes" => self.modes(b).map(Analysis::Modes),
+                "sensitivity" => self
+                    .sensitivity(b, &sims, sim_count)
+                    .map(Analysis::Sensitivity),
+                _ => self.optimize(b, &sims, sim_count).map(Analysis::Optimize),
+            };
+            if let Some(a) = a {
+                self.m.analyses.push(a);
+            }
+        }
+        if blocks.is_empty() {
+            if let Some(s) = self.mods[0].file.entries.first().map(|e| e.span) {
+                let span = crate::source::Span::new(s.source, s.start as usize, s.start as usize);
+                self.sink.push(
+                    Diagnostic::warning("W0405", "the file asks for no analysis")
+                        .primary(span, "no `simulate`, `modes`, `sensitivity` or `optimize` block")
+                        .help("add e.g. `modes free { count = 10 }` or `simulate startup { until = 2 s }`"),
+                );
+            }
+        }
+    }
+
+    fn analysis_props(&mut self, b: &'a ast::Block, keys: &'static [Key]) -> Props<'a> {
+        self.block_props(b, keys, STATEMENTS)
+    }
+
+    fn dofs_setting(&mut self, p: &mut Props<'a>) -> Option<DofSet> {
+        match p.find("dofs") {
+            Some((_, v, _)) => self.dofs_value(v),
+            None => Some(self.m.dofs),
+        }
+    }
+
+    fn plain(
+        &mut self,
+        p: &mut Props<'a>,
+        name: &'static str,
+        dim: Dim,
+        check: Check,
+        default: f64,
+    ) -> Option<f64> {
+        match self.num(p, name, dim, check) {
+            Got::Absent => Some(default),
+            Got::Ok(v) => {
+                if !v.grad.is_empty() {
+                    self.constant_setting(p, name);
+                    return None;
+                }
+                Some(v.value)
+            }
+            Got::Bad => None,
+        }
+    }
+
+    fn constant_setting(&mut self, p: &mut Props<'a>, name: &str) {
+        let span = p.find(name).map_or(p.span, |(_, v, _)| v.span);
+        self.err(
+            Diagnostic::error(
+                "E0411",
+                format!("`{name}` of {} cannot depend on a design variable", p.owner),
+            )
+            .primary(span, "an analysis setting is a constant")
+            .help("give a constant value"),
+        );
+    }
+
+    fn simulate(&mut self, b: &'a ast::Block) -> Option<Simulate> {
+        if b.body.is_none() {
+            return None;
+        }
+        let mut p = self.analysis_props(b, SIMULATE_KEYS);
+        let dofs = self.dofs_setting(&mut p);
+        let until = match self.num(&mut p, "until", Dim::TIME, Check::Positive) {
+            Got::Ok(v) => Some(v.value),
+            Got::Absent => {
+                p.need("until");
+                None
+            }
+            Got::Bad => None,
+        };
+        let start = self.plain(&mut p, "start", Dim::TIME, Check::NonNegative, 0.0);
+        let rtol = self.plain(&mut p, "rtol", Dim::NONE, Check::Open(0.0, 0.1), 1e-6);
+        let atol = self.plain(&mut p, "atol", Dim::NONE, Check::Positive, 1e-8);
+        let grid = match self.num(&mut p, "grid", Dim::TIME, Check::Positive) {
+            Got::Ok(v) => Some(Some(v.value)),
+            Got::Absent => Some(None),
+            Got::Bad => None,
+        };
+        let initial = match self.choice(&mut p, "initial", &["rest", "steady"]) {
+            Got::Ok("steady") => Some(Start::Steady),
+            Got::Bad => None,
+            _ => Some(Start::Rest),
+        };
+        let mut outputs = Some(Vec::new());
+        if let Some((_, value, _)) = p.find("outputs") {
+            outputs = self.output_list(value, dofs.unwrap_or(self.m.dofs));
+        }
+        let vary = self.vary(b, true);
+        if let (Some(s), Some(u)) = (start, until) {
+            if u <= s {
+                let span = p.find("until").map_or(p.span, |(_, v, _)| v.span);
+                self.err(
+                    Diagnostic::error("E0402", format!("{} ends before it starts", p.owner))
+                        .primary(span, format!("until {u} s, start {s} s"))
+                        .help("`until` must be later than `start`"),
+                );
+                self.finish(p);
+                return None;
+            }
+        }
+        self.finish(p);
+        Some(Simulate {
+            name: Self::name_of(b),
+            dofs: dofs?,
+            start: start?,
+            until: until?,
+            rtol: rtol?,
+            atol: atol?,
+            grid: grid?,
+            initial: initial?,
+            outputs: outputs?,
+            sensitivities: vary?,
+        })
+    }
+
+    fn modes(&mut self, b: &'a ast::Block) -> Option<Modes> {
+        if b.body.is_none() {
+            return None;
+        }
+        let mut p = self.analysis_props(b, MODES_KEYS);
+        let dofs = self.dofs_setting(&mut p);
+        let count = match self.int(&mut p, "count", 1) {
+            Got::Absent => Some(10),
+            g => g.ok(),
+        };
+        let mut plot = Some(Vec::new());
+        if let Some((_, value, module)) = p.find("plot") {
+            plot = None;
+            if let ast::ExprKind::List(items) = &value.kind {
+                let mut v = Vec::new();
+                for it in items {
+                    let q = self.eval_dim(it, module, Dim::NONE, &p.owner.clone(), "plot");
+                    match q {
+                        Some(q)
+                            if q.v.fract() == 0.0
+                                && q.v >= 1.0
+                                && count.is_some_and(|c| q.v <= c as f64) =>
+                        {
+                            v.push(q.v as usize)
+                        }
+                        Some(q) => self.err(
+                            Diagnostic::error("E0402", format!("{} has no mode {}", p.owner, q.v))
+                                .primary(
+                                    it.span,
+                                    format!("modes are numbered 1 to {}", count.unwrap_or(0)),
+                                )
+                                .help("plot mode numbers within `count`"),
+                        ),
+                        None => {}
+                    }
+                }
+                if v.len() == items.len() {
+                    plot = Some(v);
+                }
+            } else {
+                self.err(
+                    Diagnostic::error("E0414", "`plot` is a list of mode numbers")
+                        .primary(value.span, "expected a list")
+                        .help("write `plot = [1, 2, 3]`"),
+                );
+            }
+        }
+        self.finish(p);
+        Some(Modes {
+            name: Self::name_of(b),
+            dofs: dofs?,
+            count: count? as usize,
+            plot: plot?,
+        })
+    }
+
+    fn which_simulation(
+        &mut self,
+        p: &mut Props<'a>,
+        sims: &HashMap<String, usize>,
+        count: usize,
+    ) -> Option<usize> {
+        match p.find("simulation") {
+            Some((_, value, module)) => {
+                let ast::ExprKind::Name(path) = &value.kind else {
+                    self.err(
+                        Diagnostic::error("E0414", "`simulation` names a `simulate` block")
+                            .primary(value.span, "expected a name")
+                            .help("write `simulation = startup`"),
+                    );
+                    return None;
+                };
+                let s = self.resolve(
+                    module,
+                    path,
+                    &[Kind::Simulate],
+                    &format!("`simulation` of {}", p.owner),
+                )?;
+                sims.get(&s.name.name).copied()
+            }
+            None => match count {
+                1 => sims.values().next().copied(),
+                0 => {
+                    let span = p.span;
+                    self.err(
+                        Diagnostic::error("E0405", format!("{} has no simulation to run", p.owner))
+                            .primary(span, "the file has no `simulate` block")
+                            .help("add `simulate NAME { until = ... }` and refer to it with `simulation = NAME`"),
+                    );
+                    None
+                }
+                _ => {
+                    p.need("simulation");
+                    None
+                }
+            },
+        }
+    }
+
+    fn sensitivity(
+        &mut self,
+        b: &'a ast::Block,
+        sims: &HashMap<String, usize>,
+        count: usize,
+    ) -> Option<Sensitivity> {
+        if b.body.is_none() {
+            return None;
+        }
+        let mut p = self.analysis_props(b, SENSITIVITY_KEYS);
+        let sim = self.which_simulation(&mut p, sims, count);
+        let objective = match p.find("objective") {
+            Some((_, value, _)) => self.peaks(value, sim),
+            None => {
+                p.need("objective");
+                None
+            }
+        };
+        let increase = self.plain(&mut p, "increase", Dim::NONE, Check::Positive, 0.1);
+        let vary = self.vary(b, true).map(|v| {
+            if v.is_empty() {
+                (0..self.m.designs.len()).map(DesignId).collect()
+            } else {
+                v
+            }
+        });
+        self.finish(p);
+        Some(Sensitivity {
+            name: Self::name_of(b),
+            simulation: sim?,
+            objective: objective?,
+            vary: vary?,
+            increase: increase?,
+        })
+    }
+
+    fn optimize(
+        &mut self,
+        b: &'a ast::Block,
+        sims: &HashMap<String, usize>,
+        count: usize,
+    ) -> Option<Optimize> {
+        if b.body.is_none() {
+            return None;
+        }
+        let mut p = self.analysis_props(b, OPTIMIZE_KEYS);
+        let sim = self.which_simulation(&mut p, sims, count);
+        let minimize: Vec<&'a ast::Expr> = Self::body_of(b)
+            .iter()
+            .filter_map(|e| match &e.kind {
+                ast::EntryKind::Minimize { value, .. } => Some(value),
+                _ => None,
+            })
+            .collect();
+        let objective = match minimize.as_slice() {
+            [one] => self.peaks(one, sim),
+            [] => {
+                let span = p.span;
+                self.err(
+                    Diagnostic::error("E0405", format!("{} has nothing to minimize", p.owner))
+                        .primary(span, "no `minimize` statement")
+                        .help("add `minimize max peaks(torque(NAME)^2, count = 3, window = 0 s .. 1.5 s)`"),
+                );
+                None
+            }
+            [_, second, ..] => {
+                self.err(
+                    Diagnostic::error("E0208", format!("{} minimizes twice", p.owner))
+                        .primary(second.span, "a second objective")
+                        .help("put all pairs into one `peaks(...)`: `minimize max peaks(a^2, b^2, count = 3)`"),
+                );
+                None
+            }
+        };
+        let max_iterations = match self.int(&mut p, "max_iterations", 1) {
+            Got::Absent => Some(30),
+            g => g.ok(),
+        };
+        let move_limit = self.plain(&mut p, "move_limit", Dim::NONE, Check::Open(0.0, 10.0), 0.2);
+        let tolerance = self.plain(&mut p, "tolerance", Dim::NONE, Check::Open(0.0, 1.0), 1e-3);
+        let vary = self.vary(b, false);
+        if matches!(&vary, Some(v) if v.is_empty()) {
+            let span = p.span;
+            self.err(
+                Diagnostic::error("E0405", format!("{} varies nothing", p.owner))
+                    .primary(span, "no `vary` statement")
+                    .help("say which design variables to choose: `vary k_safety, Lm`"),
+            );
+        }
+        self.finish(p);
+        let vary = vary.filter(|v| !v.is_empty());
+        Some(Optimize {
+            name: Self::name_of(b),
+            simulation: sim?,
+            objective: objective?,
+            vary: vary?,
+            max_iterations: max_iterations? as usize,
+            move_limit: move_limit?,
+            tolerance: tolerance?,
+        })
+    }
+
+    /// The design variables of `vary` statements.
+    fn vary(&mut self, b: &'a ast::Block, _optional: bool) -> Option<Vec<DesignId>> {
+        let mut out = Vec::new();
+        let mut ok = true;
+        for e in Self::body_of(b) {
+            let ast::EntryKind::Vary { names, .. } = &e.kind else {
+                continue;
+            };
+            for n in names {
+                let path = ast::Path {
+                    parts: vec![n.clone()],
+                    span: n.span,
+                };
+                let role = format!("`vary` of {}", Self::owner(b));
+                match self.lookup(0, &path) {
+                    Some(s) if s.kind == Kind::Design => {
+                        self.used.insert((0, n.name.clone()));
+                        match self.m.design_by_name(&n.name) {
+                            Some(id) if !out.contains(&id) => out.push(id),
+                            Some(_) => {
+                                self.err(
+                                    Diagnostic::error(
+                                        "E0208",
+                                        format!("`{}` is varied twice", n.name),
+                                    )
+                                    .primary(n.span, "named again here")
+                                    .help("name each design variable once"),
+                                );
+                                ok = false;
+                            }
+                            None => ok = false,
+                        }
+                    }
+                    _ => {
+                        // Reports unknown names and wrong kinds with the usual wording.
+                        let leaked = Box::leak(Box::new(path));
+                        self.resolve(0, leaked, &[Kind::Design], &role);
+                        ok = false;
+                    }
+                }
+            }
+        }
+        ok.then_some(out)
+    }
+
+    fn output_list(&mut self, value: &'a ast::Expr, dofs: DofSet) -> Option<Vec<Output>> {
+        let ast::ExprKind::List(items) = &value.kind else {
+            self.err(
+                Diagnostic::error("E0414", "`outputs` is a list")
+                    .primary(value.span, "expected `[...]`")
+                    .help("write `outputs = [torque(safety), speed(n1)]`"),
+            );
+            return None;
+        };
+        let mut out = Vec::new();
+        let mut ok = true;
+        for it in items {
+            match self.output(it, dofs) {
+                Some(o) => out.push(o),
+                None => ok = false,
+            }
+        }
+        ok.then_some(out)
+    }
+
+    /// `peaks(OUT^2, ..., count = N, window = a .. b)`.
+    fn peaks(&mut self, value: &'a ast::Expr, sim: Option<usize>) -> Option<PeakObjective> {
+        let ast::ExprKind::Call { func, args } = &value.kind else {
+            return self.bad_objective(value);
+        };
+        if func.name != "peaks" {
+            return self.bad_objective(value);
+        }
+        let dofs = match sim.and_then(|i| self.m.analyses.get(i)) {
+            Some(Analysis::Simulate(s)) => s.dofs,
+            _ => self.m.dofs,
+        };
+        let span_of_sim = sim.and_then(|i| match self.m.analyses.get(i) {
+            Some(Analysis::Simulate(s)) => Some((s.start, s.until)),
+            _ => None,
+        });
+        let mut pairs = Vec::new();
+        let mut count = 1usize;
+        let mut window = None;
+        let mut ok = true;
+        for a in args {
+            match &a.name {
+                None => {
+                    let inner = match &a.value.kind {
+                        ast::ExprKind::Binary(ast::BinOp::Pow, x, two) if matches!(&two.kind, ast::ExprKind::Number { value, unit: None, .. } if *value == 2.0) => {
+                            x.as_ref()
+                        }
+                        _ => &a.value,
+                    };
+                    match self.output(inner, dofs) {
+                        Some(o) => pairs.push(o),
+                        None => ok = false,
+                    }
+                }
+                Some(n) if n.name == "count" => {
+                    match self.eval_dim(&a.value, 0, Dim::NONE, "peaks", "count") {
+                        Some(q) if q.v.fract() == 0.0 && q.v >= 1.0 && q.v <= 1000.0 => {
+                            count = q.v as usize
+                        }
+                        Some(q) => {
+                            self.err(
+                                Diagnostic::error(
+                                    "E0411",
+                                    "`count` of `peaks` must be a whole number from 1",
+                                )
+                                .primary(a.value.span, format!("this is {}", q.v))
+                                .help("write e.g. `count = 3`"),
+                            );
+                            ok = false;
+                        }
+                        None => ok = false,
+                    }
+                }
+                Some(n) if n.name == "window" => {
+                    let ast::ExprKind::Range(lo, hi) = &a.value.kind else {
+                        self.err(
+                            Diagnostic::error("E0414", "`window` is a time range")
+                                .primary(a.value.span, "expected `T0 .. T1`")
+                                .help("write `window = 0 s .. 1.5 s`"),
+                        );
+                        ok = false;
+                        continue;
+                    };
+                    let l = self.eval_dim(lo, 0, Dim::TIME, "peaks", "window");
+                    let h = self.eval_dim(hi, 0, Dim::TIME, "peaks", "window");
+                    match (l, h) {
+                        (Some(l), Some(h)) if l.v < h.v => {
+                            if let Some((s, u)) = span_of_sim {
+                                if l.v < s || h.v > u {
+                                    self.err(
+                                        Diagnostic::error("E0402", "the window reaches outside the simulated time")
+                                            .primary(a.value.span, format!("the simulation runs from {s} s to {u} s"))
+                                            .help("keep the window within the simulation's `start .. until`"),
+                                    );
+                                    ok = false;
+                                    continue;
+                                }
+                            }
+                            window = Some((l.v, h.v));
+                        }
+                        (Some(_), Some(_)) => {
+                            self.err(
+                                Diagnostic::error("E0404", "the window is empty")
+                                    .primary(a.value.span, "its start is not before its end")
+                                    .help("write `window = T0 .. T1` with T0 < T1"),
+                            );
+                            ok = false;
+                        }
+                        _ => ok = false,
+                    }
+                }
+                Some(n) => {
+                    self.err(
+                        Diagnostic::error(
+                            "E0207",
+                            format!(
+                                "unknown argument `{}` of `peaks`{}",
+                                n.name,
+                                crate::suggest::did_you_mean(&n.name, ["count", "window"])
+                            ),
+                        )
+                        .primary(n.span, "not an argument of `peaks`")
+                        .help("`peaks` takes outputs, `count = N` and `window = T0 .. T1`"),
+                    );
+                    ok = false;
+                }
+            }
+        }
+        if pairs.is_empty() && ok {
+            self.err(
+                Diagnostic::error("E0405", "`peaks` names no output")
+                    .primary(value.span, "which forces or torques?")
+                    .help("write `peaks(torque(safety)^2, count = 3)`"),
+            );
+            return None;
+        }
+        let window = window.or(span_of_sim)?;
+        ok.then_some(PeakObjective {
+            pairs,
+            count,
+            window,
+        })
+    }
+
+    fn bad_objective(&mut self, value: &ast::Expr) -> Option<PeakObjective> {
+        self.err(
+            Diagnostic::error(
+                "E0414",
+                "an objective is the peaks of squared forces or torques",
+            )
+            .primary(value.span, "expected `peaks(...)`")
+            .help("write `peaks(torque(safety)^2, count = 3, window = 0 s .. 1.5 s)`"),
+        );
+        None
+    }
+
+    /// One named output: `torque(safety)`, `force(b1, y)`, `speed(n1)`.
+    pub(crate) fn output(&mut self, e: &'a ast::Expr, dofs: DofSet) -> Option<Output> {
+        let ast::ExprKind::Call { func, args } = &e.kind else {
+            self.err(
+                Diagnostic::error("E0414", format!("expected an output, found {}", super::eval::form(e)))
+                    .primary(e.span, "expected e.g. `torque(safety)`")
+                    .help("outputs are torque(..), force(..), displacement(..), speed(..), angle(..), current(..)"),
+            );
+            return None;
+        };
+        let f = func.name.as_str();
+        const OUTS: &[&str] = &[
+            "torque",
+            "force",
+            "displacement",
+            "speed",
+            "angle",
+            "current",
+        ];
+        if !OUTS.contains(&f) {
+            self.err(
+                Diagnostic::error(
+                    "E0201",
+                    format!(
+                        "unknown output `{f}`{}",
+                        crate::suggest::did_you_mean(f, OUTS.iter().copied())
+                    ),
+                )
+                .primary(func.span, "not an output quantity")
+                .help(format!("the outputs are: {}", OUTS.join(", "))),
+            );
+            return None;
+        }
+        let Some(first) = args.first() else {
+            self.err(
+                Diagnostic::error("E0405", format!("`{f}` needs the element it is of"))
+                    .primary(e.span, "no element named")
+                    .help(format!("write `{f}(NAME)`")),
+            );
+            return None;
+        };
+        let ast::ExprKind::Name(path) = &first.value.kind else {
+            self.err(
+                Diagnostic::error("E0414", format!("`{f}` takes the name of an element"))
+                    .primary(first.value.span, "expected a name")
+                    .help(format!("write `{f}(NAME)`")),
+            );
+            return None;
+        };
+        let target = path.text();
+        let second = args.get(1).map(|a| &a.value);
+        let word = |x: Option<&ast::Expr>| -> Option<String> {
+            match x.map(|x| &x.kind) {
+                Some(ast::ExprKind::Name(p)) => Some(p.text()),
+                Some(ast::ExprKind::Number { text, .. }) => Some(text.clone()),
+                _ => None,
+            }
+        };
+        let arg2 = word(second);
+        let label = match &arg2 {
+            Some(a) => format!("{f}({target}, {a})"),
+            None => format!("{f}({target})"),
+        };
+        if args.len() > 2 {
+            self.err(
+                Diagnostic::error("E0414", format!("`{f}` takes at most two arguments"))
+                    .primary(e.span, "too many arguments")
+                    .help(format!("write `{f}(NAME)` or `{f}(NAME, ...)`")),
+            );
+            return None;
+        }
+        // What the name is.
+        let sym = self.lookup(0, path);
+        let Some(sym) = sym else {
+            let mut kinds: Vec<Kind> = match f {
+                "torque" => vec![Kind::Spring, Kind::Shaft, Kind::Motor],
+                "force" => vec![Kind::Mesh, Kind::Spring, Kind::Bearing],
+                "displacement" => vec![Kind::Spring, Kind::Bearing],
+                "current" => vec![Kind::Motor],
+                _ => vec![Kind::Rigid, Kind::Node, Kind::Motor],
+            };
+            kinds.dedup();
+            let leaked = Box::leak(Box::new(path.clone()));
+            self.resolve(0, leaked, &kinds, &format!("the element of `{f}`"));
+            return None;
+        };
+        self.used.insert((0, sym.name.name.clone()));
+        let idx = self.element_ids.get(&target).map(|x| x.1);
+        let node = self.node_ids.get(&target).copied();
+        let bad = |this: &mut Self, what: &str| {
+            this.err(
+                Diagnostic::error(
+                    "E0203",
+                    format!(
+                        "`{f}({target})`: `{target}` is {}, which has no {what}",
+                        sym.kind.article()
+                    ),
+                )
+                .primary(path.span, format!("not an element with a {what}"))
+                .secondary(sym.name.span, "declared here")
+                .help(output_help(f)),
+            );
+            None
+        };
+        let quantity = match (f, sym.kind) {
+            ("torque", Kind::Spring) => Quantity::SpringTorque(idx?),
+            ("torque", Kind::Motor) => Quantity::MotorTorque(idx?),
+            ("torque", Kind::Shaft) => {
+                let s = idx?;
+                let n = self.m.shafts[s].elements;
+                let element = match second {
+                    None if n == 1 => 1,
+                    None => {
+                        self.err(
+                            Diagnostic::error(
+                                "E0405",
+                                format!("shaft `{target}` has {n} elements: which one?"),
+                            )
+                            .primary(e.span, "name the element")
+                            .help(format!(
+                                "write `torque({target}, 1)` ... `torque({target}, {n})`"
+                            )),
+                        );
+                        return None;
+                    }
+                    Some(x) => match self.eval_dim(x, 0, Dim::NONE, "torque", "element") {
+                        Some(q) if q.v.fract() == 0.0 && q.v >= 1.0 && q.v <= n as f64 => {
+                            q.v as usize
+                        }
+                        Some(_) => {
+                            self.err(
+                                Diagnostic::error(
+                                    "E0402",
+                                    format!("shaft `{target}` has elements 1 to {n}"),
+                                )
+                                .primary(x.span, "no such element")
+                                .help(format!("choose an element from 1 to {n}")),
+                            );
+                            return None;
+                        }
+                        None => return None,
+                    },
+                };
+                Quantity::ShaftTorque { shaft: s, element }
+            }
+            ("force", Kind::Mesh) => Quantity::MeshForce(idx?),
+            ("force", Kind::Spring | Kind::Bearing)
+            | ("displacement", Kind::Spring | Kind::Bearing) => {
+                let spring = idx?;
+                let axis = match arg2.as_deref() {
+                    None if f == "force" => None,
+                    Some("radial") if f == "force" => None,
+                    Some("x") => Some(Axis::Axial),
+                    Some("y") => Some(Axis::LateralY),
+                    Some("z") => Some(Axis::LateralZ),
+                    _ => {
+                        self.err(
+                            Diagnostic::error(
+                                "E0210",
+                                format!("`{f}` of `{target}` needs a direction"),
+                            )
+                            .primary(
+                                second.map_or(e.span, |s| s.span),
+                                "expected `x`, `y` or `z`",
+                            )
+                            .help(format!("write `{f}({target}, y)`")),
+                        );
+                        return None;
+                    }
+                };
+                if dofs == DofSet::Torsional {
+                    self.err(
+                        Diagnostic::error(
+                            "E0417",
+                            format!("`{label}` needs lateral or axial coordinates"),
+                        )
+                        .primary(e.span, "the torsional DOF set has torsion only")
+                        .help("set `dofs = planar` or `dofs = spatial` for this analysis"),
+                    );
+                    return None;
+                }
+                if f == "force" {
+                    Quantity::SpringForce { spring, axis }
+                } else {
+                    Quantity::Displacement {
+                        spring,
+                        axis: axis?,
+                    }
+                }
+            }
+            ("speed" | "angle", Kind::Rigid | Kind::Node) => {
+                let n = node?;
+                if f == "speed" {
+                    Quantity::Speed(n)
+                } else {
+                    Quantity::Angle(n)
+                }
+            }
+            ("speed" | "angle", Kind::Motor) => {
+                let n = self.m.motors.get(idx?)?.rotor;
+                if f == "speed" {
+                    Quantity::Speed(n)
+                } else {
+                    Quantity::Angle(n)
+                }
+            }
+            ("current", Kind::Motor) => {
+                let motor = idx?;
+                let circuit = match arg2.as_deref() {
+                    None | Some("stator") => Circuit::Stator,
+                    Some("rotor") => Circuit::Rotor,
+                    Some("operating") if self.m.motors[motor].double.is_some() => {
+                        Circuit::Operating
+                    }
+                    Some(other) => {
+                        self.err(
+                            Diagnostic::error(
+                                "E0210",
+                                format!("motor `{target}` has no circuit `{other}`"),
+                            )
+                            .primary(
+                                second.map_or(e.span, |s| s.span),
+                                "expected `stator`, `rotor` or `operating`",
+                            )
+                            .help("`operating` is the second cage of a double-cage motor"),
+                        );
+                        return None;
+                    }
+                };
+                Quantity::Current { motor, circuit }
+            }
+            ("torque", _) => return bad(self, "torque"),
+            ("force", _) => return bad(self, "force"),
+            ("displacement", _) => return bad(self, "deflection"),
+            ("current", _) => return bad(self, "current"),
+            _ => return bad(self, "speed"),
+        };
+        if matches!(quantity, Quantity::SpringTorque(_)) && arg2.is_some() {
+            self.err(
+                Diagnostic::error("E0414", format!("`torque({target})` takes one argument"))
+                    .primary(e.span, "a spring carries one torque")
+                    .help(format!("write `torque({target})`")),
+            );
+            return None;
+        }
+        Some(Output { label, quantity })
+    }
+}
+
+fn output_help(f: &str) -> &'static str {
+    match f {
+        "torque" => "torque(..) is of a spring-damper element, a shaft or a motor",
+        "force" => "force(..) is of a mesh, a spring-damper element or a bearing",
+        "displacement" => "displacement(..) is of a spring-damper element or a bearing",
+        "current" => "current(..) is of a motor",
+        _ => "speed(..) and angle(..) are of a node or a motor",
+    }
+}

@@ -1,0 +1,221 @@
+//! Design variables: nominal and bounds, and the table of parameters each one binds.
+
+use super::eval::Q;
+use super::{DesignInfo, Elab};
+use crate::diag::Diagnostic;
+use crate::model::{Binding, DesignVar, Param};
+use crate::syntax::ast;
+use crate::units::Dim;
+
+impl<'a> Elab<'a> {
+    /// Gives every design variable of the main file an id, in declaration order.
+    pub(crate) fn collect_designs(&mut self) {
+        let mut syms: Vec<_> = self.scopes[0]
+            .values()
+            .filter(|s| s.kind == super::scope::Kind::Design && s.module == 0)
+            .copied()
+            .collect();
+        syms.sort_by_key(|s| s.name.span.start);
+        for s in syms {
+            self.design_ids
+                .insert(s.name.name.clone(), self.designs.len());
+            self.designs.push(DesignInfo {
+                entry: s.entry,
+                name: s.name,
+                nominal: None,
+                evaluating: false,
+                done: false,
+            });
+        }
+        for i in 0..self.designs.len() {
+            self.evaluate_design(i);
+        }
+    }
+
+    /// The value of a design variable in an expression: its nominal, derivative 1 on itself.
+    pub(crate) fn design_value(&mut self, name: &ast::Ident) -> Option<Q> {
+        let i = *self.design_ids.get(&name.name)?;
+        if !self.designs[i].done {
+            self.evaluate_design(i);
+        }
+        let q = self.designs[i].nominal.clone()?;
+        Some(Q {
+            v: q.v,
+            dim: q.dim,
+            grad: vec![(i, 1.0)],
+        })
+    }
+
+    fn evaluate_design(&mut self, i: usize) {
+        if self.designs[i].done || self.designs[i].evaluating {
+            if self.designs[i].evaluating {
+                let name = self.designs[i].name;
+                self.err(
+                    Diagnostic::error(
+                        "E0209",
+                        format!(
+                            "design variable `{}` is defined in terms of itself",
+                            name.name
+                        ),
+                    )
+                    .primary(name.span, "its nominal depends on itself")
+                    .help("give the nominal a value that does not use the variable"),
+                );
+            }
+            return;
+        }
+        self.designs[i].evaluating = true;
+        let entry = self.designs[i].entry;
+        let name = self.designs[i].name;
+        let ast::EntryKind::Design {
+            nominal,
+            lower,
+            upper,
+            ..
+        } = &entry.kind
+        else {
+            return;
+        };
+        let nom = self.eval(nominal, 0);
+        let nom = match nom {
+            Some(q) if !q.grad.is_empty() => {
+                self.err(
+                    Diagnostic::error(
+                        "E0411",
+                        format!(
+                            "the nominal of design variable `{}` depends on another design \
+                             variable",
+                            name.name
+                        ),
+                    )
+                    .primary(nominal.span, "must be a constant")
+                    .help("design variables are independent: give the nominal as a constant value"),
+                );
+                None
+            }
+            other => other,
+        };
+        self.designs[i].evaluating = false;
+        self.designs[i].done = true;
+        let lo = self.bound(lower, nom.as_ref());
+        let hi = self.bound(upper, nom.as_ref());
+        let (Some(nom), Some(lo), Some(hi)) = (nom, lo, hi) else {
+            self.designs[i].nominal = None;
+            return;
+        };
+        if lo >= hi {
+            self.err(
+                Diagnostic::error(
+                    "E0404",
+                    format!("the bounds of design variable `{}` are empty", name.name),
+                )
+                .primary(
+                    lower.span.to(upper.span),
+                    "the lower bound is not below the upper",
+                )
+                .help("write `in LOWER .. UPPER` with LOWER < UPPER"),
+            );
+            self.designs[i].nominal = None;
+            return;
+        }
+        if nom.v < lo || nom.v > hi {
+            self.err(
+                Diagnostic::error(
+                    "E0403",
+                    format!(
+                        "the nominal of design variable `{}` is outside its bounds",
+                        name.name
+                    ),
+                )
+                .primary(nominal.span, "the nominal value")
+                .secondary(lower.span.to(upper.span), "the bounds")
+                .help("move the nominal inside `lower .. upper`, or widen the bounds"),
+            );
+            self.designs[i].nominal = None;
+            return;
+        }
+        self.m.designs.push(DesignVar {
+            name: name.name.clone(),
+            doc: super::doc_of(entry),
+            unit: nom.dim.unit_text(),
+            nominal: nom.v,
+            lower: lo,
+            upper: hi,
+            bindings: Vec::new(),
+        });
+        self.designs[i].nominal = Some(nom);
+    }
+
+    /// A bound in SI, of the nominal's dimension; a bound in `%` is relative to the nominal.
+    fn bound(&mut self, e: &'a ast::Expr, nom: Option<&Q>) -> Option<f64> {
+        let q = self.eval(e, 0)?;
+        let nom = nom?;
+        if is_percent(e) && !nom.dim.is_none() {
+            return Some(q.v * nom.v);
+        }
+        if q.dim != nom.dim {
+            self.err(
+                Diagnostic::error(
+                    "E0301",
+                    format!(
+                        "a bound must have the nominal's dimension: expected {}, found {}",
+                        nom.dim.describe(),
+                        q.dim.describe()
+                    ),
+                )
+                .primary(e.span, format!("in {}", q.dim.unit_text()))
+                .help(format!(
+                    "write the bound in {}, or relative to the nominal in `%`",
+                    nom.dim.unit_text()
+                )),
+            );
+            return None;
+        }
+        if !q.grad.is_empty() {
+            self.err(
+                Diagnostic::error("E0411", "a bound cannot depend on a design variable")
+                    .primary(e.span, "must be a constant")
+                    .help("give the bound as a constant value"),
+            );
+            return None;
+        }
+        Some(q.v)
+    }
+
+    /// Turns a quantity into a model parameter, recording its design-variable bindings
+    /// under `path` (`safety.torsion`).
+    pub(crate) fn param(&mut self, q: &Q, path: &str) -> Param {
+        let mut grad = Vec::new();
+        for &(d, g) in &q.grad {
+            let Some(mi) = self.model_design_index(d) else {
+                continue;
+            };
+            grad.push((crate::model::DesignId(mi), g));
+            self.m.designs[mi].bindings.push(Binding {
+                parameter: path.to_string(),
+                derivative: g,
+            });
+        }
+        Param { value: q.v, grad }
+    }
+
+    /// The index in `Model::designs` of design info `i` (variables with errors are absent).
+    fn model_design_index(&self, i: usize) -> Option<usize> {
+        let name = &self.designs.get(i)?.name.name;
+        self.m.designs.iter().position(|d| &d.name == name)
+    }
+
+    pub(crate) fn finish_designs(&mut self) {}
+}
+
+fn is_percent(e: &ast::Expr) -> bool {
+    match &e.kind {
+        ast::ExprKind::Number { unit: Some(u), .. } => {
+            u.factors.len() == 1 && u.factors[0].name == "%"
+        }
+        ast::ExprKind::Unary(_, x) | ast::ExprKind::Paren(x) => is_percent(x),
+        _ => false,
+    }
+}
+
+pub(crate) fn _unused(_: Dim) {}

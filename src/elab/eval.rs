@@ -1,0 +1,539 @@
+//! Expressions to quantities: SI value, dimension and the exact derivatives with respect to
+//! the design variables (forward mode: every operation applies its chain rule).
+
+use super::scope::Kind;
+use super::Elab;
+use crate::diag::Diagnostic;
+use crate::suggest;
+use crate::syntax::ast::{self, BinOp, ExprKind, UnOp};
+use crate::units::{self, Dim};
+
+/// A value in SI units with its dimension and d value / d design variable (sorted by id).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Q {
+    pub v: f64,
+    pub dim: Dim,
+    pub grad: Vec<(usize, f64)>,
+}
+
+impl Q {
+    pub fn plain(v: f64, dim: Dim) -> Q {
+        Q {
+            v,
+            dim,
+            grad: Vec::new(),
+        }
+    }
+
+    /// `a * self.grad + b * other.grad`
+    fn combine(&self, a: f64, other: &Q, b: f64) -> Vec<(usize, f64)> {
+        let mut out: Vec<(usize, f64)> = Vec::new();
+        let (mut i, mut j) = (0, 0);
+        while i < self.grad.len() || j < other.grad.len() {
+            let gi = self.grad.get(i);
+            let gj = other.grad.get(j);
+            match (gi, gj) {
+                (Some(&(di, vi)), Some(&(dj, vj))) if di == dj => {
+                    out.push((di, a * vi + b * vj));
+                    i += 1;
+                    j += 1;
+                }
+                (Some(&(di, vi)), Some(&(dj, _))) if di < dj => {
+                    out.push((di, a * vi));
+                    i += 1;
+                }
+                (Some(&(di, vi)), None) => {
+                    out.push((di, a * vi));
+                    i += 1;
+                }
+                (_, Some(&(dj, vj))) => {
+                    out.push((dj, b * vj));
+                    j += 1;
+                }
+                (None, None) => break,
+            }
+        }
+        out
+    }
+
+    fn scaled(&self, a: f64) -> Vec<(usize, f64)> {
+        self.grad.iter().map(|&(d, g)| (d, a * g)).collect()
+    }
+}
+
+const FUNCTIONS: &[&str] = &[
+    "sqrt", "sin", "cos", "tan", "atan", "abs", "exp", "ln", "min", "max",
+];
+pub(crate) const OUTPUT_FUNCTIONS: &[&str] = &[
+    "torque",
+    "force",
+    "speed",
+    "angle",
+    "current",
+    "displacement",
+    "peaks",
+];
+
+impl<'a> Elab<'a> {
+    /// Evaluates an expression in the scope of `module`. `None`: an error was reported.
+    pub(crate) fn eval(&mut self, e: &'a ast::Expr, module: usize) -> Option<Q> {
+        match &e.kind {
+            ExprKind::Number { value, unit, .. } => {
+                let Some(u) = unit else {
+                    return Some(Q::plain(*value, Dim::NONE));
+                };
+                let mut scale = 1.0;
+                let mut dim = Dim::NONE;
+                let mut ok = true;
+                for f in &u.factors {
+                    match units::lookup(&f.name) {
+                        Some(def) => {
+                            scale *= def.scale.powi(f.exponent);
+                            dim = dim.mul(def.dim.powi(f.exponent));
+                        }
+                        None => {
+                            ok = false;
+                            self.unknown_unit(f);
+                        }
+                    }
+                }
+                ok.then(|| Q::plain(value * scale, dim))
+            }
+            ExprKind::Name(path) => self.eval_name(path, module),
+            ExprKind::Paren(inner) => self.eval(inner, module),
+            ExprKind::Unary(op, x) => {
+                let q = self.eval(x, module)?;
+                Some(match op {
+                    UnOp::Plus => q,
+                    UnOp::Neg => Q {
+                        v: -q.v,
+                        dim: q.dim,
+                        grad: q.scaled(-1.0),
+                    },
+                })
+            }
+            ExprKind::Binary(op, a, b) => {
+                let qa = self.eval(a, module);
+                let qb = if *op == BinOp::Pow {
+                    None
+                } else {
+                    self.eval(b, module)
+                };
+                match op {
+                    BinOp::Pow => self.power(qa?, b, module, e),
+                    _ => self.binary(*op, qa?, qb?, e, a, b),
+                }
+            }
+            ExprKind::Call { func, args } => self.call(func, args, module, e),
+            ExprKind::Tuple(items) if items.is_empty() => None,
+            ExprKind::Tuple(_) | ExprKind::List(_) | ExprKind::Range(..) | ExprKind::At { .. } => {
+                self.err(
+                    Diagnostic::error("E0414", format!("expected a number, found {}", form(e)))
+                        .primary(e.span, "expected a single number with its unit")
+                        .help("write a number with its unit, such as `12 kg*m^2`"),
+                );
+                None
+            }
+        }
+    }
+
+    fn unknown_unit(&mut self, f: &ast::UnitFactor) {
+        let names = units::suggestion_names();
+        let hint = suggest::closest(&f.name, names.iter().map(String::as_str));
+        let is_name = self.scopes[0].contains_key(&f.name) || f.name == "pi";
+        let help = if is_name {
+            format!(
+                "a name after a number is read as a unit; to multiply, write `* {}`",
+                f.name
+            )
+        } else if let Some(h) = &hint {
+            format!("write `{h}`; units are case-sensitive (`mH`, `kN`, `MPa`)")
+        } else {
+            "units: m g t s min h A rad deg rev rpm Hz N J W VA Pa V ohm H %, with prefixes \
+             G M k c m u n (`drivec explain E0302` lists them)"
+                .to_string()
+        };
+        self.err(
+            Diagnostic::error(
+                "E0302",
+                format!(
+                    "unknown unit `{}`{}",
+                    f.name,
+                    hint.as_ref()
+                        .map_or(String::new(), |h| format!("; did you mean `{h}`?"))
+                ),
+            )
+            .primary(f.span, "not a unit")
+            .help(help),
+        );
+    }
+
+    fn eval_name(&mut self, path: &'a ast::Path, module: usize) -> Option<Q> {
+        let Some(sym) = self.lookup(module, path) else {
+            if path.parts.len() == 1 && path.parts[0].name == "pi" {
+                return Some(Q::plain(std::f64::consts::PI, Dim::NONE));
+            }
+            let text = path.text();
+            let candidates: Vec<&str> = self.scopes[module]
+                .iter()
+                .filter(|(_, s)| matches!(s.kind, Kind::Const | Kind::Design))
+                .map(|(k, _)| k.as_str())
+                .collect();
+            let hint = suggest::closest(&text, candidates.iter().copied());
+            let help = match &hint {
+                Some(h) => format!("write `{h}`, or declare `const {text} = ...`"),
+                None if units::lookup(&text).is_some() => {
+                    format!("`{text}` is a unit: a unit follows a number, as in `1 {text}`")
+                }
+                None => format!("declare it: `const {text} = ...` or `design {text} = ... in ...`"),
+            };
+            self.err(
+                Diagnostic::error(
+                    "E0201",
+                    format!(
+                        "unknown name `{text}`{}",
+                        hint.as_ref()
+                            .map_or(String::new(), |h| format!("; did you mean `{h}`?"))
+                    ),
+                )
+                .primary(path.span, "not declared")
+                .help(help),
+            );
+            return None;
+        };
+        self.used.insert((sym.module, sym.name.name.clone()));
+        match sym.kind {
+            Kind::Const => self.const_value(sym),
+            Kind::Design => self.design_value(sym.name),
+            other => {
+                self.err(
+                    Diagnostic::error(
+                        "E0203",
+                        format!("`{}` is {}, not a value", path.text(), other.article()),
+                    )
+                    .primary(path.span, "expected a number")
+                    .secondary(sym.name.span, "declared here")
+                    .help("only constants and design variables can be used in arithmetic"),
+                );
+                None
+            }
+        }
+    }
+
+    fn const_value(&mut self, sym: super::scope::Sym<'a>) -> Option<Q> {
+        let key = (sym.module, sym.name.name.clone());
+        if let Some(v) = self.consts.get(&key) {
+            return v.clone();
+        }
+        if self.in_progress.contains(&key) {
+            let cycle: Vec<String> = self
+                .in_progress
+                .iter()
+                .skip_while(|k| **k != key)
+                .map(|k| format!("`{}`", k.1))
+                .collect();
+            self.err(
+                Diagnostic::error(
+                    "E0209",
+                    format!("constant `{}` is defined in terms of itself", sym.name.name),
+                )
+                .primary(sym.name.span, "this definition depends on itself")
+                .note(format!(
+                    "the cycle: {} -> `{}`",
+                    cycle.join(" -> "),
+                    sym.name.name
+                ))
+                .help("give one of the constants in the cycle a value of its own"),
+            );
+            self.consts.insert(key, None);
+            return None;
+        }
+        let ast::EntryKind::Const { value, .. } = &sym.entry.kind else {
+            return None;
+        };
+        self.in_progress.push(key.clone());
+        let v = self.eval(value, sym.module);
+        self.in_progress.pop();
+        self.consts.entry(key).or_insert(v).clone()
+    }
+
+    fn binary(
+        &mut self,
+        op: BinOp,
+        a: Q,
+        b: Q,
+        e: &ast::Expr,
+        ea: &ast::Expr,
+        eb: &ast::Expr,
+    ) -> Option<Q> {
+        Some(match op {
+            BinOp::Add | BinOp::Sub => {
+                if a.dim != b.dim {
+                    let verb = if op == BinOp::Add { "add" } else { "subtract" };
+                    self.err(
+                        Diagnostic::error(
+                            "E0303",
+                            format!(
+                                "cannot {verb} {} and {}",
+                                a.dim.describe(),
+                                b.dim.describe()
+                            ),
+                        )
+                        .primary(e.span, "the two sides have different dimensions")
+                        .secondary(ea.span, a.dim.unit_text())
+                        .secondary(eb.span, b.dim.unit_text())
+                        .help("both sides of `+` and `-` need the same dimension"),
+                    );
+                    return None;
+                }
+                let s = if op == BinOp::Add { 1.0 } else { -1.0 };
+                Q {
+                    v: a.v + s * b.v,
+                    dim: a.dim,
+                    grad: a.combine(1.0, &b, s),
+                }
+            }
+            BinOp::Mul => Q {
+                v: a.v * b.v,
+                dim: a.dim.mul(b.dim),
+                grad: a.combine(b.v, &b, a.v),
+            },
+            BinOp::Div => {
+                if b.v == 0.0 {
+                    self.err(
+                        Diagnostic::error("E0306", "division by zero")
+                            .primary(eb.span, "this is zero")
+                            .help("check the divisor"),
+                    );
+                    return None;
+                }
+                Q {
+                    v: a.v / b.v,
+                    dim: a.dim.div(b.dim),
+                    grad: a.combine(1.0 / b.v, &b, -a.v / (b.v * b.v)),
+                }
+            }
+            BinOp::Pow => return None,
+        })
+    }
+
+    fn power(&mut self, base: Q, exp: &'a ast::Expr, module: usize, e: &ast::Expr) -> Option<Q> {
+        let x = self.eval(exp, module)?;
+        if !x.dim.is_none() || !x.grad.is_empty() {
+            self.err(
+                Diagnostic::error("E0304", "an exponent must be a plain constant number")
+                    .primary(exp.span, format!("found {}", x.dim.describe()))
+                    .help("write the exponent as a number, such as `^2`"),
+            );
+            return None;
+        }
+        let n = x.v;
+        let whole = |e: i8| (f64::from(e) * n).fract() == 0.0;
+        let dim = if base.dim.is_none() {
+            Dim::NONE
+        } else if n.abs() <= 64.0 && base.dim.0.iter().all(|&e| whole(e)) {
+            Dim(base.dim.0.map(|e| (f64::from(e) * n) as i8))
+        } else {
+            self.err(
+                Diagnostic::error(
+                    "E0304",
+                    format!("{} cannot be raised to the power {n}", base.dim.describe()),
+                )
+                .primary(e.span, "the result would have no unit")
+                .help("only plain numbers take any power; a quantity takes powers that leave whole powers of its units"),
+            );
+            return None;
+        };
+        let v = base.v.powf(n);
+        if !v.is_finite() {
+            self.err(
+                Diagnostic::error("E0306", "this power is not a finite number")
+                    .primary(e.span, format!("{} ^ {}", base.v, n))
+                    .help("check the base and the exponent"),
+            );
+            return None;
+        }
+        let d = if n == 0.0 {
+            0.0
+        } else {
+            n * base.v.powf(n - 1.0)
+        };
+        Some(Q {
+            v,
+            dim,
+            grad: base.scaled(d),
+        })
+    }
+
+    fn call(
+        &mut self,
+        func: &ast::Ident,
+        args: &'a [ast::Arg],
+        module: usize,
+        e: &ast::Expr,
+    ) -> Option<Q> {
+        let name = func.name.as_str();
+        if OUTPUT_FUNCTIONS.contains(&name) {
+            let help = if name == "speed" {
+                "a fan-type load is written `fan = 40 kN*m at 7.8 rad/s`: torque T_n at speed \
+                 w_n, growing with the square of the speed"
+            } else {
+                "outputs belong in `outputs = [...]` of a `simulate` block or in an objective"
+            };
+            self.err(
+                Diagnostic::error(
+                    "E0414",
+                    format!("`{name}(...)` is a simulation output, not a number"),
+                )
+                .primary(e.span, "has no value while the model is built")
+                .help(help),
+            );
+            return None;
+        }
+        if !FUNCTIONS.contains(&name) {
+            self.err(
+                Diagnostic::error(
+                    "E0201",
+                    format!(
+                        "unknown function `{name}`{}",
+                        suggest::did_you_mean(name, FUNCTIONS.iter().copied())
+                    ),
+                )
+                .primary(func.span, "not a function")
+                .help(format!("the functions are: {}", FUNCTIONS.join(", "))),
+            );
+            return None;
+        }
+        let arity = if matches!(name, "min" | "max") { 2 } else { 1 };
+        if args.len() != arity || args.iter().any(|a| a.name.is_some()) {
+            self.err(
+                Diagnostic::error(
+                    "E0414",
+                    format!(
+                        "`{name}` takes {arity} argument{}",
+                        if arity == 1 { "" } else { "s" }
+                    ),
+                )
+                .primary(e.span, format!("called with {}", args.len()))
+                .help(format!(
+                    "write `{name}({})`",
+                    if arity == 1 { "x" } else { "a, b" }
+                )),
+            );
+            return None;
+        }
+        let mut vals = Vec::new();
+        for a in args {
+            vals.push(self.eval(&a.value, module));
+        }
+        let vals: Option<Vec<Q>> = vals.into_iter().collect();
+        let vals = vals?;
+        let x = &vals[0];
+        let bad_dim = |this: &mut Self, want: &str| {
+            this.err(
+                Diagnostic::error(
+                    "E0304",
+                    format!("`{name}` needs {want}, found {}", x.dim.describe()),
+                )
+                .primary(
+                    args[0].value.span,
+                    format!("this is in {}", x.dim.unit_text()),
+                )
+                .help(format!("give `{name}` {want}")),
+            );
+        };
+        let (v, d, dim) = match name {
+            "sqrt" => {
+                let Some(dim) = x.dim.sqrt() else {
+                    bad_dim(self, "a quantity with even powers of its units");
+                    return None;
+                };
+                if x.v < 0.0 {
+                    self.err(
+                        Diagnostic::error("E0306", "square root of a negative number")
+                            .primary(args[0].value.span, format!("this is {}", x.v))
+                            .help("check the argument"),
+                    );
+                    return None;
+                }
+                let r = x.v.sqrt();
+                (r, if r > 0.0 { 0.5 / r } else { 0.0 }, dim)
+            }
+            "sin" | "cos" | "tan" => {
+                if !(x.dim.is_none() || x.dim == Dim::ANGLE) {
+                    bad_dim(self, "an angle");
+                    return None;
+                }
+                match name {
+                    "sin" => (x.v.sin(), x.v.cos(), Dim::NONE),
+                    "cos" => (x.v.cos(), -x.v.sin(), Dim::NONE),
+                    _ => (x.v.tan(), 1.0 / x.v.cos().powi(2), Dim::NONE),
+                }
+            }
+            "atan" | "exp" | "ln" => {
+                if !x.dim.is_none() {
+                    bad_dim(self, "a plain number");
+                    return None;
+                }
+                match name {
+                    "atan" => (x.v.atan(), 1.0 / (1.0 + x.v * x.v), Dim::ANGLE),
+                    "exp" => (x.v.exp(), x.v.exp(), Dim::NONE),
+                    _ => {
+                        if x.v <= 0.0 {
+                            self.err(
+                                Diagnostic::error("E0306", "logarithm of a number <= 0")
+                                    .primary(args[0].value.span, format!("this is {}", x.v))
+                                    .help("`ln` takes a positive number"),
+                            );
+                            return None;
+                        }
+                        (x.v.ln(), 1.0 / x.v, Dim::NONE)
+                    }
+                }
+            }
+            "abs" => (x.v.abs(), if x.v < 0.0 { -1.0 } else { 1.0 }, x.dim),
+            _ => {
+                let y = &vals[1];
+                if x.dim != y.dim {
+                    self.err(
+                        Diagnostic::error(
+                            "E0303",
+                            format!("`{name}` of {} and {}", x.dim.describe(), y.dim.describe()),
+                        )
+                        .primary(e.span, "the arguments have different dimensions")
+                        .help("compare quantities of the same dimension"),
+                    );
+                    return None;
+                }
+                let first = (name == "min") == (x.v <= y.v);
+                return Some(if first { x.clone() } else { y.clone() });
+            }
+        };
+        if !v.is_finite() {
+            self.err(
+                Diagnostic::error("E0306", format!("`{name}` gives no finite number here"))
+                    .primary(e.span, "not finite")
+                    .help("check the argument"),
+            );
+            return None;
+        }
+        Some(Q {
+            v,
+            dim,
+            grad: x.scaled(d),
+        })
+    }
+}
+
+/// How a non-number value reads in a message.
+pub(crate) fn form(e: &ast::Expr) -> &'static str {
+    match &e.kind {
+        ExprKind::Tuple(_) => "a tuple",
+        ExprKind::List(_) => "a list",
+        ExprKind::Range(..) => "a range",
+        ExprKind::At { .. } => "a timed value (`x at t`)",
+        ExprKind::Name(_) => "a name",
+        ExprKind::Call { .. } => "a call",
+        _ => "a number",
+    }
+}

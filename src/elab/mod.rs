@@ -1,0 +1,373 @@
+//! AST to [`Model`]: names and imports, units to SI, design variables and their bindings,
+//! the element catalogue and every check a model needs before assembly. Builds no matrices.
+//!
+//! Every error found is reported and elaboration goes on with the rest; no value is ever
+//! invented to continue. A [`Model`] is returned only when there is no error.
+
+mod analysis;
+mod design;
+mod eval;
+mod mech;
+mod motor;
+mod planetary;
+mod props;
+mod scope;
+mod topology;
+
+use crate::diag::{Diagnostic, Sink};
+use crate::model::*;
+use crate::source::{SourceDb, SourceId, Span};
+use crate::syntax::{self, ast};
+use eval::Q;
+use scope::{Kind, Sym};
+use std::collections::HashMap;
+
+/// Choices made outside the source file.
+#[derive(Clone, Debug, Default)]
+pub struct Options {
+    /// Also check the model in this DOF set (as `drivec check --dofs`).
+    pub dofs: Option<DofSet>,
+}
+
+/// The outcome of checking one file.
+pub struct Checked {
+    pub model: Option<Model>,
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+impl Checked {
+    pub fn has_errors(&self) -> bool {
+        self.diagnostics.iter().any(Diagnostic::is_error)
+    }
+}
+
+/// A parsed source: the user's file (index 0) or an imported stdlib module.
+pub(crate) struct Module {
+    pub name: String,
+    pub source: SourceId,
+    pub file: ast::File,
+}
+
+/// Parses, imports and elaborates the file `main` of `db`.
+pub fn check(db: &mut SourceDb, main: SourceId, opts: &Options) -> Checked {
+    let mut sink = Sink::new();
+    let file = syntax::parse(db, main, &mut sink);
+    let mut modules = vec![Module {
+        name: db.name(main).to_string(),
+        source: main,
+        file,
+    }];
+    scope::load_imports(db, &mut modules, &mut sink);
+    let model = {
+        let mut e = Elab::new(&modules, opts);
+        let model = e.run();
+        for d in e.sink.into_sorted() {
+            sink.push(d);
+        }
+        model
+    };
+    let has_errors = sink.has_errors();
+    Checked {
+        model: if has_errors { None } else { model },
+        diagnostics: sink.into_sorted(),
+    }
+}
+
+/// The DOF sets a model is checked in: its own, each analysis's, and the command line's.
+pub(crate) struct DofUse {
+    pub sets: Vec<DofSet>,
+    /// Where each set is asked for, for messages.
+    pub why: HashMap<DofSet, String>,
+}
+
+pub(crate) struct Elab<'a> {
+    pub mods: &'a [Module],
+    pub opts: &'a Options,
+    pub sink: Sink,
+    pub scopes: Vec<HashMap<String, Sym<'a>>>,
+    pub consts: HashMap<(usize, String), Option<Q>>,
+    pub in_progress: Vec<(usize, String)>,
+    pub designs: Vec<DesignInfo<'a>>,
+    pub design_ids: HashMap<String, usize>,
+    pub used: std::collections::HashSet<(usize, String)>,
+    pub m: Model,
+    pub node_ids: HashMap<String, NodeId>,
+    pub node_spans: Vec<Span>,
+    pub gear_ids: HashMap<String, GearId>,
+    pub gear_sizes: Vec<mech::GearSize>,
+    pub element_ids: HashMap<String, (Kind, usize)>,
+    pub dof_use: DofUse,
+}
+
+pub(crate) struct DesignInfo<'a> {
+    pub entry: &'a ast::Entry,
+    pub name: &'a ast::Ident,
+    pub nominal: Option<Q>,
+    pub evaluating: bool,
+    pub done: bool,
+}
+
+impl<'a> Elab<'a> {
+    fn new(mods: &'a [Module], opts: &'a Options) -> Elab<'a> {
+        Elab {
+            mods,
+            opts,
+            sink: Sink::new(),
+            scopes: Vec::new(),
+            consts: HashMap::new(),
+            in_progress: Vec::new(),
+            designs: Vec::new(),
+            design_ids: HashMap::new(),
+            used: Default::default(),
+            m: Model {
+                name: String::new(),
+                doc: None,
+                dofs: DofSet::Torsional,
+                designs: Vec::new(),
+                nodes: Vec::new(),
+                rigids: Vec::new(),
+                springs: Vec::new(),
+                shafts: Vec::new(),
+                gears: Vec::new(),
+                meshes: Vec::new(),
+                planetaries: Vec::new(),
+                motors: Vec::new(),
+                loads: Vec::new(),
+                damping: None,
+                analyses: Vec::new(),
+            },
+            node_ids: HashMap::new(),
+            node_spans: Vec::new(),
+            gear_ids: HashMap::new(),
+            gear_sizes: Vec::new(),
+            element_ids: HashMap::new(),
+            dof_use: DofUse {
+                sets: Vec::new(),
+                why: HashMap::new(),
+            },
+        }
+    }
+
+    pub fn err(&mut self, d: Diagnostic) {
+        self.sink.push(d);
+    }
+
+    fn run(&mut self) -> Option<Model> {
+        self.collect_scopes();
+        let drive = self.find_drive()?;
+        self.m.name = drive.0.name.clone();
+        self.m.doc = doc_of(drive.1);
+        let body = drive.2;
+        self.drive_settings(body);
+        self.analysis_dofs();
+        self.collect_designs();
+        self.lower_drive(body);
+        self.unsized_gears();
+        self.lower_analyses();
+        self.topology();
+        self.finish_designs();
+        self.unused_warnings();
+        Some(std::mem::replace(&mut self.m, empty_model()))
+    }
+
+    /// The file's one `drive` block: (name, entry, body).
+    fn find_drive(&mut self) -> Option<(&'a ast::Ident, &'a ast::Entry, &'a [ast::Entry])> {
+        let mut found: Vec<(&'a ast::Ident, &'a ast::Entry, &'a [ast::Entry])> = Vec::new();
+        for e in &self.mods[0].file.entries {
+            if let ast::EntryKind::Block(b) = &e.kind {
+                if b.kind.name == "drive" {
+                    if let (Some(n), Some(body)) = (&b.name, &b.body) {
+                        found.push((n, e, body));
+                    }
+                }
+            }
+        }
+        match found.len() {
+            0 => {
+                let span = self.mods[0]
+                    .file
+                    .entries
+                    .first()
+                    .map_or(Span::new(self.mods[0].source, 0, 0), |e| {
+                        Span::new(e.span.source, e.span.start as usize, e.span.start as usize)
+                    });
+                self.err(
+                    Diagnostic::error("E0412", "this file declares no `drive`")
+                        .primary(span, "expected a `drive NAME { ... }` block in this file")
+                        .help(
+                            "describe the drive train in a `drive NAME { ... }` block; \
+                             `drivec explain E0412` shows a minimal one",
+                        ),
+                );
+                None
+            }
+            1 => Some(found[0]),
+            _ => {
+                let first = found[0].0.span;
+                for extra in &found[1..] {
+                    self.err(
+                        Diagnostic::error("E0412", "a file describes one drive")
+                            .primary(extra.0.span, "a second `drive`")
+                            .secondary(first, "the first `drive` is here")
+                            .help("put each drive in a file of its own"),
+                    );
+                }
+                Some(found[0])
+            }
+        }
+    }
+
+    fn drive_settings(&mut self, body: &'a [ast::Entry]) {
+        for e in body {
+            if let ast::EntryKind::Property { key, value } = &e.kind {
+                if key.name == "dofs" {
+                    if let Some(d) = self.dofs_value(value) {
+                        self.m.dofs = d;
+                    }
+                } else {
+                    let known = ["dofs"];
+                    self.err(
+                        Diagnostic::error(
+                            "E0207",
+                            format!(
+                                "unknown drive setting `{}`{}",
+                                key.name,
+                                crate::suggest::did_you_mean(&key.name, known)
+                            ),
+                        )
+                        .primary(key.span, "not a setting of a drive")
+                        .help(
+                            "a drive block holds `dofs = torsional | planar | spatial`, \
+                             `const` and `design` declarations and element declarations",
+                        ),
+                    );
+                }
+            }
+        }
+        let d = self.m.dofs;
+        self.use_dofs(d, "the drive's `dofs`".to_string());
+        if let Some(d) = self.opts.dofs {
+            self.use_dofs(d, "`--dofs` on the command line".to_string());
+        }
+    }
+
+    pub fn use_dofs(&mut self, d: DofSet, why: String) {
+        if !self.dof_use.sets.contains(&d) {
+            self.dof_use.sets.push(d);
+            self.dof_use.sets.sort();
+            self.dof_use.why.insert(d, why);
+        }
+    }
+
+    pub fn dofs_value(&mut self, value: &ast::Expr) -> Option<DofSet> {
+        let w = self.word(value, &["torsional", "planar", "spatial"], "a DOF set")?;
+        Some(match w {
+            "torsional" => DofSet::Torsional,
+            "planar" => DofSet::Planar,
+            _ => DofSet::Spatial,
+        })
+    }
+
+    /// A keyword value such as `star`, checked against its options.
+    pub fn word(
+        &mut self,
+        value: &ast::Expr,
+        options: &[&'static str],
+        what: &str,
+    ) -> Option<&'static str> {
+        let list = options
+            .iter()
+            .map(|o| format!("`{o}`"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        if let ast::ExprKind::Name(p) = &value.kind {
+            if p.parts.len() == 1 {
+                let w = &p.parts[0].name;
+                if let Some(o) = options.iter().find(|o| **o == w.as_str()) {
+                    return Some(o);
+                }
+                self.err(
+                    Diagnostic::error(
+                        "E0210",
+                        format!(
+                            "`{w}` is not {what}{}",
+                            crate::suggest::did_you_mean(w, options.iter().copied())
+                        ),
+                    )
+                    .primary(value.span, format!("expected one of {list}"))
+                    .help(format!("write one of {list}")),
+                );
+                return None;
+            }
+        }
+        self.err(
+            Diagnostic::error("E0210", format!("expected {what}"))
+                .primary(value.span, format!("expected one of {list}"))
+                .help(format!("write one of {list}")),
+        );
+        None
+    }
+
+    fn unused_warnings(&mut self) {
+        for (i, d) in self.m.designs.iter().enumerate() {
+            if d.bindings.is_empty() {
+                let span = self.designs[i].name.span;
+                self.sink.push(
+                    Diagnostic::warning(
+                        "W0401",
+                        format!("design variable `{}` binds no parameter", d.name),
+                    )
+                    .primary(span, "declared here, used by no parameter of the drive")
+                    .help(format!(
+                        "bind it to a parameter (`torsion = {}`) or remove it",
+                        d.name
+                    )),
+                );
+            }
+        }
+        let scope0 = &self.scopes[0];
+        let mut unused: Vec<(Span, String)> = scope0
+            .iter()
+            .filter(|(n, s)| {
+                s.kind == Kind::Const && s.module == 0 && !self.used.contains(&(0, (*n).clone()))
+            })
+            .map(|(n, s)| (s.name.span, n.clone()))
+            .collect();
+        unused.sort_by_key(|(s, _)| s.start);
+        for (span, name) in unused {
+            self.sink.push(
+                Diagnostic::warning("W0402", format!("constant `{name}` is never used"))
+                    .primary(span, "declared here")
+                    .help("remove it, or use it in a parameter"),
+            );
+        }
+    }
+}
+
+fn empty_model() -> Model {
+    Model {
+        name: String::new(),
+        doc: None,
+        dofs: DofSet::Torsional,
+        designs: vec![],
+        nodes: vec![],
+        rigids: vec![],
+        springs: vec![],
+        shafts: vec![],
+        gears: vec![],
+        meshes: vec![],
+        planetaries: vec![],
+        motors: vec![],
+        loads: vec![],
+        damping: None,
+        analyses: vec![],
+    }
+}
+
+pub(crate) fn doc_of(e: &ast::Entry) -> Option<String> {
+    if e.docs.is_empty() {
+        None
+    } else {
+        Some(e.docs.join("\n"))
+    }
+}

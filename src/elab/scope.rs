@@ -1,0 +1,515 @@
+//! Names: the declarations of each module, imports from the embedded stdlib, and the
+//! resolution of references with "did you mean" and wrong-kind diagnostics.
+
+use super::{Elab, Module};
+use crate::diag::{Diagnostic, Sink};
+use crate::source::SourceDb;
+use crate::suggest;
+use crate::syntax::{self, ast};
+use std::collections::HashMap;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(crate) enum Kind {
+    Const,
+    Design,
+    Material,
+    MotorType,
+    Drive,
+    Rigid,
+    Node,
+    Spring,
+    Bearing,
+    Shaft,
+    Gear,
+    Mesh,
+    Planetary,
+    Load,
+    Motor,
+    Simulate,
+    Modes,
+    Sensitivity,
+    Optimize,
+}
+
+impl Kind {
+    pub fn article(self) -> &'static str {
+        match self {
+            Kind::Const => "a constant",
+            Kind::Design => "a design variable",
+            Kind::Material => "a material",
+            Kind::MotorType => "a motor type",
+            Kind::Drive => "the drive",
+            Kind::Rigid => "a rigid element",
+            Kind::Node => "a node",
+            Kind::Spring => "a spring-damper element",
+            Kind::Bearing => "a bearing",
+            Kind::Shaft => "a shaft",
+            Kind::Gear => "a gear",
+            Kind::Mesh => "a mesh",
+            Kind::Planetary => "a planetary set",
+            Kind::Load => "a load",
+            Kind::Motor => "a motor",
+            Kind::Simulate => "a simulation",
+            Kind::Modes => "a modal analysis",
+            Kind::Sensitivity => "a sensitivity study",
+            Kind::Optimize => "an optimization",
+        }
+    }
+
+    fn of_block(kind: &str, top: bool) -> Option<Kind> {
+        Some(match (kind, top) {
+            ("drive", true) => Kind::Drive,
+            ("material", true) => Kind::Material,
+            ("motor_type", true) => Kind::MotorType,
+            ("simulate", true) => Kind::Simulate,
+            ("modes", true) => Kind::Modes,
+            ("sensitivity", true) => Kind::Sensitivity,
+            ("optimize", true) => Kind::Optimize,
+            ("rigid", false) => Kind::Rigid,
+            ("node", false) => Kind::Node,
+            ("spring", false) => Kind::Spring,
+            ("bearing", false) => Kind::Bearing,
+            ("shaft", false) => Kind::Shaft,
+            ("gear", false) => Kind::Gear,
+            ("mesh", false) => Kind::Mesh,
+            ("planetary", false) => Kind::Planetary,
+            ("load", false) => Kind::Load,
+            ("motor", false) => Kind::Motor,
+            _ => return None,
+        })
+    }
+}
+
+pub(crate) const TOP_KINDS: &[&str] = &[
+    "drive",
+    "material",
+    "motor_type",
+    "simulate",
+    "modes",
+    "sensitivity",
+    "optimize",
+];
+pub(crate) const DRIVE_KINDS: &[&str] = &[
+    "rigid",
+    "node",
+    "spring",
+    "bearing",
+    "shaft",
+    "gear",
+    "mesh",
+    "planetary",
+    "load",
+    "motor",
+    "damping",
+];
+
+/// A declared name: what it is, where, and in which module's scope its body is evaluated.
+#[derive(Clone, Copy)]
+pub(crate) struct Sym<'a> {
+    pub kind: Kind,
+    pub name: &'a ast::Ident,
+    pub entry: &'a ast::Entry,
+    pub module: usize,
+}
+
+impl<'a> Sym<'a> {
+    pub fn block(&self) -> Option<&'a ast::Block> {
+        match &self.entry.kind {
+            ast::EntryKind::Block(b) => Some(b),
+            _ => None,
+        }
+    }
+}
+
+/// Parses every stdlib module the main file imports and appends it to `modules`.
+pub(crate) fn load_imports(db: &mut SourceDb, modules: &mut Vec<Module>, sink: &mut Sink) {
+    let mut wanted: Vec<String> = Vec::new();
+    for e in &modules[0].file.entries {
+        if let ast::EntryKind::Import(imp) = &e.kind {
+            if let Some(first) = imp.path.first() {
+                if crate::stdlib::module(&first.name).is_some() && !wanted.contains(&first.name) {
+                    wanted.push(first.name.clone());
+                }
+            }
+        }
+    }
+    for name in wanted {
+        let text = crate::stdlib::module(&name).unwrap_or("");
+        let id = db.add(format!("<stdlib>/{name}.drive"), text);
+        let file = syntax::parse(db, id, sink);
+        modules.push(Module {
+            name,
+            source: id,
+            file,
+        });
+    }
+}
+
+impl<'a> Elab<'a> {
+    pub(crate) fn collect_scopes(&mut self) {
+        for m in 0..self.mods.len() {
+            let mut scope: HashMap<String, Sym<'a>> = HashMap::new();
+            let entries = &self.mods[m].file.entries;
+            for e in entries {
+                self.declare_entry(&mut scope, e, m, true);
+                if m == 0 {
+                    if let ast::EntryKind::Block(b) = &e.kind {
+                        if b.kind.name == "drive" {
+                            for inner in b.body.iter().flatten() {
+                                self.declare_entry(&mut scope, inner, m, false);
+                            }
+                        }
+                    }
+                }
+            }
+            self.scopes.push(scope);
+        }
+        self.resolve_imports();
+    }
+
+    fn declare_entry(
+        &mut self,
+        scope: &mut HashMap<String, Sym<'a>>,
+        e: &'a ast::Entry,
+        module: usize,
+        top: bool,
+    ) {
+        let (kind, name) = match &e.kind {
+            ast::EntryKind::Const { name, .. } => (Kind::Const, name),
+            ast::EntryKind::Design { name, .. } => (Kind::Design, name),
+            ast::EntryKind::Block(b) => {
+                let Some(kind) = Kind::of_block(&b.kind.name, top) else {
+                    self.unknown_kind(b, top);
+                    return;
+                };
+                if kind == Kind::Drive && top {
+                    return;
+                }
+                match &b.name {
+                    Some(n) => (kind, n),
+                    None => {
+                        self.err(
+                            Diagnostic::error(
+                                "E0405",
+                                format!("this {} has no name", &b.kind.name),
+                            )
+                            .primary(b.kind.span, "a name must follow the kind")
+                            .help(format!(
+                                "name it, as in `{} my_name ...`: names are the handles of \
+                                 every result",
+                                b.kind.name
+                            )),
+                        );
+                        return;
+                    }
+                }
+            }
+            _ => return,
+        };
+        if module > 0 && !matches!(kind, Kind::Const | Kind::Material | Kind::MotorType) {
+            return;
+        }
+        if kind == Kind::Design && module > 0 {
+            return;
+        }
+        if name.name == "ground" || name.name == "pi" {
+            self.err(
+                Diagnostic::error("E0211", format!("`{}` is a reserved name", name.name))
+                    .primary(name.span, "reserved")
+                    .help(if name.name == "ground" {
+                        "`ground` is the fixed frame that springs and bearings attach to; \
+                         choose another name"
+                    } else {
+                        "`pi` is the number 3.14159...; choose another name"
+                    }),
+            );
+            return;
+        }
+        if let Some(prev) = scope.get(&name.name) {
+            self.err(
+                Diagnostic::error("E0202", format!("`{}` is declared twice", name.name))
+                    .primary(name.span, "declared again here")
+                    .secondary(prev.name.span, "first declared here")
+                    .help("every name in a file must be unique: rename one of them"),
+            );
+            return;
+        }
+        scope.insert(
+            name.name.clone(),
+            Sym {
+                kind,
+                name,
+                entry: e,
+                module,
+            },
+        );
+    }
+
+    fn unknown_kind(&mut self, b: &ast::Block, top: bool) {
+        if top && b.kind.name == "drive" {
+            return;
+        }
+        if !top && b.kind.name == "damping" {
+            return;
+        }
+        let here: &[&str] = if top { TOP_KINDS } else { DRIVE_KINDS };
+        let elsewhere: &[&str] = if top { DRIVE_KINDS } else { TOP_KINDS };
+        let (msg, help) = if elsewhere.contains(&b.kind.name.as_str()) {
+            if top {
+                (
+                    format!("`{}` belongs inside the `drive` block", b.kind.name),
+                    "move it into `drive NAME { ... }`".to_string(),
+                )
+            } else {
+                (
+                    format!("`{}` belongs at the top level of the file", b.kind.name),
+                    "move it out of the `drive` block, after it".to_string(),
+                )
+            }
+        } else {
+            (
+                format!(
+                    "unknown {} `{}`{}",
+                    if top { "declaration" } else { "element kind" },
+                    b.kind.name,
+                    suggest::did_you_mean(&b.kind.name, here.iter().copied())
+                ),
+                format!("here one can declare: {}", here.join(", ")),
+            )
+        };
+        self.err(
+            Diagnostic::error("E0206", msg)
+                .primary(b.kind.span, "not known here")
+                .help(help),
+        );
+    }
+
+    /// Brings imported names into the main file's scope.
+    fn resolve_imports(&mut self) {
+        let mods = self.mods;
+        for e in &mods[0].file.entries {
+            let ast::EntryKind::Import(imp) = &e.kind else {
+                continue;
+            };
+            let Some(first) = imp.path.first() else {
+                continue;
+            };
+            let Some(m) = mods.iter().position(|m| m.name == first.name) else {
+                let known = crate::stdlib::MODULES.iter().map(|(n, _)| *n);
+                self.err(
+                    Diagnostic::error(
+                        "E0204",
+                        format!(
+                            "unknown module `{}`{}",
+                            first.name,
+                            suggest::did_you_mean(&first.name, known)
+                        ),
+                    )
+                    .primary(first.span, "no such stdlib module")
+                    .help(format!(
+                        "the stdlib has the modules: {}",
+                        crate::stdlib::MODULES
+                            .iter()
+                            .map(|(n, _)| *n)
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )),
+                );
+                continue;
+            };
+            let names: Vec<&ast::Ident> = match (&imp.items, imp.path.len()) {
+                (ast::ImportItems::List(items), 1) => items.iter().collect(),
+                (ast::ImportItems::Path, 2) => vec![&imp.path[1]],
+                (ast::ImportItems::All(_), 1) | (ast::ImportItems::Path, 1) => {
+                    let mut all: Vec<Sym<'a>> = self.scopes[m].values().copied().collect();
+                    all.sort_by_key(|s| s.name.span.start);
+                    for s in all {
+                        if s.kind != Kind::Const {
+                            self.import_one(s, first);
+                        }
+                    }
+                    continue;
+                }
+                _ => {
+                    let span = imp.path.last().map_or(first.span, |p| p.span);
+                    self.err(
+                        Diagnostic::error("E0205", "stdlib modules hold no sub-modules")
+                            .primary(span, "expected an item of the module")
+                            .help(format!(
+                                "write `import {}.NAME`, `import {}.{{A, B}}` or `import {}.*`",
+                                first.name, first.name, first.name
+                            )),
+                    );
+                    continue;
+                }
+            };
+            for n in names {
+                match self.scopes[m].get(&n.name).copied() {
+                    Some(s) if s.kind != Kind::Const => self.import_one_as(s, n),
+                    _ => {
+                        let known: Vec<&str> = self.scopes[m]
+                            .iter()
+                            .filter(|(_, s)| s.kind != Kind::Const)
+                            .map(|(k, _)| k.as_str())
+                            .collect();
+                        let mut sorted = known.clone();
+                        sorted.sort();
+                        self.err(
+                            Diagnostic::error(
+                                "E0205",
+                                format!(
+                                    "module `{}` has no `{}`{}",
+                                    first.name,
+                                    n.name,
+                                    suggest::did_you_mean(&n.name, known.iter().copied())
+                                ),
+                            )
+                            .primary(n.span, "not in this module")
+                            .help(format!(
+                                "`{}` holds: {}",
+                                first.name,
+                                sorted.join(", ")
+                            )),
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    fn import_one(&mut self, s: Sym<'a>, _at: &ast::Ident) {
+        self.import_one_as(s, s.name)
+    }
+
+    fn import_one_as(&mut self, s: Sym<'a>, at: &'a ast::Ident) {
+        if let Some(prev) = self.scopes[0].get(&s.name.name) {
+            if prev.module == 0 {
+                self.err(
+                    Diagnostic::error(
+                        "E0202",
+                        format!("`{}` is both imported and declared", s.name.name),
+                    )
+                    .primary(prev.name.span, "declared here")
+                    .secondary(at.span, "imported here")
+                    .help("rename the declaration, or drop the import"),
+                );
+            }
+            return;
+        }
+        self.scopes[0].insert(s.name.name.clone(), s);
+    }
+
+    /// Looks a path up in a module's scope.
+    pub(crate) fn lookup(&self, module: usize, path: &ast::Path) -> Option<Sym<'a>> {
+        match &path.parts[..] {
+            [one] => self.scopes.get(module)?.get(&one.name).copied(),
+            [m, item] if module == 0 => {
+                let mi = self.mods.iter().position(|x| x.name == m.name)?;
+                self.scopes.get(mi)?.get(&item.name).copied()
+            }
+            _ => None,
+        }
+    }
+
+    /// Resolves a reference that must be of one of `want` kinds; reports unknown names and
+    /// names of the wrong kind. `role` says what the reference is for ("the rotor node").
+    pub(crate) fn resolve(
+        &mut self,
+        module: usize,
+        path: &ast::Path,
+        want: &[Kind],
+        role: &str,
+    ) -> Option<Sym<'a>> {
+        match self.lookup(module, path) {
+            Some(s) if want.contains(&s.kind) => {
+                self.used.insert((s.module, s.name.name.clone()));
+                Some(s)
+            }
+            Some(s) => {
+                let wanted = want
+                    .iter()
+                    .map(|k| k.article())
+                    .collect::<Vec<_>>()
+                    .join(" or ");
+                self.err(
+                    Diagnostic::error(
+                        "E0203",
+                        format!(
+                            "`{}` is {}, but {role} must be {wanted}",
+                            path.text(),
+                            s.kind.article()
+                        ),
+                    )
+                    .primary(path.span, format!("expected {wanted}"))
+                    .secondary(s.name.span, format!("`{}` is declared here", path.text()))
+                    .help(wrong_kind_help(want, s.kind)),
+                );
+                None
+            }
+            None => {
+                let text = path.text();
+                let candidates: Vec<&str> = self.scopes[module]
+                    .iter()
+                    .filter(|(_, s)| want.contains(&s.kind))
+                    .map(|(k, _)| k.as_str())
+                    .collect();
+                let hint = suggest::closest(&text, candidates.iter().copied());
+                let wanted = want
+                    .iter()
+                    .map(|k| k.article())
+                    .collect::<Vec<_>>()
+                    .join(" or ");
+                let mut d = Diagnostic::error(
+                    "E0201",
+                    format!(
+                        "unknown {} `{text}`{}",
+                        kind_noun(want),
+                        hint.as_ref()
+                            .map_or(String::new(), |h| format!("; did you mean `{h}`?"))
+                    ),
+                )
+                .primary(path.span, "not declared");
+                d = match &hint {
+                    Some(h) => d.help(format!("write `{h}`, or declare `{text}`")),
+                    None => d.help(format!(
+                        "declare {wanted} named `{text}` in the drive, or import it"
+                    )),
+                };
+                self.err(d);
+                None
+            }
+        }
+    }
+}
+
+fn kind_noun(want: &[Kind]) -> &'static str {
+    match want {
+        [Kind::Rigid, Kind::Node] | [Kind::Node, Kind::Rigid] => "node",
+        [Kind::Gear] => "gear",
+        [Kind::Material] => "material",
+        [Kind::Design] => "design variable",
+        [Kind::Simulate] => "simulation",
+        [Kind::MotorType] => "motor type",
+        _ => "name",
+    }
+}
+
+fn wrong_kind_help(want: &[Kind], found: Kind) -> String {
+    if want.contains(&Kind::Gear) && matches!(found, Kind::Rigid | Kind::Node) {
+        return "a mesh connects gears: declare `gear NAME on NODE { ... }` and mesh the gears"
+            .to_string();
+    }
+    if want.contains(&Kind::Rigid) && found == Kind::Gear {
+        return "name the node the gear sits on, not the gear".to_string();
+    }
+    if want.contains(&Kind::Rigid) && found == Kind::Motor {
+        return "name the motor's rotor node (`rotor = ...` in the motor)".to_string();
+    }
+    format!(
+        "refer to {} here",
+        want.iter()
+            .map(|k| k.article())
+            .collect::<Vec<_>>()
+            .join(" or ")
+    )
+}

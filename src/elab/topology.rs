@@ -1,0 +1,308 @@
+//! The shape of the drive: is every part connected to the motor, does every node have
+//! inertia, and which way does each node turn when the motor drives the train.
+
+use super::Elab;
+use crate::diag::Diagnostic;
+use crate::model::*;
+use crate::source::Span;
+
+/// An edge between nodes: does it couple in a DOF set, and how does it relate the turning
+/// senses of its ends (+1, -1, or 0 when it does not fix them).
+struct Edge {
+    a: NodeId,
+    b: NodeId,
+    sets: [bool; 3],
+    sign: i8,
+}
+
+impl Elab<'_> {
+    pub(crate) fn topology(&mut self) {
+        let edges = self.edges();
+        self.massless_nodes();
+        self.directions(&edges);
+        self.connectivity(&edges);
+        self.load_directions();
+        self.orphan_gears();
+    }
+
+    fn edges(&self) -> Vec<Edge> {
+        let m = &self.m;
+        let mut e = Vec::new();
+        for s in &m.springs {
+            let Some(b) = s.b else { continue };
+            let mut sets = [false; 3];
+            for (i, d) in DofSet::ALL.iter().enumerate() {
+                sets[i] = d
+                    .axes()
+                    .iter()
+                    .any(|ax| s.stiffness[ax.index()].is_some() || s.damping[ax.index()].is_some());
+            }
+            let sign = i8::from(s.stiffness[Axis::Torsion.index()].is_some());
+            e.push(Edge {
+                a: s.a,
+                b,
+                sets,
+                sign,
+            });
+        }
+        for sh in &m.shafts {
+            for w in sh.nodes.windows(2) {
+                e.push(Edge {
+                    a: w[0],
+                    b: w[1],
+                    sets: [true; 3],
+                    sign: 1,
+                });
+            }
+        }
+        for me in &m.meshes {
+            let sign = if me.kind == MeshKind::External { -1 } else { 1 };
+            e.push(Edge {
+                a: m.gears[me.a.0].node,
+                b: m.gears[me.b.0].node,
+                sets: [true; 3],
+                sign,
+            });
+        }
+        for p in &m.planetaries {
+            for pl in &p.planets {
+                e.push(Edge {
+                    a: p.sun,
+                    b: pl.node,
+                    sets: [true; 3],
+                    sign: 0,
+                });
+                e.push(Edge {
+                    a: pl.node,
+                    b: p.carrier,
+                    sets: [true; 3],
+                    sign: 0,
+                });
+                if let Ring::OnNode(r) = p.ring {
+                    e.push(Edge {
+                        a: r,
+                        b: pl.node,
+                        sets: [true; 3],
+                        sign: 0,
+                    });
+                }
+            }
+            if p.ring == Ring::Fixed {
+                // With the ring fixed, carrier and sun turn the same way (ratio 1 + Zr/Zs).
+                e.push(Edge {
+                    a: p.sun,
+                    b: p.carrier,
+                    sets: [false; 3],
+                    sign: 1,
+                });
+            }
+        }
+        e
+    }
+
+    fn massless_nodes(&mut self) {
+        let mut on_shaft = vec![false; self.m.nodes.len()];
+        for s in &self.m.shafts {
+            for n in &s.nodes {
+                on_shaft[n.0] = true;
+            }
+        }
+        for (i, n) in self.m.nodes.iter().enumerate() {
+            if n.origin == NodeOrigin::Declared && !on_shaft[i] {
+                self.sink.push(
+                    Diagnostic::error("E0409", format!("node `{}` has no inertia", n.name))
+                        .primary(self.node_spans[i], "no rigid element and no shaft gives it mass")
+                        .note("a massless node makes the mass matrix singular")
+                        .help(format!(
+                            "make it a rigid element (`rigid {} {{ inertia = ... }}`), or attach a shaft to it",
+                            n.name
+                        )),
+                );
+            }
+        }
+    }
+
+    fn directions(&mut self, edges: &[Edge]) {
+        let n = self.m.nodes.len();
+        let mut dir = vec![0i8; n];
+        let mut queue: Vec<NodeId> = Vec::new();
+        for mo in &self.m.motors {
+            if dir[mo.rotor.0] == 0 {
+                dir[mo.rotor.0] = 1;
+                queue.push(mo.rotor);
+            }
+        }
+        while let Some(x) = queue.pop() {
+            for e in edges.iter().filter(|e| e.sign != 0) {
+                let other = if e.a == x {
+                    e.b
+                } else if e.b == x {
+                    e.a
+                } else {
+                    continue;
+                };
+                if dir[other.0] == 0 {
+                    dir[other.0] = dir[x.0] * e.sign;
+                    queue.push(other);
+                }
+            }
+        }
+        for (node, d) in self.m.nodes.iter_mut().zip(dir) {
+            node.direction = d;
+        }
+    }
+
+    fn connectivity(&mut self, edges: &[Edge]) {
+        let n = self.m.nodes.len();
+        if n == 0 {
+            return;
+        }
+        let sets: Vec<DofSet> = self.dof_use.sets.clone();
+        let mut reported = vec![false; n];
+        for d in sets {
+            let si = DofSet::ALL.iter().position(|x| *x == d).unwrap_or(0);
+            let mut comp = vec![usize::MAX; n];
+            let mut count = 0;
+            for start in 0..n {
+                if comp[start] != usize::MAX {
+                    continue;
+                }
+                let mut stack = vec![start];
+                comp[start] = count;
+                while let Some(x) = stack.pop() {
+                    for e in edges.iter().filter(|e| e.sets[si]) {
+                        let other = if e.a.0 == x {
+                            e.b.0
+                        } else if e.b.0 == x {
+                            e.a.0
+                        } else {
+                            continue;
+                        };
+                        if comp[other] == usize::MAX {
+                            comp[other] = count;
+                            stack.push(other);
+                        }
+                    }
+                }
+                count += 1;
+            }
+            if count <= 1 {
+                continue;
+            }
+            let driven: Vec<usize> = self.m.motors.iter().map(|m| comp[m.rotor.0]).collect();
+            if driven.is_empty() {
+                if !reported[0] {
+                    reported[0] = true;
+                    let span = self.node_spans[0];
+                    self.sink.push(
+                        Diagnostic::warning(
+                            "W0403",
+                            format!("the drive falls apart into {count} unconnected parts ({} DOF set)", d.name()),
+                        )
+                        .primary(span, "this node's part is one of them")
+                        .help("connect the parts with springs, shafts or meshes, or model them as separate drives"),
+                    );
+                }
+                continue;
+            }
+            let motor_name = self.m.motors[0].name.clone();
+            for c in 0..count {
+                if driven.contains(&c) {
+                    continue;
+                }
+                let members: Vec<usize> = (0..n).filter(|&i| comp[i] == c).collect();
+                if members.iter().any(|&i| reported[i]) {
+                    continue;
+                }
+                for &i in &members {
+                    reported[i] = true;
+                }
+                let first = members[0];
+                let names: Vec<String> = members
+                    .iter()
+                    .map(|&i| format!("`{}`", self.m.nodes[i].name))
+                    .collect();
+                let span: Span = self.node_spans[first];
+                let mut diag = Diagnostic::error(
+                    "E0406",
+                    format!(
+                        "`{}` is not connected to motor `{motor_name}` in the {} DOF set",
+                        self.m.nodes[first].name,
+                        d.name()
+                    ),
+                )
+                .primary(
+                    span,
+                    "no spring, shaft, mesh or planetary set leads from the motor to here",
+                );
+                if members.len() > 1 {
+                    diag = diag.note(format!("this part holds the nodes {}", names.join(", ")));
+                }
+                if d != DofSet::Torsional {
+                    let why = self.dof_use.why.get(&d).cloned().unwrap_or_default();
+                    diag = diag.note(format!("the {} DOF set is asked for by {why}", d.name()));
+                }
+                diag = diag.help(if d == DofSet::Torsional {
+                    "connect it, e.g. with `spring NAME: A -- B { torsion = ... }`; a spring with only lateral stiffness does not transmit torque"
+                } else {
+                    "connect it in this DOF set too, or remove it"
+                });
+                self.sink.push(diag);
+            }
+        }
+    }
+
+    fn load_directions(&mut self) {
+        for i in 0..self.m.loads.len() {
+            let l = &self.m.loads[i];
+            if l.direction != 0 {
+                continue;
+            }
+            let d = self.m.nodes[l.node.0].direction;
+            let needs = l.torque.is_some()
+                || !l.table.is_empty()
+                || l.steps
+                    .iter()
+                    .any(|s| matches!(s, LoadStep::Absolute { .. }));
+            if d == 0 && needs {
+                let span = self.scopes[0]
+                    .get(&l.name)
+                    .map_or(self.node_spans[l.node.0], |s| s.name.span);
+                let node = self.m.nodes[l.node.0].name.clone();
+                self.sink.push(
+                    Diagnostic::error("E0415", format!("cannot tell which way `{node}` turns for load `{}`", l.name))
+                        .primary(span, "a constant or tabulated load brakes against the driven sense of turning")
+                        .note("the sense follows from the gear train from the motor; here no motor, or a planetary set with a turning ring, leaves it open")
+                        .help("say it: `direction = positive` or `direction = negative`"),
+                );
+            }
+            self.m.loads[i].direction = d;
+        }
+    }
+
+    fn orphan_gears(&mut self) {
+        let mut meshed = vec![false; self.m.gears.len()];
+        for me in &self.m.meshes {
+            meshed[me.a.0] = true;
+            meshed[me.b.0] = true;
+        }
+        for (i, g) in self.m.gears.iter().enumerate() {
+            if !meshed[i] {
+                let span = self.scopes[0].get(&g.name).map(|s| s.name.span);
+                if let Some(span) = span {
+                    self.sink.push(
+                        Diagnostic::warning(
+                            "W0404",
+                            format!("gear `{}` meshes with no other gear", g.name),
+                        )
+                        .primary(span, "no mesh names this gear")
+                        .help(format!(
+                            "mesh it: `mesh NAME: {} -- OTHER {{ stiffness = ... }}`, or remove it",
+                            g.name
+                        )),
+                    );
+                }
+            }
+        }
+    }
+}

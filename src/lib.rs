@@ -1,0 +1,14 @@
+//! drivec: the compiler and toolchain of the `.drive` language for electromechanical drive
+//! trains. This crate is the pure core; `src/main.rs` is the command line around it.
+//! ARCHITECTURE.md describes the pipeline.
+
+pub mod codes;
+pub mod diag;
+pub mod elab;
+pub mod generate;
+pub mod model;
+pub mod source;
+pub mod stdlib;
+pub mod suggest;
+pub mod syntax;
+pub mod units;

@@ -1,0 +1,577 @@
+//! The elaborated model: plain data in SI units, every reference resolved to an index,
+//! every parameter carrying its exact first derivatives with respect to the design variables.
+//! This is the contract between the front end (`elab`) and everything after it.
+//!
+//! Frames: each node has a local frame whose x axis is the axis of rotation (the shaft axis),
+//! y and z lateral. Per-axis data use [`Axis`] order: axial x, lateral y, lateral z, torsion
+//! (about x), tilt about y, tilt about z.
+
+use serde::Serialize;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+pub struct DesignId(pub usize);
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+pub struct NodeId(pub usize);
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+pub struct GearId(pub usize);
+
+/// A parameter value in SI units with its exact derivatives d value / d design variable,
+/// sorted by design variable; absent entries are zero.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Param {
+    pub value: f64,
+    pub grad: Vec<(DesignId, f64)>,
+}
+
+impl Param {
+    pub fn constant(value: f64) -> Param {
+        Param {
+            value,
+            grad: Vec::new(),
+        }
+    }
+
+    /// d value / d design `id`.
+    pub fn derivative(&self, id: DesignId) -> f64 {
+        self.grad
+            .iter()
+            .find(|(d, _)| *d == id)
+            .map_or(0.0, |(_, g)| *g)
+    }
+}
+
+pub type Vec3 = [Param; 3];
+
+/// Which generalized coordinates each node carries.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DofSet {
+    /// Torsion only: one coordinate per node.
+    Torsional,
+    /// Lateral-torsional: lateral y, lateral z and torsion per node.
+    Planar,
+    /// All six coordinates per node.
+    Spatial,
+}
+
+impl DofSet {
+    pub const ALL: [DofSet; 3] = [DofSet::Torsional, DofSet::Planar, DofSet::Spatial];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            DofSet::Torsional => "torsional",
+            DofSet::Planar => "planar",
+            DofSet::Spatial => "spatial",
+        }
+    }
+
+    /// The axes a node has in this DOF set.
+    pub fn axes(self) -> &'static [Axis] {
+        match self {
+            DofSet::Torsional => &[Axis::Torsion],
+            DofSet::Planar => &[Axis::LateralY, Axis::LateralZ, Axis::Torsion],
+            DofSet::Spatial => &Axis::ALL,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Axis {
+    Axial,
+    LateralY,
+    LateralZ,
+    Torsion,
+    TiltY,
+    TiltZ,
+}
+
+impl Axis {
+    pub const ALL: [Axis; 6] = [
+        Axis::Axial,
+        Axis::LateralY,
+        Axis::LateralZ,
+        Axis::Torsion,
+        Axis::TiltY,
+        Axis::TiltZ,
+    ];
+
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    pub fn is_rotation(self) -> bool {
+        matches!(self, Axis::Torsion | Axis::TiltY | Axis::TiltZ)
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Axis::Axial => "x",
+            Axis::LateralY => "y",
+            Axis::LateralZ => "z",
+            Axis::Torsion => "torsion",
+            Axis::TiltY => "tilt_y",
+            Axis::TiltZ => "tilt_z",
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DesignVar {
+    pub name: String,
+    pub doc: Option<String>,
+    /// SI unit of the variable, as text (`N*m/rad`).
+    pub unit: String,
+    pub nominal: f64,
+    pub lower: f64,
+    pub upper: f64,
+    /// Every model parameter that depends on this variable.
+    pub bindings: Vec<Binding>,
+}
+
+/// A parameter bound to a design variable: `safety.torsion` with d parameter / d variable.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Binding {
+    pub parameter: String,
+    pub derivative: f64,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Model {
+    pub name: String,
+    pub doc: Option<String>,
+    /// The DOF set analyses use unless they choose another.
+    pub dofs: DofSet,
+    pub designs: Vec<DesignVar>,
+    pub nodes: Vec<Node>,
+    pub rigids: Vec<Rigid>,
+    pub springs: Vec<Spring>,
+    pub shafts: Vec<Shaft>,
+    pub gears: Vec<Gear>,
+    pub meshes: Vec<Mesh>,
+    pub planetaries: Vec<Planetary>,
+    pub motors: Vec<Motor>,
+    pub loads: Vec<Load>,
+    pub damping: Option<Rayleigh>,
+    pub analyses: Vec<Analysis>,
+}
+
+impl Model {
+    pub fn node_by_name(&self, name: &str) -> Option<NodeId> {
+        self.nodes.iter().position(|n| n.name == name).map(NodeId)
+    }
+
+    pub fn design_by_name(&self, name: &str) -> Option<DesignId> {
+        self.designs
+            .iter()
+            .position(|d| d.name == name)
+            .map(DesignId)
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Node {
+    /// Declared nodes keep their name; generated ones are `shaft[2]` or `planetary.planet[1]`.
+    pub name: String,
+    pub origin: NodeOrigin,
+    /// Position of the node in the global frame, if given.
+    pub position: Option<Vec3>,
+    /// +1 or -1: the sense in which the node turns when the motor drives the train forward,
+    /// where the gear train determines it (external meshes reverse it); 0 where it does not.
+    pub direction: i8,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NodeOrigin {
+    /// `node n { ... }`: a massless joint.
+    Declared,
+    /// `rigid n { ... }`: the node of rigid element `rigids[i]`.
+    Rigid(usize),
+    /// The `index`-th interior node (1-based) of shaft `shafts[i]`.
+    ShaftInterior { shaft: usize, index: usize },
+    /// Planet `index` (1-based) of planetary set `planetaries[i]`.
+    Planet { set: usize, index: usize },
+}
+
+/// A rigid finite element (5.1): `M = diag(m, m, m, Ix, Iy, Iz)` in its principal axes.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Rigid {
+    pub name: String,
+    pub node: NodeId,
+    pub mass: Option<Param>,
+    /// Polar moment of inertia about the node's x (rotation) axis.
+    pub inertia: Param,
+    pub inertia_y: Option<Param>,
+    pub inertia_z: Option<Param>,
+    /// Rotations about x, y, z (applied in that order) from the node frame to the principal axes.
+    pub orientation: Option<Vec3>,
+}
+
+/// A massless spring-damper element (5.2) between two nodes, or from a node to ground.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Spring {
+    pub name: String,
+    /// True for `bearing` declarations (a spring to ground with radial/axial stiffness).
+    pub bearing: bool,
+    pub a: NodeId,
+    /// `None`: the element is fastened to the ground.
+    pub b: Option<NodeId>,
+    /// Stiffness per [`Axis`] in the element's principal axes; `None` is no stiffness.
+    pub stiffness: [Option<Param>; 6],
+    pub damping: [Option<Param>; 6],
+    /// Attachment points relative to the nodes, in the node frames.
+    pub offset_a: Option<Vec3>,
+    pub offset_b: Option<Vec3>,
+    pub orientation: Option<Vec3>,
+}
+
+/// A shaft discretized into beam finite elements between two nodes.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Shaft {
+    pub name: String,
+    pub a: NodeId,
+    pub b: NodeId,
+    /// a, the interior nodes, b: `elements + 1` nodes.
+    pub nodes: Vec<NodeId>,
+    pub elements: usize,
+    pub length: Param,
+    pub outer_diameter: Param,
+    pub inner_diameter: Param,
+    pub material: Material,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Material {
+    pub name: String,
+    /// Young's modulus, shear modulus, density.
+    pub e: Param,
+    pub g: Param,
+    pub rho: Param,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Gear {
+    pub name: String,
+    pub node: NodeId,
+    pub teeth: Option<u32>,
+    /// Normal module.
+    pub module: Option<Param>,
+    /// Pitch radius (transverse).
+    pub radius: Param,
+    pub pressure_angle: Option<Param>,
+    pub helix: Option<Param>,
+    pub width: Option<Param>,
+    /// Axial distance from the node to the mesh pole (u_o in (5.4)).
+    pub offset: Option<Param>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MeshKind {
+    External,
+    Internal,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Turning {
+    /// alpha = alpha_n
+    Left,
+    /// alpha = pi - alpha_n
+    Right,
+}
+
+/// A gear mesh (5.3)-(5.8).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Mesh {
+    pub name: String,
+    pub a: GearId,
+    pub b: GearId,
+    pub stiffness: Param,
+    pub damping: Option<Param>,
+    pub kind: MeshKind,
+    pub turning: Turning,
+    /// Nominal (normal) pressure angle and helix angle of the pair.
+    pub pressure_angle: Param,
+    pub helix: Param,
+    /// The configuration angle gamma of the line of centres, when given explicitly;
+    /// otherwise it follows from the node positions.
+    pub angle: Option<Param>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub enum Ring {
+    /// Rigid and fixed, as in the paper.
+    Fixed,
+    /// Turning with a node.
+    OnNode(NodeId),
+}
+
+/// A planetary set (5.9)-(5.13).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Planetary {
+    pub name: String,
+    pub sun: NodeId,
+    pub carrier: NodeId,
+    pub ring: Ring,
+    pub sun_teeth: Option<u32>,
+    pub ring_teeth: Option<u32>,
+    pub planet_teeth: Option<u32>,
+    pub sun_radius: Param,
+    pub ring_radius: Param,
+    pub planet_radius: Param,
+    pub pressure_angle: Param,
+    pub helix: Param,
+    pub sun_mesh_stiffness: Param,
+    pub ring_mesh_stiffness: Param,
+    pub mesh_damping: Option<Param>,
+    pub planet_bearing_stiffness: Param,
+    pub planet_bearing_damping: Option<Param>,
+    pub planet_mass: Option<Param>,
+    pub planet_inertia: Param,
+    pub planet_inertia_tilt: Option<Param>,
+    /// The planets: node and position angle gamma_k0 at carrier angle zero.
+    pub planets: Vec<Planet>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Planet {
+    pub node: NodeId,
+    pub angle: Param,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Cage {
+    Single,
+    Double,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Connection {
+    Star,
+    Delta,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Frame {
+    Synchronous,
+    Stationary,
+}
+
+/// An induction motor (4.1)-(4.6). Circuit values are per winding as written in the source
+/// (data-sheet and Modelica convention); `connection` says how they map onto the
+/// power-invariant two-axis model.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Motor {
+    pub name: String,
+    pub cage: Cage,
+    pub pole_pairs: u32,
+    pub rotor: NodeId,
+    pub frame: Frame,
+    pub rs: Param,
+    pub ls: Param,
+    pub lm: Param,
+    /// Starting cage (the only cage of a single-cage motor).
+    pub rr: Param,
+    pub lr: Param,
+    /// Operating cage and common rotor leakage of a double cage.
+    pub double: Option<DoubleCage>,
+    pub supply: Supply,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DoubleCage {
+    pub rp: Param,
+    pub lp: Param,
+    pub lw: Param,
+    pub rw: Param,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Supply {
+    /// Line-to-line RMS voltage.
+    pub voltage: Param,
+    pub frequency: Param,
+    pub connection: Connection,
+    pub switch_on: Param,
+    pub events: Vec<SupplyEvent>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SupplyEvent {
+    /// From `time` on, the voltage is `factor` times its nominal value.
+    VoltageStep { time: Param, factor: Param },
+    /// From `time` for `duration`, the voltage is `factor` times nominal.
+    VoltageDip {
+        time: Param,
+        duration: Param,
+        factor: Param,
+    },
+    /// The frequency goes linearly from `from` to `to` over `duration` from `time`, the
+    /// voltage in proportion (constant U/f, as a scalar converter).
+    FrequencyRamp {
+        time: Param,
+        duration: Param,
+        from: Param,
+        to: Param,
+    },
+}
+
+/// A load on a node. Its torques brake the drive: they act against `direction`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Load {
+    pub name: String,
+    pub node: NodeId,
+    /// +1 or -1: the sense the node turns when driven (from the gear train or `direction`);
+    /// 0 for a pure fan load, which opposes the actual rotation whatever it is.
+    pub direction: i8,
+    pub torque: Option<Param>,
+    /// `T_n (omega / omega_n)^2`, opposing the actual rotation.
+    pub fan: Option<Fan>,
+    /// Torque against speed, linear in between, held constant outside.
+    pub table: Vec<(Param, Param)>,
+    pub steps: Vec<LoadStep>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Fan {
+    pub torque: Param,
+    pub speed: Param,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LoadStep {
+    /// From `time` on, the whole load is multiplied by `1 + change`.
+    Relative { time: Param, change: Param },
+    /// From `time` on, `torque` is added to the braking torque.
+    Absolute { time: Param, torque: Param },
+}
+
+/// Rayleigh damping (5.14): `C = alpha M + beta K`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Rayleigh {
+    pub alpha: Param,
+    pub beta: Param,
+}
+
+/// A named quantity a simulation can report.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Output {
+    /// As the user wrote it, normalized: `torque(safety)`.
+    pub label: String,
+    pub quantity: Quantity,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Quantity {
+    /// Torque in spring `springs[i]` (torsion axis).
+    SpringTorque(usize),
+    /// Torque in element `element` (1-based) of shaft `shafts[i]`.
+    ShaftTorque { shaft: usize, element: usize },
+    /// Air-gap torque M_el of motor `motors[i]`.
+    MotorTorque(usize),
+    /// Normal force in mesh `meshes[i]`.
+    MeshForce(usize),
+    /// Force in spring or bearing `springs[i]`, along an axis or as the radial magnitude.
+    SpringForce { spring: usize, axis: Option<Axis> },
+    /// Elastic deflection of spring or bearing `springs[i]` along an axis.
+    Displacement { spring: usize, axis: Axis },
+    /// Angular speed of a node.
+    Speed(NodeId),
+    /// Rotation angle of a node.
+    Angle(NodeId),
+    /// Current magnitude of motor `motors[i]`, in one circuit.
+    Current { motor: usize, circuit: Circuit },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Circuit {
+    Stator,
+    /// The starting cage (the only cage of a single-cage motor).
+    Rotor,
+    /// The operating cage of a double cage.
+    Operating,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Analysis {
+    Simulate(Simulate),
+    Modes(Modes),
+    Sensitivity(Sensitivity),
+    Optimize(Optimize),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Start {
+    /// At rest with zero currents (direct-on-line start).
+    Rest,
+    /// From the steady operating point.
+    Steady,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Simulate {
+    pub name: String,
+    pub dofs: DofSet,
+    pub start: f64,
+    pub until: f64,
+    pub rtol: f64,
+    pub atol: f64,
+    /// Output sampling interval; `None` reports at every step.
+    pub grid: Option<f64>,
+    pub initial: Start,
+    pub outputs: Vec<Output>,
+    /// Design variables whose sensitivities are computed.
+    pub sensitivities: Vec<DesignId>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Modes {
+    pub name: String,
+    pub dofs: DofSet,
+    pub count: usize,
+    /// Mode numbers (1-based) to plot.
+    pub plot: Vec<usize>,
+}
+
+/// The largest local maxima of P^2 of each pair in a time window.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PeakObjective {
+    pub pairs: Vec<Output>,
+    pub count: usize,
+    pub window: (f64, f64),
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Sensitivity {
+    pub name: String,
+    /// Index into `analyses` of the simulation it runs.
+    pub simulation: usize,
+    pub objective: PeakObjective,
+    pub vary: Vec<DesignId>,
+    /// Relative parameter increase for the predicted change (0.1 = +10 %).
+    pub increase: f64,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Optimize {
+    pub name: String,
+    pub simulation: usize,
+    pub objective: PeakObjective,
+    pub vary: Vec<DesignId>,
+    pub max_iterations: usize,
+    /// Initial move limit, relative to each variable's nominal.
+    pub move_limit: f64,
+    /// Stop when every move limit is below this (relative).
+    pub tolerance: f64,
+}

@@ -1,0 +1,245 @@
+//! Syntax errors in words a user reads: pest's rule lists are renamed ("expected `=`"),
+//! deduplicated, and given a help line for the common shapes of mistake.
+
+use super::Rule;
+use crate::diag::Diagnostic;
+use crate::source::{SourceId, Span};
+use pest::error::{ErrorVariant, InputLocation};
+
+/// What a rule means to a reader, or `None` for rules a reader should never see.
+fn word(rule: Rule) -> Option<&'static str> {
+    Some(match rule {
+        Rule::ident | Rule::path => "a name",
+        Rule::number | Rule::quantity | Rule::integer | Rule::count => "a number",
+        Rule::expr | Rule::value | Rule::paren | Rule::tuple | Rule::list | Rule::call => "a value",
+        Rule::neg | Rule::plus => "a value",
+        Rule::unit | Rule::unit_term | Rule::unit_name => "a unit",
+        Rule::unit_exp => "an integer exponent",
+        Rule::unit_op => "`*` or `/` in a unit",
+        Rule::add | Rule::sub | Rule::mul | Rule::div | Rule::pow => "an operator",
+        Rule::assign => "`=`",
+        Rule::colon | Rule::connect | Rule::model_ref => "`:`",
+        Rule::link => "`--`",
+        Rule::dotdot => "`..`",
+        Rule::lbrace | Rule::body | Rule::import_list => "`{`",
+        Rule::rbrace => "`}`",
+        Rule::comma => "`,`",
+        Rule::semicolon => "`;`",
+        Rule::lparen => "`(`",
+        Rule::rparen => "`)`",
+        Rule::lbracket => "`[`",
+        Rule::rbracket => "`]`",
+        Rule::dot => "`.`",
+        Rule::import_all => "`*`",
+        Rule::kw_on | Rule::attach => "`on`",
+        Rule::kw_in => "`in`",
+        Rule::kw_at => "`at`",
+        Rule::kw_for => "`for`",
+        Rule::kw_fixed | Rule::fixed => "`fixed`",
+        Rule::kw_import
+        | Rule::kw_const
+        | Rule::kw_design
+        | Rule::kw_minimize
+        | Rule::kw_vary
+        | Rule::import_stmt
+        | Rule::const_decl
+        | Rule::design_decl
+        | Rule::block
+        | Rule::strict_top => "a declaration",
+        Rule::property | Rule::strict_entry | Rule::minimize_stmt | Rule::vary_stmt => {
+            "a property or declaration"
+        }
+        Rule::EOI => "end of file",
+        _ => return None,
+    })
+}
+
+/// The token at `pos`, as a reader would name it.
+fn found_at(text: &str, pos: usize) -> (String, usize) {
+    let rest = &text[pos.min(text.len())..];
+    let Some(c) = rest.chars().next() else {
+        return ("end of file".to_string(), 0);
+    };
+    if c.is_alphanumeric() || c == '_' {
+        let len: usize = rest
+            .char_indices()
+            .take_while(|(_, c)| c.is_alphanumeric() || *c == '_' || *c == '.')
+            .map(|(_, c)| c.len_utf8())
+            .sum();
+        let w = rest[..len].trim_end_matches('.');
+        return (format!("`{w}`"), w.len());
+    }
+    if c == '\n' || c == '\r' {
+        return ("end of line".to_string(), 0);
+    }
+    let n = if rest.starts_with("--") || rest.starts_with("..") || rest.starts_with("//") {
+        2
+    } else {
+        c.len_utf8()
+    };
+    (format!("`{}`", &rest[..n]), n)
+}
+
+fn join_or(words: &[&str]) -> String {
+    match words {
+        [] => String::new(),
+        [a] => a.to_string(),
+        _ => {
+            let (last, head) = words.split_last().expect("non-empty");
+            format!("{} or {}", head.join(", "), last)
+        }
+    }
+}
+
+pub(super) fn from_pest(
+    text: &str,
+    source: SourceId,
+    offset: usize,
+    e: &pest::error::Error<Rule>,
+) -> Diagnostic {
+    let pos = offset
+        + match e.location {
+            InputLocation::Pos(p) => p,
+            InputLocation::Span((s, _)) => s,
+        };
+    let mut expected: Vec<&str> = Vec::new();
+    if let ErrorVariant::ParsingError { positives, .. } = &e.variant {
+        for r in positives {
+            if let Some(w) = word(*r) {
+                if !expected.contains(&w) {
+                    expected.push(w);
+                }
+            }
+        }
+    }
+    // Order from the most specific punctuation to the most general.
+    expected.sort_by_key(|w| (!w.starts_with('`'), *w == "a property or declaration", *w));
+    let (found, len) = found_at(text, pos);
+    let span = Span::new(source, pos, pos + len);
+
+    if let Some(open) = unclosed_delimiter(text, pos) {
+        let (close, what) = match text.as_bytes()[open] {
+            b'(' => (')', "parenthesis"),
+            b'[' => (']', "bracket"),
+            _ => ('}', "brace"),
+        };
+        if found == "end of file" {
+            return Diagnostic::error("E0102", format!("this {what} is never closed"))
+                .primary(
+                    Span::new(source, open, open + 1),
+                    format!("unclosed {what}"),
+                )
+                .secondary(span, format!("the file ends here, expected `{close}`"))
+                .help(format!(
+                    "add the missing `{close}`; if it is there, look for a `{close}` missing or \
+                     doubled inside"
+                ));
+        }
+    }
+
+    let message = if expected.is_empty() {
+        format!("unexpected {found}")
+    } else {
+        format!("expected {}, found {found}", join_or(&expected))
+    };
+    let label = if expected.is_empty() {
+        "not expected here".to_string()
+    } else {
+        format!("expected {}", join_or(&expected))
+    };
+    let before = text[..pos.min(text.len())].trim_end();
+    let help = help_for(&expected, &found, before, text, pos);
+    Diagnostic::error("E0101", message)
+        .primary(span, label)
+        .help(help)
+}
+
+fn help_for(expected: &[&str], found: &str, before: &str, text: &str, pos: usize) -> String {
+    let rest = &text[pos.min(text.len())..];
+    if rest.starts_with("///") {
+        return "a doc comment `///` documents the declaration or property after it; \
+                use `//` for a plain comment"
+            .to_string();
+    }
+    if expected.contains(&"`=`") && (found.starts_with('`') && found.len() > 2) {
+        if rest.starts_with(|c: char| c.is_ascii_digit()) {
+            return "a property is written `name = value`".to_string();
+        }
+        return "a property is written `name = value`; a declaration is written \
+                `kind name { ... }`"
+            .to_string();
+    }
+    if expected.contains(&"a unit")
+        || before.ends_with(|c: char| c.is_ascii_digit()) && found.starts_with("`(")
+    {
+        return "units follow their number on the same line: `2.1e5 N*m/rad`, `0.84 mH`, `20 deg`"
+            .to_string();
+    }
+    if expected.contains(&"a value") {
+        return "a value is a number with its unit (`12 kg*m^2`), a name, a call such as \
+                `sqrt(x)`, a list `[a, b]` or a tuple `(x, y, z)`"
+            .to_string();
+    }
+    if expected.contains(&"`{`") {
+        return "a declaration is written `kind name { property = value ... }`".to_string();
+    }
+    if expected.contains(&"`}`") {
+        return "close the block with `}`, or separate its entries with a new line, `,` or `;`"
+            .to_string();
+    }
+    if expected.contains(&"a declaration") {
+        return "at the top level of a file come `import`, `const`, `design`, `drive`, \
+                `material`, `motor_type` and the analyses `simulate`, `modes`, `sensitivity`, \
+                `optimize`"
+            .to_string();
+    }
+    "see `drivec explain E0101` for the shapes of declarations, properties and values".to_string()
+}
+
+/// The byte offset of an opening bracket before `pos` that is still open at `pos`, skipping
+/// comments. Used to point at the real culprit when the parser only notices at the end.
+fn unclosed_delimiter(text: &str, pos: usize) -> Option<usize> {
+    let bytes = text.as_bytes();
+    let mut stack: Vec<usize> = Vec::new();
+    let mut i = 0;
+    let end = pos.min(bytes.len());
+    while i < end {
+        match bytes[i] {
+            b'/' if bytes.get(i + 1) == Some(&b'/') => {
+                while i < end && bytes[i] != b'\n' {
+                    i += 1;
+                }
+                continue;
+            }
+            b'/' if bytes.get(i + 1) == Some(&b'*') => {
+                i += 2;
+                while i + 1 < end && !(bytes[i] == b'*' && bytes[i + 1] == b'/') {
+                    i += 1;
+                }
+                i += 2;
+                continue;
+            }
+            b'(' | b'[' | b'{' => stack.push(i),
+            b')' | b']' | b'}' => {
+                stack.pop();
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    stack.last().copied()
+}
+
+/// A declaration parsed on its own but the parser could not continue after it.
+pub(super) fn unexpected_after(text: &str, source: SourceId, pos: usize) -> Diagnostic {
+    let (found, len) = found_at(text, pos);
+    Diagnostic::error("E0101", format!("unexpected {found}"))
+        .primary(Span::new(source, pos, pos + len), "not expected here")
+        .help("separate entries with a new line, `,` or `;`")
+}
+
+pub(super) fn bad_number(span: Span, text: &str) -> Diagnostic {
+    Diagnostic::error("E0103", format!("the number `{text}` is too large"))
+        .primary(span, "not a finite number")
+        .help("numbers must fit a 64-bit float (about 1.8e308); check the exponent")
+}

@@ -1,0 +1,89 @@
+//! Golden diagnostics: every `tests/ui/*.drive` is checked and its rendered, uncoloured
+//! diagnostics compared with `tests/ui/*.stderr`. `BLESS=1 cargo test --test ui` rewrites the
+//! snapshots; review the diff before committing.
+
+use drivec::elab::{self, Options};
+use drivec::source::SourceDb;
+use std::path::Path;
+
+fn render(path: &Path) -> (String, Vec<drivec::diag::Diagnostic>) {
+    let text = std::fs::read_to_string(path).expect("readable test file");
+    let mut db = SourceDb::new();
+    let name = format!("tests/ui/{}", path.file_name().unwrap().to_string_lossy());
+    let id = db.add(name, text);
+    let checked = elab::check(&mut db, id, &Options::default());
+    let out = drivec::diag::render_plain(&db, &checked.diagnostics);
+    (out, checked.diagnostics)
+}
+
+#[test]
+fn golden_diagnostics() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/ui");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .expect("tests/ui exists")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "drive"))
+        .collect();
+    files.sort();
+    assert!(
+        files.len() >= 40,
+        "expected at least 40 ui cases, found {}",
+        files.len()
+    );
+    let bless = std::env::var_os("BLESS").is_some();
+    let mut failures = Vec::new();
+    let mut codes_seen = std::collections::BTreeSet::new();
+    for f in &files {
+        let (out, diags) = render(f);
+        assert!(
+            diags.iter().any(|d| d.is_error()),
+            "{} must contain an error",
+            f.display()
+        );
+        for d in &diags {
+            codes_seen.insert(d.code);
+            assert!(
+                d.primary_span().is_some(),
+                "{}: {} has no primary span",
+                f.display(),
+                d.code
+            );
+            assert!(
+                !d.help.is_empty(),
+                "{}: {} has no help line",
+                f.display(),
+                d.code
+            );
+            assert!(
+                drivec::codes::lookup(d.code).is_some(),
+                "{}: undocumented code {}",
+                f.display(),
+                d.code
+            );
+        }
+        let snap = f.with_extension("stderr");
+        if bless {
+            std::fs::write(&snap, &out).expect("write snapshot");
+            continue;
+        }
+        match std::fs::read_to_string(&snap) {
+            Ok(expected) if expected == out => {}
+            Ok(expected) => failures.push(format!(
+                "{}: output differs\n--- expected\n{expected}\n--- found\n{out}",
+                f.display()
+            )),
+            Err(_) => failures.push(format!(
+                "{}: no snapshot; run with BLESS=1\n{out}",
+                f.display()
+            )),
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    // Every documented code is exercised by some case.
+    let missing: Vec<&str> = drivec::codes::CODES
+        .iter()
+        .map(|c| c.code)
+        .filter(|c| !codes_seen.contains(c))
+        .collect();
+    assert!(missing.is_empty(), "codes without a ui case: {missing:?}");
+}
