@@ -147,13 +147,16 @@ fn check(
                 let _ = diag::render_to(&db, &checked.diagnostics, color, &mut std::io::stderr());
                 let summary = match (&checked.model, errors) {
                     (Some(m), _) => format!(
-                        "{}: ok: drive `{}`, {} nodes, {} elements, {} design variables, {} analyses{}",
+                        "{}: ok: drive `{}`, {} nodes, {} elements, {} design variables, {}{}",
                         path.display(),
                         m.name,
                         m.nodes.len(),
                         m.rigids.len() + m.springs.len() + m.shafts.len() + m.gears.len() + m.meshes.len() + m.planetaries.len() + m.motors.len() + m.loads.len(),
                         m.designs.len(),
-                        m.analyses.len(),
+                        match m.analyses.len() {
+                            1 => "1 analysis".to_string(),
+                            n => format!("{n} analyses"),
+                        },
                         plural_warnings(warnings)
                     ),
                     (None, e) => format!("{}: {e} error{}{}", path.display(), if e == 1 { "" } else { "s" }, plural_warnings(warnings)),

@@ -17,7 +17,13 @@ where
             distance(&lower, &c.to_lowercase())
         };
         let limit = (word.chars().count().max(c.chars().count()) / 3).max(1);
-        if d <= limit && best.is_none_or(|(bd, bc)| d < bd || (d == bd && c < bc)) {
+        // Among equally close candidates, prefer the one whose letters match in case.
+        let case = |x: &str| x.chars().zip(word.chars()).filter(|(a, b)| a != b).count();
+        if d <= limit
+            && best.is_none_or(|(bd, bc)| {
+                d < bd || (d == bd && (case(c), c) < (case(bc), bc))
+            })
+        {
             best = Some((d, c));
         }
     }
@@ -74,5 +80,6 @@ mod tests {
         );
         assert_eq!(closest("mOhm", ["mohm", "ohm"]), Some("mohm".into()));
         assert_eq!(closest("xyz", ["inertia", "mass"]), None);
+        assert_eq!(closest("mh", ["MH", "mH"]), Some("mH".into()));
     }
 }

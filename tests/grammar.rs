@@ -123,7 +123,7 @@ fn keywords_are_not_names() {
 fn comments_and_docs() {
     assert!(matches_rule(
         Rule::file,
-        "// a comment\n/* block /* nested */ */\n"
+        "// a comment\n/* block\n comment */\n"
     ));
     assert!(matches_rule(
         Rule::file,

@@ -443,6 +443,7 @@ impl<'a> Elab<'a> {
             for n in names {
                 let path = ast::Path {
                     parts: vec![n.clone()],
+                    index: None,
                     span: n.span,
                 };
                 let role = format!("`vary` of {}", Self::owner(b));
@@ -467,8 +468,7 @@ impl<'a> Elab<'a> {
                     }
                     _ => {
                         // Reports unknown names and wrong kinds with the usual wording.
-                        let leaked = Box::leak(Box::new(path));
-                        self.resolve(0, leaked, &[Kind::Design], &role);
+                        self.resolve(0, &path, &[Kind::Design], &role);
                         ok = false;
                     }
                 }
@@ -704,6 +704,22 @@ impl<'a> Elab<'a> {
             );
             return None;
         }
+        // A generated node: `s1[2]`, `p1.planet[1]`.
+        if path.index.is_some() {
+            let n = self.node_of_path(path, 0, &format!("the node of `{f}`"))?;
+            return match f {
+                "speed" => Some(Output { label, quantity: Quantity::Speed(n) }),
+                "angle" => Some(Output { label, quantity: Quantity::Angle(n) }),
+                _ => {
+                    self.err(
+                        Diagnostic::error("E0203", format!("`{f}({target})`: `{target}` is a node"))
+                            .primary(path.span, format!("a node has no {f}"))
+                            .help(output_help(f)),
+                    );
+                    None
+                }
+            };
+        }
         // What the name is.
         let sym = self.lookup(0, path);
         let Some(sym) = sym else {
@@ -715,8 +731,7 @@ impl<'a> Elab<'a> {
                 _ => vec![Kind::Rigid, Kind::Node, Kind::Motor],
             };
             kinds.dedup();
-            let leaked = Box::leak(Box::new(path.clone()));
-            self.resolve(0, leaked, &kinds, &format!("the element of `{f}`"));
+            self.resolve(0, path, &kinds, &format!("the element of `{f}`"));
             return None;
         };
         self.used.insert((0, sym.name.name.clone()));

@@ -99,6 +99,22 @@ impl<'a> Elab<'a> {
         self.designs[i].done = true;
         let lo = self.bound(lower, nom.as_ref());
         let hi = self.bound(upper, nom.as_ref());
+        let relative = is_percent(lower) || is_percent(upper);
+        if relative && nom.as_ref().is_some_and(|q| q.v == 0.0 && !q.dim.is_none()) {
+            self.err(
+                Diagnostic::error("E0404", format!("bounds in % of a zero nominal are empty: `{}`", name.name))
+                    .primary(lower.span.to(upper.span), "percent of 0 is 0")
+                    .secondary(nominal.span, "the nominal is zero")
+                    .help("give the bounds in the variable's unit"),
+            );
+            self.designs[i].nominal = None;
+            return;
+        }
+        // Percent bounds of a negative nominal come out in reverse order.
+        let (lo, hi) = match (lo, hi) {
+            (Some(a), Some(b)) if relative && nom.as_ref().is_some_and(|q| q.v < 0.0 && !q.dim.is_none()) => (Some(b), Some(a)),
+            other => other,
+        };
         let (Some(nom), Some(lo), Some(hi)) = (nom, lo, hi) else {
             self.designs[i].nominal = None;
             return;

@@ -139,7 +139,12 @@ impl<'a> Elab<'a> {
 
     fn unknown_unit(&mut self, f: &ast::UnitFactor) {
         let names = units::suggestion_names();
-        let hint = suggest::closest(&f.name, names.iter().map(String::as_str));
+        // `Nm` is `N*m`: a product of two units written without its `*`.
+        let split = (1..f.name.len())
+            .filter(|&i| f.name.is_char_boundary(i))
+            .find(|&i| units::lookup(&f.name[..i]).is_some() && units::lookup(&f.name[i..]).is_some())
+            .map(|i| format!("{}*{}", &f.name[..i], &f.name[i..]));
+        let hint = split.or_else(|| suggest::closest(&f.name, names.iter().map(String::as_str)));
         let is_name = self.scopes[0].contains_key(&f.name) || f.name == "pi";
         let help = if is_name {
             format!(
@@ -174,6 +179,9 @@ impl<'a> Elab<'a> {
                 return Some(Q::plain(std::f64::consts::PI, Dim::NONE));
             }
             let text = path.text();
+            if self.failed_imports.contains(&text) || self.failed_imports.contains("*") {
+                return None;
+            }
             let candidates: Vec<&str> = self.scopes[module]
                 .iter()
                 .filter(|(_, s)| matches!(s.kind, Kind::Const | Kind::Design))

@@ -10,6 +10,9 @@ use crate::syntax::ast;
 use crate::units::Dim;
 use std::f64::consts::PI;
 
+/// More elements than this per shaft is a typo, not a model.
+const MAX_SHAFT_ELEMENTS: u32 = 1000;
+
 const RIGID_KEYS: &[Key] = &[
     key(
         "inertia",
@@ -213,7 +216,7 @@ impl<'a> Elab<'a> {
         for (i, b) in damping.iter().enumerate() {
             if i > 0 {
                 self.err(
-                    Diagnostic::error("E0202", "the drive has two `damping` blocks")
+                    Diagnostic::error("E0208", "the drive has two `damping` blocks")
                         .primary(b.kind.span, "a second damping block")
                         .secondary(damping[0].kind.span, "the first is here")
                         .help("merge them into one `damping rayleigh { alpha = ..., beta = ... }`"),
@@ -382,8 +385,9 @@ impl<'a> Elab<'a> {
         }
         let richest = *self.dof_use.sets.last()?;
         let why = self.dof_use.why.get(&richest).cloned().unwrap_or_default();
+        let them = if p.missing.len() == 1 { "it" } else { "them" };
         Some(format!(
-            "the {} DOF set asked for by {why} needs them",
+            "the {} DOF set asked for by {why} needs {them}",
             richest.name()
         ))
     }
@@ -514,6 +518,7 @@ impl<'a> Elab<'a> {
                 }
             }
         }
+        let plain_damping = p.has("damping");
         if let Some((key, value, module)) = p.find("damping") {
             if given.len() == 1 {
                 let (_, axes) = STIFFNESS_KEYS
@@ -564,6 +569,7 @@ impl<'a> Elab<'a> {
         if stiffness.iter().all(Option::is_none)
             && damping.iter().all(Option::is_none)
             && given.is_empty()
+            && !plain_damping
         {
             p.need("torsion");
             let owner = p.owner.clone();
@@ -703,6 +709,8 @@ impl<'a> Elab<'a> {
             return;
         };
         let role = format!("an end of {}", Self::owner(b));
+        self.shaft_ends.insert(x.text());
+        self.shaft_ends.insert(y.text());
         let na = self.node_of_path(x, 0, &role);
         let nb = self.node_of_path(y, 0, &role);
         if let (Some(a), Some(bn)) = (na, nb) {
@@ -741,6 +749,15 @@ impl<'a> Elab<'a> {
         };
         let elements = match elements {
             Got::Absent => Some(1),
+            Got::Ok(n) if n > MAX_SHAFT_ELEMENTS => {
+                let span = p.find("elements").map_or(p.span, |(_, v, _)| v.span);
+                self.err(
+                    Diagnostic::error("E0402", format!("{} asks for {n} beam elements", p.owner))
+                        .primary(span, format!("at most {MAX_SHAFT_ELEMENTS} per shaft"))
+                        .help("a few elements per shaft section resolve its low modes; split a long shaft at its bearings and gears"),
+                );
+                None
+            }
             g => g.ok(),
         };
         if let (Some(d), Some(bo)) = (&diameter, &bore) {
@@ -780,6 +797,7 @@ impl<'a> Elab<'a> {
         }
         nodes.push(bn);
         self.element_ids.insert(name.clone(), (Kind::Shaft, idx));
+
         self.m.shafts.push(Shaft {
             name,
             a,
@@ -1097,10 +1115,10 @@ impl<'a> Elab<'a> {
                     .primary(
                         p.span,
                         format!(
-                            "{} gives {:.4} deg, {who} gives {:.4} deg",
+                            "{} gives {}, {who} gives {}",
                             first.0,
-                            first.1.value.to_degrees(),
-                            v.value.to_degrees()
+                            super::props::show(first.1.value, Dim::ANGLE),
+                            super::props::show(v.value, Dim::ANGLE)
                         ),
                     )
                     .help(format!(

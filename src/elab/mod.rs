@@ -59,7 +59,7 @@ pub fn check(db: &mut SourceDb, main: SourceId, opts: &Options) -> Checked {
     }];
     scope::load_imports(db, &mut modules, &mut sink);
     let model = {
-        let mut e = Elab::new(&modules, opts);
+        let mut e = Elab::new(&modules, opts, sink.has_errors());
         let model = e.run();
         for d in e.sink.into_sorted() {
             sink.push(d);
@@ -97,6 +97,14 @@ pub(crate) struct Elab<'a> {
     pub gear_sizes: Vec<mech::GearSize>,
     pub element_ids: HashMap<String, (Kind, usize)>,
     pub dof_use: DofUse,
+    /// The entries of the `drive` block.
+    pub drive_body: &'a [ast::Entry],
+    pub syntax_errors: bool,
+    pub declared_motors: usize,
+    /// Names of imports that failed: their uses are not reported again.
+    pub failed_imports: std::collections::HashSet<String>,
+    /// End nodes of every declared shaft, accepted or not: they are not reported as massless.
+    pub shaft_ends: std::collections::HashSet<String>,
 }
 
 pub(crate) struct DesignInfo<'a> {
@@ -108,7 +116,7 @@ pub(crate) struct DesignInfo<'a> {
 }
 
 impl<'a> Elab<'a> {
-    fn new(mods: &'a [Module], opts: &'a Options) -> Elab<'a> {
+    fn new(mods: &'a [Module], opts: &'a Options, syntax_errors: bool) -> Elab<'a> {
         Elab {
             mods,
             opts,
@@ -145,6 +153,11 @@ impl<'a> Elab<'a> {
                 sets: Vec::new(),
                 why: HashMap::new(),
             },
+            drive_body: &[],
+            syntax_errors,
+            declared_motors: 0,
+            failed_imports: Default::default(),
+            shaft_ends: Default::default(),
         }
     }
 
@@ -158,6 +171,7 @@ impl<'a> Elab<'a> {
         self.m.name = drive.0.name.clone();
         self.m.doc = doc_of(drive.1);
         let body = drive.2;
+        self.drive_body = body;
         self.drive_settings(body);
         self.analysis_dofs();
         self.collect_designs();
@@ -183,6 +197,7 @@ impl<'a> Elab<'a> {
             }
         }
         match found.len() {
+            0 if self.syntax_errors => None,
             0 => {
                 let span = self.mods[0]
                     .file
@@ -218,9 +233,20 @@ impl<'a> Elab<'a> {
     }
 
     fn drive_settings(&mut self, body: &'a [ast::Entry]) {
+        let mut seen: Option<&ast::Ident> = None;
         for e in body {
             if let ast::EntryKind::Property { key, value } = &e.kind {
                 if key.name == "dofs" {
+                    if let Some(prev) = seen {
+                        self.err(
+                            Diagnostic::error("E0208", "`dofs` is given twice in the drive")
+                                .primary(key.span, "given again here")
+                                .secondary(prev.span, "first given here")
+                                .help("keep one; an analysis can choose another DOF set with its own `dofs`"),
+                        );
+                        continue;
+                    }
+                    seen = Some(key);
                     if let Some(d) = self.dofs_value(value) {
                         self.m.dofs = d;
                     }
@@ -309,6 +335,10 @@ impl<'a> Elab<'a> {
     }
 
     fn unused_warnings(&mut self) {
+        if self.sink.has_errors() || self.syntax_errors {
+            // A rejected parameter may be what used the variable or constant.
+            return;
+        }
         for (i, d) in self.m.designs.iter().enumerate() {
             if d.bindings.is_empty() {
                 let span = self.designs[i].name.span;

@@ -72,6 +72,7 @@ const LOAD_KEYS: &[Key] = &[
 
 impl<'a> Elab<'a> {
     pub(crate) fn motor(&mut self, b: &'a ast::Block) {
+        self.declared_motors += 1;
         let name = Self::name_of(b);
         let owner = Self::owner(b);
         let span = b.name.as_ref().map_or(b.kind.span, |n| n.span);
@@ -88,6 +89,7 @@ impl<'a> Elab<'a> {
         }
         // The cage, and the motor type's body as a first layer of properties.
         let mut layers: Vec<(&'a [ast::Entry], usize)> = Vec::new();
+        let mut origin = None;
         let cage = match model.text().as_str() {
             "single_cage" => Cage::Single,
             "double_cage" => Cage::Double,
@@ -120,6 +122,7 @@ impl<'a> Elab<'a> {
                     }
                 };
                 layers.push((Self::body_of(tb), t.module));
+                origin = Some((t.name.span, format!("values not given in the motor come from motor type `{}`", t.name.name)));
                 cage
             }
         };
@@ -132,6 +135,7 @@ impl<'a> Elab<'a> {
             MOTOR_KEYS,
             &["supply"],
         );
+        p.origin = origin;
         let pole_pairs = self.int(&mut p, "pole_pairs", 1);
         let pole_pairs = p.req("pole_pairs", pole_pairs);
         let circuit =
@@ -564,19 +568,14 @@ impl<'a> Elab<'a> {
             }
             Got::Absent => 0,
         };
-        if torque.is_absent()
-            && fan.is_none()
-            && table.is_empty()
-            && !p.has("fan")
-            && !p.has("table")
-        {
+        if torque.is_absent() && !p.has("fan") && !p.has("table") && !p.has("step") {
             p.need("torque");
             p.missing.clear();
             self.err(
                 Diagnostic::error("E0405", format!("{owner} has no torque"))
-                    .primary(span, "needs `torque`, `fan` or `table`")
+                    .primary(span, "needs `torque`, `fan`, `table` or `step`")
                     .help(
-                        "add `torque = ...` (constant), `fan = T at w` or `table = [(w, T), ...]`",
+                        "add `torque = ...` (constant), `fan = T at w`, `table = [(w, T), ...]` or `step = T at t`",
                     ),
             );
             ok = false;

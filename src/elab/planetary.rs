@@ -73,14 +73,6 @@ impl<'a> Elab<'a> {
         let mut p = self.block_props(b, SET_KEYS, &["sun", "ring", "planets", "carrier"]);
         for s in ["sun", "ring", "planets", "carrier"] {
             let all = p.sections_of(s);
-            if all.len() > 1 {
-                self.err(
-                    Diagnostic::error("E0208", format!("`{s}` is given twice in {}", p.owner))
-                        .primary(all[1].0.kind.span, "given again here")
-                        .secondary(all[0].0.kind.span, "first given here")
-                        .help("a planetary set has one sun, one ring, one carrier and one `planets` block"),
-                );
-            }
             if all.is_empty() {
                 p.need(match s {
                     "sun" => "sun",

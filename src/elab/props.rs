@@ -76,6 +76,12 @@ pub(crate) struct Props<'a> {
     pub sections: Vec<(&'a ast::Block, usize)>,
     pub keys: &'static [Key],
     pub missing: Vec<&'static str>,
+    /// The block holds an entry that did not parse: it may be the "missing" one.
+    pub syntax_error: bool,
+    /// Keys that an unknown key was taken for ("did you mean"): not reported missing too.
+    pub suggested: Vec<String>,
+    /// A second label for missing-parameter errors (where a motor type's values come from).
+    pub origin: Option<(Span, String)>,
 }
 
 impl<'a> Props<'a> {
@@ -152,13 +158,18 @@ impl<'a> Elab<'a> {
     ) -> Props<'a> {
         let mut items: Vec<Item<'a>> = Vec::new();
         let mut secs: Vec<(&'a ast::Block, usize)> = Vec::new();
+        let mut syntax_error = false;
+        let mut suggested = Vec::new();
         for (li, (entries, module)) in layers.iter().enumerate() {
             let mut seen: Vec<&'a ast::Ident> = Vec::new();
+            let mut layer_secs: Vec<&'a ast::Block> = Vec::new();
             for e in *entries {
                 match &e.kind {
                     ast::EntryKind::Property { key, value } => {
                         if !keys.iter().any(|k| k.name == key.name) {
-                            self.unknown_key(&owner, key, keys);
+                            if let Some(h) = self.unknown_key(&owner, key, keys) {
+                                suggested.push(h);
+                            }
                             continue;
                         }
                         if let Some(prev) = seen.iter().find(|p| p.name == key.name) {
@@ -188,6 +199,19 @@ impl<'a> Elab<'a> {
                     ast::EntryKind::Block(b) => {
                         if sections.contains(&b.kind.name.as_str()) && !b.kind.name.starts_with('@')
                         {
+                            if let Some(prev) = layer_secs.iter().find(|s| s.kind.name == b.kind.name) {
+                                self.err(
+                                    Diagnostic::error(
+                                        "E0208",
+                                        format!("`{}` is given twice in {owner}", b.kind.name),
+                                    )
+                                    .primary(b.kind.span, "given again here")
+                                    .secondary(prev.kind.span, "first given here")
+                                    .help(format!("{owner} has one `{}`: merge the two", b.kind.name)),
+                                );
+                                continue;
+                            }
+                            layer_secs.push(b);
                             secs.push((b, *module));
                         } else {
                             let sections: Vec<&str> = sections
@@ -237,7 +261,8 @@ impl<'a> Elab<'a> {
                                 .help("`minimize` belongs in `optimize`; `vary` in `simulate`, `sensitivity` and `optimize`"),
                         );
                     }
-                    ast::EntryKind::Import(_) | ast::EntryKind::Error => {}
+                    ast::EntryKind::Import(_) => {}
+                    ast::EntryKind::Error => syntax_error = true,
                 }
             }
         }
@@ -249,10 +274,13 @@ impl<'a> Elab<'a> {
             sections: secs,
             keys,
             missing: Vec::new(),
+            syntax_error,
+            suggested,
+            origin: None,
         }
     }
 
-    fn unknown_key(&mut self, owner: &str, key: &ast::Ident, keys: &[Key]) {
+    fn unknown_key(&mut self, owner: &str, key: &ast::Ident, keys: &[Key]) -> Option<String> {
         let names: Vec<&str> = keys.iter().map(|k| k.name).collect();
         let hint = suggest::closest(&key.name, names.iter().copied());
         let mut d = Diagnostic::error(
@@ -267,6 +295,7 @@ impl<'a> Elab<'a> {
         .primary(key.span, "not a parameter here");
         d = d.help(format!("{owner} takes: {}", names.join(", ")));
         self.err(d);
+        hint
     }
 
     /// Reports every missing required parameter in one diagnostic.
@@ -275,8 +304,9 @@ impl<'a> Elab<'a> {
     }
 
     /// As [`Elab::finish`], with a note on why the parameters are needed.
-    pub(crate) fn finish_with(&mut self, p: Props<'a>, why: Option<String>) {
-        if p.missing.is_empty() {
+    pub(crate) fn finish_with(&mut self, mut p: Props<'a>, why: Option<String>) {
+        p.missing.retain(|m| !p.suggested.iter().any(|s| s == m));
+        if p.missing.is_empty() || p.syntax_error {
             return;
         }
         let list: Vec<String> = p.missing.iter().map(|m| format!("`{m}`")).collect();
@@ -292,8 +322,27 @@ impl<'a> Elab<'a> {
         if let Some(w) = why {
             d = d.note(w);
         }
-        let first = p.missing[0];
-        d = d.help(format!("add `{first} = ...` ({})", p.what(first)));
+        if let Some((span, label)) = &p.origin {
+            d = d.secondary(*span, label.clone());
+        }
+        let adds: Vec<String> = p
+            .missing
+            .iter()
+            .map(|m| {
+                if p.keys.iter().any(|k| k.name == *m) {
+                    format!("`{m} = ...`")
+                } else if *m == "carrier" {
+                    "`carrier on NODE`".to_string()
+                } else {
+                    format!("`{m} {{ ... }}`")
+                }
+            })
+            .collect();
+        let adds = match adds.len() {
+            1 => adds[0].clone(),
+            n => format!("{} and {}", adds[..n - 1].join(", "), adds[n - 1]),
+        };
+        d = d.help(format!("add {adds}"));
         self.err(d);
     }
 
@@ -329,7 +378,12 @@ impl<'a> Elab<'a> {
     ) -> Option<Q> {
         let q = self.eval(value, module)?;
         if q.dim != dim {
-            self.wrong_dim(value, &q, dim, &format!("`{name}` of {owner}"));
+            let what = if name.contains(' ') {
+                format!("{name} of {owner}")
+            } else {
+                format!("`{name}` of {owner}")
+            };
+            self.wrong_dim(value, &q, dim, &what);
             return None;
         }
         Some(q)
@@ -488,6 +542,31 @@ impl<'a> Elab<'a> {
         module: usize,
         role: &str,
     ) -> Option<NodeId> {
+        if path.index.is_some() {
+            let text = path.text();
+            if let Some(&n) = self.node_ids.get(&text) {
+                return Some(n);
+            }
+            let base = ast::Path { parts: path.parts.clone(), index: None, span: path.span };
+            let owner = base.text();
+            let help = match self.element_ids.get(&owner) {
+                Some((Kind::Shaft, i)) => {
+                    let n = self.m.shafts[*i].elements;
+                    if n > 1 {
+                        format!("shaft `{owner}` has the interior nodes `{owner}[1]` to `{owner}[{}]`", n - 1)
+                    } else {
+                        format!("shaft `{owner}` has one element and no interior node; give it `elements = ...`")
+                    }
+                }
+                _ => "indexed names are the interior nodes of shafts (`s1[2]`) and the planets of planetary sets (`p1.planet[1]`)".to_string(),
+            };
+            self.err(
+                Diagnostic::error("E0201", format!("there is no node `{text}`"))
+                    .primary(path.span, "no such generated node")
+                    .help(help),
+            );
+            return None;
+        }
         let s = self.resolve(module, path, &[Kind::Rigid, Kind::Node], role)?;
         self.node_ids.get(&s.name.name).copied()
     }
@@ -615,6 +694,12 @@ fn dim_help(want: Dim, found: Dim) -> String {
     }
     if found.is_none() {
         return format!("add a unit: `{}`", want.unit_text());
+    }
+    if found.div(Dim::ANGLE) == want {
+        return format!("a quantity per angle: write it in `{}` (add `/rad`)", want.unit_text());
+    }
+    if found.mul(Dim::ANGLE) == want {
+        return format!("write it in `{}`", want.unit_text());
     }
     format!(
         "give the value in {} or a unit of the same dimension",

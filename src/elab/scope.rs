@@ -295,6 +295,7 @@ impl<'a> Elab<'a> {
                 continue;
             };
             let Some(m) = mods.iter().position(|m| m.name == first.name) else {
+                self.forget_import(imp);
                 let known = crate::stdlib::MODULES.iter().map(|(n, _)| *n);
                 self.err(
                     Diagnostic::error(
@@ -347,6 +348,7 @@ impl<'a> Elab<'a> {
                 match self.scopes[m].get(&n.name).copied() {
                     Some(s) if s.kind != Kind::Const => self.import_one_as(s, n),
                     _ => {
+                        self.failed_imports.insert(n.name.clone());
                         let known: Vec<&str> = self.scopes[m]
                             .iter()
                             .filter(|(_, s)| s.kind != Kind::Const)
@@ -374,6 +376,24 @@ impl<'a> Elab<'a> {
                     }
                 }
             }
+        }
+    }
+
+    /// Remembers the names a failed import would have brought, so that their uses are not
+    /// reported as unknown a second time.
+    fn forget_import(&mut self, imp: &ast::Import) {
+        match &imp.items {
+            ast::ImportItems::List(items) => {
+                for i in items {
+                    self.failed_imports.insert(i.name.clone());
+                }
+            }
+            ast::ImportItems::Path if imp.path.len() >= 2 => {
+                if let Some(last) = imp.path.last() {
+                    self.failed_imports.insert(last.name.clone());
+                }
+            }
+            _ => self.failed_imports.insert("*".to_string()).then_some(()).unwrap_or(()),
         }
     }
 
@@ -448,6 +468,17 @@ impl<'a> Elab<'a> {
             }
             None => {
                 let text = path.text();
+                if self.failed_imports.contains(&text) || self.failed_imports.contains("*") {
+                    return None;
+                }
+                if text == "ground" && want.contains(&Kind::Node) {
+                    self.err(
+                        Diagnostic::error("E0203", format!("`ground` is the fixed frame, but {role} must be a node"))
+                            .primary(path.span, "not a node")
+                            .help("only the far end of a spring attaches to the ground: `spring NAME: NODE -- ground { ... }`"),
+                    );
+                    return None;
+                }
                 let candidates: Vec<&str> = self.scopes[module]
                     .iter()
                     .filter(|(_, s)| want.contains(&s.kind))
@@ -469,16 +500,43 @@ impl<'a> Elab<'a> {
                     ),
                 )
                 .primary(path.span, "not declared");
-                d = match &hint {
-                    Some(h) => d.help(format!("write `{h}`, or declare `{text}`")),
-                    None => d.help(format!(
-                        "declare {wanted} named `{text}` in the drive, or import it"
-                    )),
+                let _ = wanted;
+                let in_stdlib = crate::stdlib::MODULES.iter().find(|(m, src)| {
+                    src.lines().any(|l| {
+                        let l = l.trim_start();
+                        (l.starts_with("material ") || l.starts_with("motor_type "))
+                            && l.split([' ', ':', '{']).nth(1) == Some(text.as_str())
+                    }) && !m.is_empty()
+                });
+                let how = declare_hint(want, &text);
+                d = match (&hint, in_stdlib) {
+                    (_, Some((m, _))) => d.help(format!("import it from the stdlib: `import {m}.{text}`")),
+                    (Some(h), _) => d.help(format!("write `{h}`, or {how}")),
+                    (None, _) => d.help(how),
                 };
                 self.err(d);
                 None
             }
         }
+    }
+}
+
+/// How to declare a missing name of the kinds wanted.
+fn declare_hint(want: &[Kind], name: &str) -> String {
+    match want.first() {
+        Some(Kind::Rigid | Kind::Node) => format!(
+            "declare it in the drive: `rigid {name} {{ inertia = ... }}` or `node {name} {{}}`"
+        ),
+        Some(Kind::Gear) => format!("declare it in the drive: `gear {name} on NODE {{ ... }}`"),
+        Some(Kind::Material) => format!(
+            "declare `material {name} {{ E = ..., G = ..., rho = ... }}` at the top level, or import one with `import materials.*`"
+        ),
+        Some(Kind::MotorType) => format!(
+            "declare `motor_type {name}: double_cage {{ ... }}` at the top level, or import one with `import motors.*`"
+        ),
+        Some(Kind::Design) => format!("declare it: `design {name} = NOMINAL in LOWER .. UPPER`"),
+        Some(Kind::Simulate) => format!("declare it: `simulate {name} {{ until = ... }}`"),
+        _ => format!("declare `{name}`"),
     }
 }
 

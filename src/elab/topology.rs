@@ -5,6 +5,7 @@ use super::Elab;
 use crate::diag::Diagnostic;
 use crate::model::*;
 use crate::source::Span;
+use crate::syntax::ast;
 
 /// An edge between nodes: does it couple in a DOF set, and how does it relate the turning
 /// senses of its ends (+1, -1, or 0 when it does not fix them).
@@ -16,13 +17,79 @@ struct Edge {
 }
 
 impl Elab<'_> {
+    /// The shape checks. They reason about the whole drive, so they are skipped after a
+    /// syntax error (an unparsed entry may be the missing link) and read the links of
+    /// elements that were rejected for their values, to report no follow-on errors.
     pub(crate) fn topology(&mut self) {
-        let edges = self.edges();
+        let mut edges = self.edges();
+        let rejected = self.rejected_links();
+        let any_rejected = !rejected.is_empty();
+        edges.extend(rejected);
         self.massless_nodes();
+        if self.syntax_errors {
+            return;
+        }
+        let motors_ok = self.m.motors.len() == self.declared_motors;
         self.directions(&edges);
-        self.connectivity(&edges);
-        self.load_directions();
-        self.orphan_gears();
+        if motors_ok {
+            self.connectivity(&edges);
+            self.load_directions();
+        }
+        if !any_rejected {
+            self.orphan_gears();
+        }
+    }
+
+    /// Links of springs, shafts, meshes and planetary sets that were declared but rejected,
+    /// as far as their nodes resolve; they couple in every DOF set and fix no sense of turning.
+    fn rejected_links(&self) -> Vec<Edge> {
+        let mut out = Vec::new();
+        let node = |p: &ast::Path| self.node_ids.get(&p.text()).copied();
+        let gear_node = |p: &ast::Path| -> Option<NodeId> {
+            if let Some(g) = self.gear_ids.get(&p.text()) {
+                return Some(self.m.gears[g.0].node);
+            }
+            let sym = self.scopes[0].get(&p.text())?;
+            match &sym.block()?.header {
+                Some(ast::Header::On(n)) => node(n),
+                _ => None,
+            }
+        };
+        for e in self.drive_body {
+            let ast::EntryKind::Block(b) = &e.kind else { continue };
+            let name = b.name.as_ref().map_or("", |n| n.name.as_str());
+            if self.element_ids.contains_key(name) {
+                continue;
+            }
+            let mut link = |a: Option<NodeId>, c: Option<NodeId>| {
+                if let (Some(a), Some(c)) = (a, c) {
+                    out.push(Edge { a, b: c, sets: [true; 3], sign: 0 });
+                }
+            };
+            match (b.kind.name.as_str(), &b.header) {
+                ("spring" | "shaft", Some(ast::Header::Connect(x, y))) => link(node(x), node(y)),
+                ("mesh", Some(ast::Header::Connect(x, y))) => link(gear_node(x), gear_node(y)),
+                ("planetary", _) => {
+                    let nodes: Vec<NodeId> = b
+                        .body
+                        .iter()
+                        .flatten()
+                        .filter_map(|e| match &e.kind {
+                            ast::EntryKind::Block(s) => match &s.header {
+                                Some(ast::Header::On(n)) => node(n),
+                                _ => None,
+                            },
+                            _ => None,
+                        })
+                        .collect();
+                    for w in nodes.windows(2) {
+                        link(Some(w[0]), Some(w[1]));
+                    }
+                }
+                _ => {}
+            }
+        }
+        out
     }
 
     fn edges(&self) -> Vec<Edge> {
@@ -108,7 +175,7 @@ impl Elab<'_> {
             }
         }
         for (i, n) in self.m.nodes.iter().enumerate() {
-            if n.origin == NodeOrigin::Declared && !on_shaft[i] {
+            if n.origin == NodeOrigin::Declared && !on_shaft[i] && !self.shaft_ends.contains(&n.name) {
                 self.sink.push(
                     Diagnostic::error("E0409", format!("node `{}` has no inertia", n.name))
                         .primary(self.node_spans[i], "no rigid element and no shaft gives it mass")
@@ -132,18 +199,16 @@ impl Elab<'_> {
                 queue.push(mo.rotor);
             }
         }
+        let mut adj: Vec<Vec<(usize, i8)>> = vec![Vec::new(); n];
+        for e in edges.iter().filter(|e| e.sign != 0) {
+            adj[e.a.0].push((e.b.0, e.sign));
+            adj[e.b.0].push((e.a.0, e.sign));
+        }
         while let Some(x) = queue.pop() {
-            for e in edges.iter().filter(|e| e.sign != 0) {
-                let other = if e.a == x {
-                    e.b
-                } else if e.b == x {
-                    e.a
-                } else {
-                    continue;
-                };
-                if dir[other.0] == 0 {
-                    dir[other.0] = dir[x.0] * e.sign;
-                    queue.push(other);
+            for &(other, sign) in &adj[x.0] {
+                if dir[other] == 0 {
+                    dir[other] = dir[x.0] * sign;
+                    queue.push(NodeId(other));
                 }
             }
         }
@@ -161,6 +226,11 @@ impl Elab<'_> {
         let mut reported = vec![false; n];
         for d in sets {
             let si = DofSet::ALL.iter().position(|x| *x == d).unwrap_or(0);
+            let mut adj: Vec<Vec<usize>> = vec![Vec::new(); n];
+            for e in edges.iter().filter(|e| e.sets[si]) {
+                adj[e.a.0].push(e.b.0);
+                adj[e.b.0].push(e.a.0);
+            }
             let mut comp = vec![usize::MAX; n];
             let mut count = 0;
             for start in 0..n {
@@ -170,14 +240,7 @@ impl Elab<'_> {
                 let mut stack = vec![start];
                 comp[start] = count;
                 while let Some(x) = stack.pop() {
-                    for e in edges.iter().filter(|e| e.sets[si]) {
-                        let other = if e.a.0 == x {
-                            e.b.0
-                        } else if e.b.0 == x {
-                            e.a.0
-                        } else {
-                            continue;
-                        };
+                    for &other in &adj[x] {
                         if comp[other] == usize::MAX {
                             comp[other] = count;
                             stack.push(other);

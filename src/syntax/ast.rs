@@ -13,16 +13,23 @@ pub struct Ident {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Path {
     pub parts: Vec<Ident>,
+    /// `s1[2]`: the index of a generated node.
+    pub index: Option<u64>,
     pub span: Span,
 }
 
 impl Path {
     pub fn text(&self) -> String {
-        self.parts
+        let base = self
+            .parts
             .iter()
             .map(|p| p.name.as_str())
             .collect::<Vec<_>>()
-            .join(".")
+            .join(".");
+        match self.index {
+            Some(i) => format!("{base}[{i}]"),
+            None => base,
+        }
     }
 }
 

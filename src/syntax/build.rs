@@ -16,6 +16,8 @@ struct Builder<'a> {
     text: &'a str,
     source: SourceId,
     errs: RefCell<Vec<Diagnostic>>,
+    /// The line of the last syntax error: further errors on it are follow-ons, not reported.
+    last_error_line: RefCell<Option<usize>>,
 }
 
 pub(super) fn parse_file(text: &str, source: SourceId, sink: &mut Sink) -> File {
@@ -23,6 +25,7 @@ pub(super) fn parse_file(text: &str, source: SourceId, sink: &mut Sink) -> File 
         text,
         source,
         errs: RefCell::new(Vec::new()),
+        last_error_line: RefCell::new(None),
     };
     let file = match DriveParser::parse(Rule::file, text) {
         Ok(mut pairs) => match pairs.next() {
@@ -97,6 +100,14 @@ impl Builder<'_> {
 
     /// Re-parses from `start` with the strict rule to find and report the real error.
     fn recover(&self, rule: Rule, start: usize) {
+        // Past this many, further syntax errors are mostly follow-ons of the first ones.
+        if self.errs.borrow().len() >= 50 {
+            return;
+        }
+        let line = self.text[..start].matches('\n').count();
+        if self.last_error_line.replace(Some(line)) == Some(line) {
+            return;
+        }
         let rest = &self.text[start..];
         match DriveParser::parse(rule, rest) {
             Err(e) => self.push(errors::from_pest(self.text, self.source, start, &e)),
@@ -277,12 +288,16 @@ impl Builder<'_> {
 
     fn path(&self, p: Pair<Rule>) -> Path {
         let span = self.span(&p);
-        let parts = p
-            .into_inner()
-            .filter(|p| p.as_rule() == Rule::ident)
-            .map(|p| self.ident(Some(p)))
-            .collect();
-        Path { parts, span }
+        let mut parts = Vec::new();
+        let mut index = None;
+        for c in p.into_inner() {
+            match c.as_rule() {
+                Rule::ident => parts.push(self.ident(Some(c))),
+                Rule::index => index = c.into_inner().next().and_then(|n| n.as_str().parse().ok()),
+                _ => {}
+            }
+        }
+        Path { parts, index, span }
     }
 
     fn value_opt(&self, p: Option<Pair<Rule>>, at: Span) -> Expr {
@@ -407,16 +422,19 @@ impl Builder<'_> {
                     .collect();
                 ExprKind::Call { func, args }
             }
-            Rule::paren => match p.into_inner().find(|c| c.as_rule() == Rule::expr) {
-                Some(e) => ExprKind::Paren(Box::new(self.expr(e))),
-                None => return error_expr(span),
-            },
-            Rule::tuple => ExprKind::Tuple(
-                p.into_inner()
+            Rule::paren => {
+                let commas = p.clone().into_inner().filter(|c| c.as_rule() == Rule::comma).count();
+                let mut items: Vec<Expr> = p
+                    .into_inner()
                     .filter(|c| c.as_rule() == Rule::expr)
                     .map(|e| self.expr(e))
-                    .collect(),
-            ),
+                    .collect();
+                if items.len() == 1 && commas == 0 {
+                    ExprKind::Paren(Box::new(items.remove(0)))
+                } else {
+                    ExprKind::Tuple(items)
+                }
+            }
             Rule::list => ExprKind::List(
                 p.into_inner()
                     .filter(|c| c.as_rule() == Rule::value)

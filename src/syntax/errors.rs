@@ -11,7 +11,7 @@ fn word(rule: Rule) -> Option<&'static str> {
     Some(match rule {
         Rule::ident | Rule::path => "a name",
         Rule::number | Rule::quantity | Rule::integer | Rule::count => "a number",
-        Rule::expr | Rule::value | Rule::paren | Rule::tuple | Rule::list | Rule::call => "a value",
+        Rule::expr | Rule::value | Rule::paren | Rule::list | Rule::call => "a value",
         Rule::neg | Rule::plus => "a value",
         Rule::unit | Rule::unit_term | Rule::unit_name => "a unit",
         Rule::unit_exp => "an integer exponent",
@@ -117,12 +117,27 @@ pub(super) fn from_pest(
     let (found, len) = found_at(text, pos);
     let span = Span::new(source, pos, pos + len);
 
-    if let Some(open) = unclosed_delimiter(text, pos) {
-        let (close, what) = match text.as_bytes()[open] {
-            b'(' => (')', "parenthesis"),
-            b'[' => (']', "bracket"),
-            _ => ('}', "brace"),
-        };
+    let at_end = pos >= text.trim_end().len();
+    if at_end {
+        if let Some(d) = block_comment_unclosed(text, source) {
+            return d;
+        }
+    }
+    if let Some(d) = shape_mistake(text, source, offset) {
+        return d;
+    }
+    if let Some((open, close_at)) = mismatched_closer(text, offset, pos, at_end) {
+        let (close, what) = closer_of(text.as_bytes()[open]);
+        return Diagnostic::error("E0102", format!("this {what} is never closed"))
+            .primary(Span::new(source, open, open + 1), format!("unclosed {what}"))
+            .secondary(
+                Span::new(source, close_at, close_at + 1),
+                format!("expected `{close}` before this"),
+            )
+            .help(format!("add the missing `{close}`"));
+    }
+    if let Some(open) = at_end.then(|| unclosed_delimiter(text, pos)).flatten() {
+        let (close, what) = closer_of(text.as_bytes()[open]);
         if found == "end of file" {
             return Diagnostic::error("E0102", format!("this {what} is never closed"))
                 .primary(
@@ -194,6 +209,140 @@ fn help_for(expected: &[&str], found: &str, before: &str, text: &str, pos: usize
             .to_string();
     }
     "see `drivec explain E0101` for the shapes of declarations, properties and values".to_string()
+}
+
+fn closer_of(open: u8) -> (char, &'static str) {
+    match open {
+        b'(' => (')', "parenthesis"),
+        b'[' => (']', "bracket"),
+        _ => ('}', "brace"),
+    }
+}
+
+/// `/*` without its `*/`.
+fn block_comment_unclosed(text: &str, source: SourceId) -> Option<Diagnostic> {
+    let mut depth = 0usize;
+    let mut first_open = None;
+    let b = text.as_bytes();
+    let mut i = 0;
+    while i + 1 < b.len() {
+        if b[i] == b'/' && b[i + 1] == b'/' && depth == 0 {
+            while i < b.len() && b[i] != b'\n' {
+                i += 1;
+            }
+            continue;
+        }
+        if b[i] == b'/' && b[i + 1] == b'*' && depth == 0 {
+            first_open = Some(i);
+            depth = 1;
+            i += 2;
+            continue;
+        }
+        if b[i] == b'*' && b[i + 1] == b'/' && depth > 0 {
+            depth -= 1;
+            i += 2;
+            continue;
+        }
+        i += 1;
+    }
+    let open = first_open.filter(|_| depth > 0)?;
+    Some(
+        Diagnostic::error("E0102", "this block comment is never closed")
+            .primary(Span::new(source, open, open + 2), "opened here")
+            .help("close it with `*/`"),
+    )
+}
+
+/// Common shapes of mistake at the start of an entry, said in their own words.
+fn shape_mistake(text: &str, source: SourceId, offset: usize) -> Option<Diagnostic> {
+    let rest = text.get(offset..)?;
+    let ident_len = rest
+        .char_indices()
+        .take_while(|(i, c)| c.is_ascii_alphabetic() || *c == '_' || (*i > 0 && c.is_ascii_digit()))
+        .count();
+    if ident_len > 0 {
+        let after = &rest[ident_len..];
+        let blanks = after.len() - after.trim_start_matches([' ', '\t']).len();
+        let next = after[blanks..].chars().next();
+        if blanks > 0 && next.is_some_and(|c| c.is_ascii_digit() || "-+([".contains(c)) {
+            let name = &rest[..ident_len];
+            let at = offset + ident_len;
+            return Some(
+                Diagnostic::error("E0101", format!("expected `=` after `{name}`"))
+                    .primary(Span::new(source, at, at + blanks), "expected `=` here")
+                    .help(format!(
+                        "a property is written `name = value`: `{name} = {}`",
+                        after[blanks..]
+                            .split(['\n', '}', ',', ';'])
+                            .next()
+                            .unwrap_or("")
+                            .split("//")
+                            .next()
+                            .unwrap_or("")
+                            .trim()
+                    )),
+            );
+        }
+    }
+    let op = rest.chars().next()?;
+    if "+*/^".contains(op) {
+        return Some(
+            Diagnostic::error("E0101", format!("expected a value after `{op}`"))
+                .primary(Span::new(source, offset, offset + 1), "this operator has nothing on its right")
+                .help("complete the expression, or remove the operator"),
+        );
+    }
+    None
+}
+
+/// A closing bracket before or at `pos` that closes a different kind of bracket, or that
+/// sits at the indentation of an outer block: (offset of the unclosed opener, of the closer).
+fn mismatched_closer(text: &str, from: usize, pos: usize, by_indent: bool) -> Option<(usize, usize)> {
+    let b = text.as_bytes();
+    let indent_of = |i: usize| {
+        let line_start = text[..i].rfind('\n').map_or(0, |k| k + 1);
+        text[line_start..].len() - text[line_start..].trim_start_matches([' ', '\t']).len()
+    };
+    let mut stack: Vec<usize> = Vec::new();
+    let end = (pos + 1).min(b.len());
+    let mut i = from;
+    while i < end {
+        match b[i] {
+            b'/' if b.get(i + 1) == Some(&b'/') => {
+                while i < end && b[i] != b'\n' {
+                    i += 1;
+                }
+                continue;
+            }
+            b'(' | b'[' | b'{' => stack.push(i),
+            c @ (b')' | b']' | b'}') => {
+                let want = match c {
+                    b')' => b'(',
+                    b']' => b'[',
+                    _ => b'{',
+                };
+                match stack.last() {
+                    Some(&top) if b[top] == want => {
+                        // A `}` at the indentation of an outer `{` line: the inner one is open.
+                        if by_indent && c == b'}' && text[..i].trim_end_matches([' ', '\t']).ends_with('\n') {
+                            let ind = indent_of(i);
+                            if indent_of(top) != ind {
+                                if stack.iter().rev().skip(1).any(|&o| b[o] == b'{' && indent_of(o) == ind) {
+                                    return Some((top, i));
+                                }
+                            }
+                        }
+                        stack.pop();
+                    }
+                    Some(&top) => return Some((top, i)),
+                    None => {}
+                }
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    None
 }
 
 /// The byte offset of an opening bracket before `pos` that is still open at `pos`, skipping
