@@ -151,7 +151,14 @@ fn check(
                         path.display(),
                         m.name,
                         m.nodes.len(),
-                        m.rigids.len() + m.springs.len() + m.shafts.len() + m.gears.len() + m.meshes.len() + m.planetaries.len() + m.motors.len() + m.loads.len(),
+                        m.rigids.len()
+                            + m.springs.len()
+                            + m.shafts.len()
+                            + m.gears.len()
+                            + m.meshes.len()
+                            + m.planetaries.len()
+                            + m.motors.len()
+                            + m.loads.len(),
                         m.designs.len(),
                         match m.analyses.len() {
                             1 => "1 analysis".to_string(),
@@ -159,7 +166,12 @@ fn check(
                         },
                         plural_warnings(warnings)
                     ),
-                    (None, e) => format!("{}: {e} error{}{}", path.display(), if e == 1 { "" } else { "s" }, plural_warnings(warnings)),
+                    (None, e) => format!(
+                        "{}: {e} error{}{}",
+                        path.display(),
+                        if e == 1 { "" } else { "s" },
+                        plural_warnings(warnings)
+                    ),
                 };
                 if checked.model.is_some() {
                     let _ = writeln!(out, "{summary}");

@@ -20,9 +20,7 @@ where
         // Among equally close candidates, prefer the one whose letters match in case.
         let case = |x: &str| x.chars().zip(word.chars()).filter(|(a, b)| a != b).count();
         if d <= limit
-            && best.is_none_or(|(bd, bc)| {
-                d < bd || (d == bd && (case(c), c) < (case(bc), bc))
-            })
+            && best.is_none_or(|(bd, bc)| d < bd || (d == bd && (case(c), c) < (case(bc), bc)))
         {
             best = Some((d, c));
         }
@@ -38,8 +36,8 @@ fn distance(a: &str, b: &str) -> usize {
     for (i, row) in d.iter_mut().enumerate() {
         row[0] = i;
     }
-    for j in 0..=b.len() {
-        d[0][j] = j;
+    for (j, cell) in d[0].iter_mut().enumerate() {
+        *cell = j;
     }
     for i in 1..=a.len() {
         for j in 1..=b.len() {

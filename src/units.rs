@@ -36,7 +36,7 @@ impl Dim {
     pub const DENSITY: Dim = Dim([1, -3, 0, 0, 0]);
     pub const POWER: Dim = Dim([1, 2, -3, 0, 0]);
 
-    pub fn mul(self, o: Dim) -> Dim {
+    pub fn times(self, o: Dim) -> Dim {
         let mut d = self.0;
         for (a, b) in d.iter_mut().zip(o.0) {
             *a = a.saturating_add(b);
@@ -44,8 +44,8 @@ impl Dim {
         Dim(d)
     }
 
-    pub fn div(self, o: Dim) -> Dim {
-        self.mul(o.powi(-1))
+    pub fn per(self, o: Dim) -> Dim {
+        self.times(o.powi(-1))
     }
 
     pub fn powi(self, n: i32) -> Dim {
@@ -344,9 +344,9 @@ mod tests {
         let n = lookup("N").unwrap().dim;
         let m = lookup("m").unwrap().dim;
         let rad = lookup("rad").unwrap().dim;
-        assert_eq!(n.mul(m).div(rad), Dim::TORSIONAL_STIFFNESS);
-        assert_eq!(Dim::VOLTAGE.div(Dim::CURRENT), Dim::RESISTANCE);
-        assert_eq!(Dim::RESISTANCE.mul(Dim::TIME), Dim::INDUCTANCE);
+        assert_eq!(n.times(m).per(rad), Dim::TORSIONAL_STIFFNESS);
+        assert_eq!(Dim::VOLTAGE.per(Dim::CURRENT), Dim::RESISTANCE);
+        assert_eq!(Dim::RESISTANCE.times(Dim::TIME), Dim::INDUCTANCE);
         assert_eq!(Dim::INERTIA.sqrt(), None);
         assert_eq!(Dim::LENGTH.powi(2).sqrt(), Some(Dim::LENGTH));
     }

@@ -235,3 +235,37 @@ fn every_error_is_reported_not_only_the_first() {
     assert!(codes.contains(&"E0201"), "{codes:?}");
     assert!(c.model.is_none());
 }
+
+#[test]
+fn generated_nodes_can_be_named() {
+    let m = model(
+        r#"
+import materials.steel
+import motors.sc15_400v
+drive conveyor {
+    rigid rotor { inertia = 0.1 kg*m^2 }
+    rigid drum { inertia = 2.5 kg*m^2 }
+    shaft line: rotor -- drum { length = 1.2 m, diameter = 60 mm, material = steel, elements = 4 }
+    bearing b on line[2] { radial = 1e9 N/m }
+    motor m1: sc15_400v { rotor = rotor }
+    load belt on drum { torque = 90 N*m }
+}
+simulate startup { until = 3 s, outputs = [torque(line, 1), speed(line[2])] }
+"#,
+    );
+    let mid = m.node_by_name("line[2]").unwrap();
+    assert_eq!(m.springs[0].a, mid);
+    let Analysis::Simulate(s) = &m.analyses[0] else {
+        unreachable!()
+    };
+    assert_eq!(s.outputs[1].quantity, Quantity::Speed(mid));
+    assert_eq!(
+        s.outputs[0].quantity,
+        Quantity::ShaftTorque {
+            shaft: 0,
+            element: 1
+        }
+    );
+    // Motor types supply the circuit; the delta connection is kept for the assembly's mapping.
+    assert_eq!(m.motors[0].supply.connection, Connection::Delta);
+}

@@ -17,8 +17,8 @@ const EXAMPLES: &[&str] = &[
 
 /// Characters that make interesting edits: punctuation of the grammar, digits, unit letters.
 const ALPHABET: &[char] = &[
-    '{', '}', '(', ')', '[', ']', ',', ';', '=', ':', '-', '.', '*', '/', '^', '%', '+', '0',
-    '9', 'e', 'k', 'm', 'x', ' ', '\n', '"', '#', 'µ', 'Ω', '\u{0}',
+    '{', '}', '(', ')', '[', ']', ',', ';', '=', ':', '-', '.', '*', '/', '^', '%', '+', '0', '9',
+    'e', 'k', 'm', 'x', ' ', '\n', '"', '#', 'µ', 'Ω', '\u{0}',
 ];
 
 #[derive(Debug, Clone)]
@@ -87,12 +87,23 @@ fn assert_clean_outcome(text: &str) {
     let id = db.add("mutant.drive", text.to_string());
     let checked = elab::check(&mut db, id, &Options::default());
     let errors = checked.diagnostics.iter().filter(|d| d.is_error()).count();
-    assert_eq!(checked.model.is_some(), errors == 0, "a model exactly when there is no error");
+    assert_eq!(
+        checked.model.is_some(),
+        errors == 0,
+        "a model exactly when there is no error"
+    );
     for d in &checked.diagnostics {
-        let span = d.primary_span().expect("every diagnostic has a primary span");
+        let span = d
+            .primary_span()
+            .expect("every diagnostic has a primary span");
         let src = db.text(span.source);
-        assert!(span.start <= span.end && (span.end as usize) <= src.len(), "span inside the text");
-        assert!(src.is_char_boundary(span.start as usize) && src.is_char_boundary(span.end as usize));
+        assert!(
+            span.start <= span.end && (span.end as usize) <= src.len(),
+            "span inside the text"
+        );
+        assert!(
+            src.is_char_boundary(span.start as usize) && src.is_char_boundary(span.end as usize)
+        );
         assert!(!d.help.is_empty(), "{} has a help line", d.code);
     }
     let _ = drivec::diag::render_plain(&db, &checked.diagnostics);
@@ -115,14 +126,36 @@ proptest! {
 #[test]
 fn odd_inputs_never_panic() {
     for text in [
-        "", "\n", "}", "{", "drive", "drive {", "drive d", "drive d {", "drive d { rigid }", "///",
-        "//!", "/*", "1", "import", "import .", "design x = 1 in", "drive d { rigid n { inertia = 1e999 kg*m^2 } }",
-        "drive d { rigid n { inertia = (((((1))))) } }", "drive d { rigid n { inertia = 1 kg*m^99999999999 } }",
-        "drive d { rigid n { inertia = 1 kg^-128*m^127 } }", "\u{FEFF}drive d {}", "drive d {} drive e {}",
+        "",
+        "\n",
+        "}",
+        "{",
+        "drive",
+        "drive {",
+        "drive d",
+        "drive d {",
+        "drive d { rigid }",
+        "///",
+        "//!",
+        "/*",
+        "1",
+        "import",
+        "import .",
+        "design x = 1 in",
+        "drive d { rigid n { inertia = 1e999 kg*m^2 } }",
+        "drive d { rigid n { inertia = (((((1))))) } }",
+        "drive d { rigid n { inertia = 1 kg*m^99999999999 } }",
+        "drive d { rigid n { inertia = 1 kg^-128*m^127 } }",
+        "\u{FEFF}drive d {}",
+        "drive d {} drive e {}",
     ] {
         assert_clean_outcome(text);
     }
-    let deep = format!("drive d {{ rigid n {{ inertia = {}1{} kg*m^2 }} }}", "(".repeat(200), ")".repeat(200));
+    let deep = format!(
+        "drive d {{ rigid n {{ inertia = {}1{} kg*m^2 }} }}",
+        "(".repeat(200),
+        ")".repeat(200)
+    );
     assert_clean_outcome(&deep);
 }
 
@@ -145,7 +178,11 @@ fn the_binary_exits_0_or_1_on_mutants() {
             .output()
             .unwrap();
         let code = out.status.code();
-        assert!(matches!(code, Some(0) | Some(1)), "exit {code:?}: {}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            matches!(code, Some(0) | Some(1)),
+            "exit {code:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         if code == Some(1) {
             assert!(String::from_utf8_lossy(&out.stderr).contains("error["));
         }

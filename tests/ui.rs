@@ -1,5 +1,6 @@
 //! Golden diagnostics: every `tests/ui/*.drive` is checked and its rendered, uncoloured
-//! diagnostics compared with `tests/ui/*.stderr`. `BLESS=1 cargo test --test ui` rewrites the
+//! diagnostics compared with `tests/ui/*.stderr`. A case must produce an error, except the
+//! `warn_*` cases, which must produce warnings and no error. `BLESS=1 cargo test --test ui` rewrites the
 //! snapshots; review the diff before committing.
 
 use drivec::elab::{self, Options};
@@ -35,11 +36,22 @@ fn golden_diagnostics() {
     let mut codes_seen = std::collections::BTreeSet::new();
     for f in &files {
         let (out, diags) = render(f);
-        assert!(
-            diags.iter().any(|d| d.is_error()),
-            "{} must contain an error",
-            f.display()
-        );
+        let warn_case = f
+            .file_name()
+            .is_some_and(|n| n.to_string_lossy().starts_with("warn_"));
+        if warn_case {
+            assert!(
+                !diags.is_empty() && diags.iter().all(|d| !d.is_error()),
+                "{} must give warnings and no error",
+                f.display()
+            );
+        } else {
+            assert!(
+                diags.iter().any(|d| d.is_error()),
+                "{} must contain an error",
+                f.display()
+            );
+        }
         for d in &diags {
             codes_seen.insert(d.code);
             assert!(

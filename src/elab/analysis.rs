@@ -173,9 +173,7 @@ impl<'a> Elab<'a> {
     }
 
     fn simulate(&mut self, b: &'a ast::Block) -> Option<Simulate> {
-        if b.body.is_none() {
-            return None;
-        }
+        b.body.as_ref()?;
         let mut p = self.analysis_props(b, SIMULATE_KEYS);
         let dofs = self.dofs_setting(&mut p);
         let until = match self.num(&mut p, "until", Dim::TIME, Check::Positive) {
@@ -232,9 +230,7 @@ impl<'a> Elab<'a> {
     }
 
     fn modes(&mut self, b: &'a ast::Block) -> Option<Modes> {
-        if b.body.is_none() {
-            return None;
-        }
+        b.body.as_ref()?;
         let mut p = self.analysis_props(b, MODES_KEYS);
         let dofs = self.dofs_setting(&mut p);
         let count = match self.int(&mut p, "count", 1) {
@@ -336,9 +332,7 @@ impl<'a> Elab<'a> {
         sims: &HashMap<String, usize>,
         count: usize,
     ) -> Option<Sensitivity> {
-        if b.body.is_none() {
-            return None;
-        }
+        b.body.as_ref()?;
         let mut p = self.analysis_props(b, SENSITIVITY_KEYS);
         let sim = self.which_simulation(&mut p, sims, count);
         let objective = match p.find("objective") {
@@ -372,9 +366,7 @@ impl<'a> Elab<'a> {
         sims: &HashMap<String, usize>,
         count: usize,
     ) -> Option<Optimize> {
-        if b.body.is_none() {
-            return None;
-        }
+        b.body.as_ref()?;
         let mut p = self.analysis_props(b, OPTIMIZE_KEYS);
         let sim = self.which_simulation(&mut p, sims, count);
         let minimize: Vec<&'a ast::Expr> = Self::body_of(b)
@@ -708,13 +700,22 @@ impl<'a> Elab<'a> {
         if path.index.is_some() {
             let n = self.node_of_path(path, 0, &format!("the node of `{f}`"))?;
             return match f {
-                "speed" => Some(Output { label, quantity: Quantity::Speed(n) }),
-                "angle" => Some(Output { label, quantity: Quantity::Angle(n) }),
+                "speed" => Some(Output {
+                    label,
+                    quantity: Quantity::Speed(n),
+                }),
+                "angle" => Some(Output {
+                    label,
+                    quantity: Quantity::Angle(n),
+                }),
                 _ => {
                     self.err(
-                        Diagnostic::error("E0203", format!("`{f}({target})`: `{target}` is a node"))
-                            .primary(path.span, format!("a node has no {f}"))
-                            .help(output_help(f)),
+                        Diagnostic::error(
+                            "E0203",
+                            format!("`{f}({target})`: `{target}` is a node"),
+                        )
+                        .primary(path.span, format!("a node has no {f}"))
+                        .help(output_help(f)),
                     );
                     None
                 }

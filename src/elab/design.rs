@@ -38,7 +38,11 @@ impl<'a> Elab<'a> {
         if !self.designs[i].done {
             self.evaluate_design(i);
         }
-        let q = self.designs[i].nominal.clone()?;
+        let Some(q) = self.designs[i].nominal.clone() else {
+            // Its own error is reported at its declaration.
+            self.silent_failures += 1;
+            return None;
+        };
         Some(Q {
             v: q.v,
             dim: q.dim,
@@ -102,17 +106,24 @@ impl<'a> Elab<'a> {
         let relative = is_percent(lower) || is_percent(upper);
         if relative && nom.as_ref().is_some_and(|q| q.v == 0.0 && !q.dim.is_none()) {
             self.err(
-                Diagnostic::error("E0404", format!("bounds in % of a zero nominal are empty: `{}`", name.name))
-                    .primary(lower.span.to(upper.span), "percent of 0 is 0")
-                    .secondary(nominal.span, "the nominal is zero")
-                    .help("give the bounds in the variable's unit"),
+                Diagnostic::error(
+                    "E0404",
+                    format!("bounds in % of a zero nominal are empty: `{}`", name.name),
+                )
+                .primary(lower.span.to(upper.span), "percent of 0 is 0")
+                .secondary(nominal.span, "the nominal is zero")
+                .help("give the bounds in the variable's unit"),
             );
             self.designs[i].nominal = None;
             return;
         }
         // Percent bounds of a negative nominal come out in reverse order.
         let (lo, hi) = match (lo, hi) {
-            (Some(a), Some(b)) if relative && nom.as_ref().is_some_and(|q| q.v < 0.0 && !q.dim.is_none()) => (Some(b), Some(a)),
+            (Some(a), Some(b))
+                if relative && nom.as_ref().is_some_and(|q| q.v < 0.0 && !q.dim.is_none()) =>
+            {
+                (Some(b), Some(a))
+            }
             other => other,
         };
         let (Some(nom), Some(lo), Some(hi)) = (nom, lo, hi) else {

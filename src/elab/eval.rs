@@ -89,7 +89,7 @@ impl<'a> Elab<'a> {
                     match units::lookup(&f.name) {
                         Some(def) => {
                             scale *= def.scale.powi(f.exponent);
-                            dim = dim.mul(def.dim.powi(f.exponent));
+                            dim = dim.times(def.dim.powi(f.exponent));
                         }
                         None => {
                             ok = false;
@@ -142,9 +142,17 @@ impl<'a> Elab<'a> {
         // `Nm` is `N*m`: a product of two units written without its `*`.
         let split = (1..f.name.len())
             .filter(|&i| f.name.is_char_boundary(i))
-            .find(|&i| units::lookup(&f.name[..i]).is_some() && units::lookup(&f.name[i..]).is_some())
+            .find(|&i| {
+                units::lookup(&f.name[..i]).is_some() && units::lookup(&f.name[i..]).is_some()
+            })
             .map(|i| format!("{}*{}", &f.name[..i], &f.name[i..]));
-        let hint = split.or_else(|| suggest::closest(&f.name, names.iter().map(String::as_str)));
+        let lower = f.name.to_lowercase();
+        let recased = names.iter().find(|n| n.to_lowercase() == lower).map(|_| ());
+        let closest = suggest::closest(&f.name, names.iter().map(String::as_str));
+        let hint = match recased {
+            Some(()) => closest,
+            None => split.or(closest),
+        };
         let is_name = self.scopes[0].contains_key(&f.name) || f.name == "pi";
         let help = if is_name {
             format!(
@@ -180,6 +188,7 @@ impl<'a> Elab<'a> {
             }
             let text = path.text();
             if self.failed_imports.contains(&text) || self.failed_imports.contains("*") {
+                self.silent_failures += 1;
                 return None;
             }
             let candidates: Vec<&str> = self.scopes[module]
@@ -303,7 +312,7 @@ impl<'a> Elab<'a> {
             }
             BinOp::Mul => Q {
                 v: a.v * b.v,
-                dim: a.dim.mul(b.dim),
+                dim: a.dim.times(b.dim),
                 grad: a.combine(b.v, &b, a.v),
             },
             BinOp::Div => {
@@ -317,7 +326,7 @@ impl<'a> Elab<'a> {
                 }
                 Q {
                     v: a.v / b.v,
-                    dim: a.dim.div(b.dim),
+                    dim: a.dim.per(b.dim),
                     grad: a.combine(1.0 / b.v, &b, -a.v / (b.v * b.v)),
                 }
             }

@@ -188,23 +188,32 @@ impl<'a> Elab<'a> {
         for b in of("node").collect::<Vec<_>>() {
             self.plain_node(b);
         }
+        // An element whose lowering reported an error is "tainted": the shape checks treat
+        // it as linking its ends in every DOF set, so its error has no follow-ons.
+        let watch = |this: &mut Self, b: Blk<'a>, f: fn(&mut Self, Blk<'a>)| {
+            let before = (this.sink.error_count(), this.silent_failures);
+            f(this, b);
+            if (this.sink.error_count(), this.silent_failures) != before {
+                this.tainted.insert(Self::name_of(b));
+            }
+        };
         for b in of("shaft").collect::<Vec<_>>() {
-            self.shaft(b);
+            watch(self, b, Self::shaft);
         }
         for b in blocks
             .iter()
             .filter(|b| matches!(b.kind.name.as_str(), "spring" | "bearing"))
         {
-            self.spring(b);
+            watch(self, b, Self::spring);
         }
         for b in of("gear").collect::<Vec<_>>() {
-            self.gear(b);
+            watch(self, b, Self::gear);
         }
         for b in of("mesh").collect::<Vec<_>>() {
-            self.mesh(b);
+            watch(self, b, Self::mesh);
         }
         for b in of("planetary").collect::<Vec<_>>() {
-            self.planetary(b);
+            watch(self, b, Self::planetary);
         }
         for b in of("motor").collect::<Vec<_>>() {
             self.motor(b);
@@ -277,7 +286,7 @@ impl<'a> Elab<'a> {
 
     fn declare_node(&mut self, b: Blk<'a>) {
         let Some(n) = &b.name else { return };
-        if self.node_ids.contains_key(&n.name) {
+        if self.node_ids.contains_key(&n.name) || n.name == "ground" || n.name == "pi" {
             return;
         }
         let origin = if b.kind.name == "rigid" {
@@ -553,12 +562,20 @@ impl<'a> Elab<'a> {
                             .join(", ")
                     )
                 };
+                let (msg, label) = if given.is_empty() {
+                    (
+                        format!("`damping` of {} has no axis", p.owner),
+                        "no stiffness tells which axis it damps".to_string(),
+                    )
+                } else {
+                    (
+                        format!("`damping` of {} is ambiguous", p.owner),
+                        format!("{} stiffness axes are given", given.len()),
+                    )
+                };
                 self.err(
-                    Diagnostic::error("E0414", format!("`damping` of {} is ambiguous", p.owner))
-                        .primary(
-                            key.span,
-                            format!("{} stiffness axes are given", given.len()),
-                        )
+                    Diagnostic::error("E0414", msg)
+                        .primary(key.span, label)
                         .help(help),
                 );
             }
@@ -1041,7 +1058,7 @@ impl<'a> Elab<'a> {
             Ok(None) if !beta_bad => Some(Param::constant(0.0)),
             _ => None,
         };
-        if matches!(self.needs(DofSet::Planar), true) && angle.is_none() {
+        if self.needs(DofSet::Planar) && angle.is_none() {
             let na = self.m.gears[ga.0].node;
             let nb = self.m.gears[gb.0].node;
             if self.m.nodes[na.0].position.is_none() || self.m.nodes[nb.0].position.is_none() {

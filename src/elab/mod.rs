@@ -105,6 +105,12 @@ pub(crate) struct Elab<'a> {
     pub failed_imports: std::collections::HashSet<String>,
     /// End nodes of every declared shaft, accepted or not: they are not reported as massless.
     pub shaft_ends: std::collections::HashSet<String>,
+    /// Elements whose lowering reported an error.
+    pub tainted: std::collections::HashSet<String>,
+    /// Values that failed because of an error reported elsewhere (a bad design variable).
+    pub silent_failures: usize,
+    /// Nodes already reported as not connected.
+    pub disconnected: std::collections::HashSet<NodeId>,
 }
 
 pub(crate) struct DesignInfo<'a> {
@@ -158,6 +164,9 @@ impl<'a> Elab<'a> {
             declared_motors: 0,
             failed_imports: Default::default(),
             shaft_ends: Default::default(),
+            tainted: Default::default(),
+            silent_failures: 0,
+            disconnected: Default::default(),
         }
     }
 

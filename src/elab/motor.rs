@@ -122,7 +122,13 @@ impl<'a> Elab<'a> {
                     }
                 };
                 layers.push((Self::body_of(tb), t.module));
-                origin = Some((t.name.span, format!("values not given in the motor come from motor type `{}`", t.name.name)));
+                origin = Some((
+                    t.name.span,
+                    format!(
+                        "values not given in the motor come from motor type `{}`",
+                        t.name.name
+                    ),
+                ));
                 cage
             }
         };

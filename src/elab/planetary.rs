@@ -380,9 +380,7 @@ impl<'a> Elab<'a> {
                 return None;
             }
         };
-        if s.body.is_none() {
-            return None;
-        }
+        s.body.as_ref()?;
         let mut p: Props<'a> = self.props(
             format!("the planets of {owner}"),
             format!("{set}.planets"),

@@ -199,7 +199,9 @@ impl<'a> Elab<'a> {
                     ast::EntryKind::Block(b) => {
                         if sections.contains(&b.kind.name.as_str()) && !b.kind.name.starts_with('@')
                         {
-                            if let Some(prev) = layer_secs.iter().find(|s| s.kind.name == b.kind.name) {
+                            if let Some(prev) =
+                                layer_secs.iter().find(|s| s.kind.name == b.kind.name)
+                            {
                                 self.err(
                                     Diagnostic::error(
                                         "E0208",
@@ -207,7 +209,10 @@ impl<'a> Elab<'a> {
                                     )
                                     .primary(b.kind.span, "given again here")
                                     .secondary(prev.kind.span, "first given here")
-                                    .help(format!("{owner} has one `{}`: merge the two", b.kind.name)),
+                                    .help(format!(
+                                        "{owner} has one `{}`: merge the two",
+                                        b.kind.name
+                                    )),
                                 );
                                 continue;
                             }
@@ -547,7 +552,11 @@ impl<'a> Elab<'a> {
             if let Some(&n) = self.node_ids.get(&text) {
                 return Some(n);
             }
-            let base = ast::Path { parts: path.parts.clone(), index: None, span: path.span };
+            let base = ast::Path {
+                parts: path.parts.clone(),
+                index: None,
+                span: path.span,
+            };
             let owner = base.text();
             let help = match self.element_ids.get(&owner) {
                 Some((Kind::Shaft, i)) => {
@@ -695,10 +704,13 @@ fn dim_help(want: Dim, found: Dim) -> String {
     if found.is_none() {
         return format!("add a unit: `{}`", want.unit_text());
     }
-    if found.div(Dim::ANGLE) == want {
-        return format!("a quantity per angle: write it in `{}` (add `/rad`)", want.unit_text());
+    if found.per(Dim::ANGLE) == want {
+        return format!(
+            "a quantity per angle: write it in `{}` (add `/rad`)",
+            want.unit_text()
+        );
     }
-    if found.mul(Dim::ANGLE) == want {
+    if found.times(Dim::ANGLE) == want {
         return format!("write it in `{}`", want.unit_text());
     }
     format!(

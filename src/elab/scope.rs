@@ -393,7 +393,9 @@ impl<'a> Elab<'a> {
                     self.failed_imports.insert(last.name.clone());
                 }
             }
-            _ => self.failed_imports.insert("*".to_string()).then_some(()).unwrap_or(()),
+            _ => {
+                self.failed_imports.insert("*".to_string());
+            }
         }
     }
 
@@ -469,6 +471,7 @@ impl<'a> Elab<'a> {
             None => {
                 let text = path.text();
                 if self.failed_imports.contains(&text) || self.failed_imports.contains("*") {
+                    self.silent_failures += 1;
                     return None;
                 }
                 if text == "ground" && want.contains(&Kind::Node) {
@@ -510,7 +513,9 @@ impl<'a> Elab<'a> {
                 });
                 let how = declare_hint(want, &text);
                 d = match (&hint, in_stdlib) {
-                    (_, Some((m, _))) => d.help(format!("import it from the stdlib: `import {m}.{text}`")),
+                    (_, Some((m, _))) => {
+                        d.help(format!("import it from the stdlib: `import {m}.{text}`"))
+                    }
                     (Some(h), _) => d.help(format!("write `{h}`, or {how}")),
                     (None, _) => d.help(how),
                 };

@@ -22,8 +22,8 @@ impl Elab<'_> {
     /// elements that were rejected for their values, to report no follow-on errors.
     pub(crate) fn topology(&mut self) {
         let mut edges = self.edges();
-        let rejected = self.rejected_links();
-        let any_rejected = !rejected.is_empty();
+        let (rejected, complete) = self.rejected_links();
+        let any_rejected = !rejected.is_empty() || !complete;
         edges.extend(rejected);
         self.massless_nodes();
         if self.syntax_errors {
@@ -31,9 +31,11 @@ impl Elab<'_> {
         }
         let motors_ok = self.m.motors.len() == self.declared_motors;
         self.directions(&edges);
-        if motors_ok {
+        if motors_ok && complete {
             self.connectivity(&edges);
-            self.load_directions();
+            if !any_rejected {
+                self.load_directions();
+            }
         }
         if !any_rejected {
             self.orphan_gears();
@@ -42,12 +44,18 @@ impl Elab<'_> {
 
     /// Links of springs, shafts, meshes and planetary sets that were declared but rejected,
     /// as far as their nodes resolve; they couple in every DOF set and fix no sense of turning.
-    fn rejected_links(&self) -> Vec<Edge> {
+    /// Also says whether every rejected link could be placed: if not, the connection checks
+    /// would guess, and are skipped.
+    fn rejected_links(&self) -> (Vec<Edge>, bool) {
         let mut out = Vec::new();
+        let mut complete = true;
         let node = |p: &ast::Path| self.node_ids.get(&p.text()).copied();
         let gear_node = |p: &ast::Path| -> Option<NodeId> {
             if let Some(g) = self.gear_ids.get(&p.text()) {
                 return Some(self.m.gears[g.0].node);
+            }
+            if let Some(n) = node(p) {
+                return Some(n);
             }
             let sym = self.scopes[0].get(&p.text())?;
             match &sym.block()?.header {
@@ -56,19 +64,33 @@ impl Elab<'_> {
             }
         };
         for e in self.drive_body {
-            let ast::EntryKind::Block(b) = &e.kind else { continue };
+            let ast::EntryKind::Block(b) = &e.kind else {
+                continue;
+            };
             let name = b.name.as_ref().map_or("", |n| n.name.as_str());
-            if self.element_ids.contains_key(name) {
+            if self.element_ids.contains_key(name) && !self.tainted.contains(name) {
                 continue;
             }
-            let mut link = |a: Option<NodeId>, c: Option<NodeId>| {
-                if let (Some(a), Some(c)) = (a, c) {
-                    out.push(Edge { a, b: c, sets: [true; 3], sign: 0 });
-                }
+            let mut link = |a: Option<NodeId>, c: Option<NodeId>| match (a, c) {
+                (Some(a), Some(c)) => out.push(Edge {
+                    a,
+                    b: c,
+                    sets: [true; 3],
+                    sign: 0,
+                }),
+                _ => complete = false,
             };
             match (b.kind.name.as_str(), &b.header) {
+                ("spring" | "shaft", Some(ast::Header::Connect(_, y))) if y.text() == "ground" => {}
                 ("spring" | "shaft", Some(ast::Header::Connect(x, y))) => link(node(x), node(y)),
                 ("mesh", Some(ast::Header::Connect(x, y))) => link(gear_node(x), gear_node(y)),
+                ("spring" | "shaft" | "mesh", _) => complete = false,
+                // An element of an unknown kind still shows what the user meant to connect.
+                (k, Some(ast::Header::Connect(x, y)))
+                    if !super::scope::DRIVE_KINDS.contains(&k) && y.text() != "ground" =>
+                {
+                    link(node(x), node(y))
+                }
                 ("planetary", _) => {
                     let nodes: Vec<NodeId> = b
                         .body
@@ -89,7 +111,7 @@ impl Elab<'_> {
                 _ => {}
             }
         }
-        out
+        (out, complete)
     }
 
     fn edges(&self) -> Vec<Edge> {
@@ -97,6 +119,9 @@ impl Elab<'_> {
         let mut e = Vec::new();
         for s in &m.springs {
             let Some(b) = s.b else { continue };
+            if self.tainted.contains(&s.name) {
+                continue;
+            }
             let mut sets = [false; 3];
             for (i, d) in DofSet::ALL.iter().enumerate() {
                 sets[i] = d
@@ -175,7 +200,10 @@ impl Elab<'_> {
             }
         }
         for (i, n) in self.m.nodes.iter().enumerate() {
-            if n.origin == NodeOrigin::Declared && !on_shaft[i] && !self.shaft_ends.contains(&n.name) {
+            if n.origin == NodeOrigin::Declared
+                && !on_shaft[i]
+                && !self.shaft_ends.contains(&n.name)
+            {
                 self.sink.push(
                     Diagnostic::error("E0409", format!("node `{}` has no inertia", n.name))
                         .primary(self.node_spans[i], "no rigid element and no shaft gives it mass")
@@ -279,6 +307,7 @@ impl Elab<'_> {
                 }
                 for &i in &members {
                     reported[i] = true;
+                    self.disconnected.insert(NodeId(i));
                 }
                 let first = members[0];
                 let names: Vec<String> = members
@@ -322,6 +351,9 @@ impl Elab<'_> {
                 continue;
             }
             let d = self.m.nodes[l.node.0].direction;
+            if self.disconnected.contains(&l.node) {
+                continue;
+            }
             let needs = l.torque.is_some()
                 || !l.table.is_empty()
                 || l.steps

@@ -423,7 +423,11 @@ impl Builder<'_> {
                 ExprKind::Call { func, args }
             }
             Rule::paren => {
-                let commas = p.clone().into_inner().filter(|c| c.as_rule() == Rule::comma).count();
+                let commas = p
+                    .clone()
+                    .into_inner()
+                    .filter(|c| c.as_rule() == Rule::comma)
+                    .count();
                 let mut items: Vec<Expr> = p
                     .into_inner()
                     .filter(|c| c.as_rule() == Rule::expr)

@@ -129,7 +129,10 @@ pub(super) fn from_pest(
     if let Some((open, close_at)) = mismatched_closer(text, offset, pos, at_end) {
         let (close, what) = closer_of(text.as_bytes()[open]);
         return Diagnostic::error("E0102", format!("this {what} is never closed"))
-            .primary(Span::new(source, open, open + 1), format!("unclosed {what}"))
+            .primary(
+                Span::new(source, open, open + 1),
+                format!("unclosed {what}"),
+            )
             .secondary(
                 Span::new(source, close_at, close_at + 1),
                 format!("expected `{close}` before this"),
@@ -288,7 +291,10 @@ fn shape_mistake(text: &str, source: SourceId, offset: usize) -> Option<Diagnost
     if "+*/^".contains(op) {
         return Some(
             Diagnostic::error("E0101", format!("expected a value after `{op}`"))
-                .primary(Span::new(source, offset, offset + 1), "this operator has nothing on its right")
+                .primary(
+                    Span::new(source, offset, offset + 1),
+                    "this operator has nothing on its right",
+                )
                 .help("complete the expression, or remove the operator"),
         );
     }
@@ -297,7 +303,12 @@ fn shape_mistake(text: &str, source: SourceId, offset: usize) -> Option<Diagnost
 
 /// A closing bracket before or at `pos` that closes a different kind of bracket, or that
 /// sits at the indentation of an outer block: (offset of the unclosed opener, of the closer).
-fn mismatched_closer(text: &str, from: usize, pos: usize, by_indent: bool) -> Option<(usize, usize)> {
+fn mismatched_closer(
+    text: &str,
+    from: usize,
+    pos: usize,
+    by_indent: bool,
+) -> Option<(usize, usize)> {
     let b = text.as_bytes();
     let indent_of = |i: usize| {
         let line_start = text[..i].rfind('\n').map_or(0, |k| k + 1);
@@ -324,12 +335,19 @@ fn mismatched_closer(text: &str, from: usize, pos: usize, by_indent: bool) -> Op
                 match stack.last() {
                     Some(&top) if b[top] == want => {
                         // A `}` at the indentation of an outer `{` line: the inner one is open.
-                        if by_indent && c == b'}' && text[..i].trim_end_matches([' ', '\t']).ends_with('\n') {
+                        if by_indent
+                            && c == b'}'
+                            && text[..i].trim_end_matches([' ', '\t']).ends_with('\n')
+                        {
                             let ind = indent_of(i);
-                            if indent_of(top) != ind {
-                                if stack.iter().rev().skip(1).any(|&o| b[o] == b'{' && indent_of(o) == ind) {
-                                    return Some((top, i));
-                                }
+                            if indent_of(top) != ind
+                                && stack
+                                    .iter()
+                                    .rev()
+                                    .skip(1)
+                                    .any(|&o| b[o] == b'{' && indent_of(o) == ind)
+                            {
+                                return Some((top, i));
                             }
                         }
                         stack.pop();
