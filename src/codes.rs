@@ -81,7 +81,7 @@ instead of a constant.
         "E0205",
         "unknown import",
         "`import module.item` names an item the module does not hold; the
-help line lists what it holds. Write `import materials.steel`, `import materials.{steel, ggg40}`
+help line lists what it holds. Write `import materials.steel`, `import materials.{steel, cast_iron}`
 or `import materials.*`.",
     ),
     c(
@@ -276,29 +276,36 @@ have: bearing forces and displacements need `dofs = planar` or `spatial`.",
     c(
         "W0401",
         "unused design variable",
-        "A design variable binds no parameter: varying it changes
-nothing.",
+        "A design variable binds no parameter: varying it changes nothing, and its
+sensitivities are zero. Bind it where it belongs (`torsion = k_safety`), or remove it. The
+warning is held back while the file has errors, since a rejected parameter may be the one that
+used it.",
     ),
     c(
         "W0402",
         "unused constant",
-        "A constant is declared but never used.",
+        "A constant is declared but never used. Often a misspelt use elsewhere; remove it if it
+is not needed. Held back while the file has errors.",
     ),
     c(
         "W0403",
         "drive in pieces",
-        "Without a motor, the drive falls apart into unconnected parts.",
+        "A drive without a motor (a gearbox studied on its own) falls apart into parts that no
+element connects; each part adds rigid-body modes of its own. Connect the parts, or model
+them as separate drives.",
     ),
     c(
         "W0404",
         "gear without mesh",
-        "A gear meshes with no other gear.",
+        "A gear meshes with no other gear: it adds nothing to the model (gears are massless;
+their inertia belongs on their node's rigid element). Mesh it or remove it.",
     ),
     c(
         "W0405",
         "no analysis",
-        "The file asks for no analysis (`simulate`, `modes`, `sensitivity`,
-`optimize`): `drivec check` can still check it.",
+        "The file asks for no analysis (`simulate`, `modes`, `sensitivity`, `optimize`).
+`drivec check` still checks the drive; add an analysis block to compute something:
+    modes free { count = 10 }",
     ),
 ];
 

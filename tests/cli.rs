@@ -1,0 +1,94 @@
+//! The `drivec` binary: exit codes, the JSON lines format, `explain`, determinism.
+
+use std::process::Command;
+
+fn drivec(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_drivec"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("runs")
+}
+
+#[test]
+fn check_exit_codes() {
+    let ok = drivec(&["check", "examples/two_inertia.drive"]);
+    assert_eq!(ok.status.code(), Some(0), "{}", String::from_utf8_lossy(&ok.stderr));
+    assert!(String::from_utf8_lossy(&ok.stdout).contains("ok: drive `fan_drive`"));
+
+    let bad = drivec(&["check", "--color", "never", "tests/ui/negative_mass.drive"]);
+    assert_eq!(bad.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("error[E0401]"));
+
+    let missing = drivec(&["check", "no/such/file.drive"]);
+    assert_eq!(missing.status.code(), Some(2));
+
+    let usage = drivec(&["check"]);
+    assert_eq!(usage.status.code(), Some(2));
+    let unknown = drivec(&["frobnicate"]);
+    assert_eq!(unknown.status.code(), Some(2));
+}
+
+#[test]
+fn several_files_in_one_run() {
+    let out = drivec(&["check", "examples/two_inertia.drive", "tests/ui/negative_mass.drive"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("two_inertia.drive: ok"));
+}
+
+#[test]
+fn json_lines() {
+    let out = drivec(&["check", "--format", "json", "tests/ui/unknown_node_did_you_mean.drive"]);
+    assert_eq!(out.status.code(), Some(1));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert!(!lines.is_empty());
+    for l in &lines {
+        let v: serde_json::Value = serde_json::from_str(l).expect("each line is a JSON object");
+        assert!(v["code"].as_str().unwrap().starts_with('E') || v["code"].as_str().unwrap().starts_with('W'));
+        assert!(v["line"].as_u64().unwrap() >= 1);
+        assert!(!v["help"].as_str().unwrap().is_empty());
+        assert!(v["labels"].as_array().unwrap().iter().any(|l| l["primary"] == true));
+    }
+    let first: serde_json::Value = serde_json::from_str(lines[0]).unwrap();
+    assert_eq!(first["code"], "E0201");
+    assert!(first["message"].as_str().unwrap().contains("did you mean"));
+}
+
+#[test]
+fn explain_every_code() {
+    for c in drivec::codes::CODES {
+        let out = drivec(&["explain", c.code]);
+        assert_eq!(out.status.code(), Some(0));
+        let text = String::from_utf8(out.stdout).unwrap();
+        assert!(text.starts_with(&format!("{}: {}", c.code, c.title)));
+        assert!(text.len() > 60, "{} has a real explanation", c.code);
+    }
+    assert_eq!(drivec(&["explain", "E9999"]).status.code(), Some(2));
+    let list = drivec(&["explain", "--list"]);
+    assert_eq!(String::from_utf8(list.stdout).unwrap().lines().count(), drivec::codes::CODES.len());
+}
+
+#[test]
+fn output_is_deterministic() {
+    let a = drivec(&["check", "--emit-model", "examples/paper_study.drive"]);
+    let b = drivec(&["check", "--emit-model", "examples/paper_study.drive"]);
+    assert_eq!(a.status.code(), Some(0));
+    assert_eq!(a.stdout, b.stdout);
+    let c = drivec(&["check", "--color", "never", "tests/ui/syntax_multiple_errors.drive"]);
+    let d = drivec(&["check", "--color", "never", "tests/ui/syntax_multiple_errors.drive"]);
+    assert_eq!(c.stderr, d.stderr);
+}
+
+#[test]
+fn dofs_on_the_command_line_checks_that_set_too() {
+    let t = drivec(&["check", "examples/two_inertia.drive"]);
+    assert_eq!(t.status.code(), Some(0));
+    // The tutorial gives no masses: the planar DOF set needs them.
+    let p = drivec(&["check", "--color", "never", "--dofs", "planar", "examples/two_inertia.drive"]);
+    assert_eq!(p.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&p.stderr).contains("`mass`"));
+    // The study drive gives them.
+    let s = drivec(&["check", "--dofs", "planar", "examples/paper_study.drive"]);
+    assert_eq!(s.status.code(), Some(0), "{}", String::from_utf8_lossy(&s.stderr));
+}
