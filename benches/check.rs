@@ -16,7 +16,12 @@ fn elements(text: &str) -> usize {
     let id = db.add("chain.drive", text.to_string());
     let c = elab::check(&mut db, id, &Options::default());
     let m = c.model.expect("the generated chain checks clean");
-    m.rigids.len() + m.springs.len() + m.gears.len() + m.meshes.len() + m.motors.len() + m.loads.len()
+    m.rigids.len()
+        + m.springs.len()
+        + m.gears.len()
+        + m.meshes.len()
+        + m.motors.len()
+        + m.loads.len()
 }
 
 #[divan::bench(args = [500, 5000])]

@@ -43,7 +43,7 @@ of an element a few lines above, or one is doubled inside it.",
     c(
         "E0103",
         "number out of range",
-        "A number does not fit a 64-bit float (about 1.8e308).
+        "A number does not fit a 64-bit float: above about 1.8e308, or so small (below about 1e-308) that it would silently become zero.
 Check the exponent: `2.1e5`, not `2.1e500`.",
     ),
     c(
@@ -299,6 +299,21 @@ them as separate drives.",
         "gear without mesh",
         "A gear meshes with no other gear: it adds nothing to the model (gears are massless;
 their inertia belongs on their node's rigid element). Mesh it or remove it.",
+    ),
+    c(
+        "W0406",
+        "bounds reach a non-physical value",
+        "A positive parameter (a stiffness, an inertia, a resistance...) is bound to a design
+variable whose bounds would let it reach zero or below (estimated to first order, exact for a
+linear binding such as `torsion = k`). The optimizer may go there; narrow the bounds.",
+    ),
+    c(
+        "W0407",
+        "gears off their centre distance",
+        "Two meshing gears sit on nodes whose distance (in the plane across the shaft axis) differs
+by more than 1 % from the centre distance their pitch radii make: r1 + r2 for an external mesh,
+|r2 - r1| for an internal one. Either a position or a radius is wrong. The transverse pitch radius
+of a helical gear is z m_n / (2 cos beta).",
     ),
     c(
         "W0405",

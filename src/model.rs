@@ -447,7 +447,8 @@ pub struct Fan {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum LoadStep {
-    /// From `time` on, the whole load is multiplied by `1 + change`.
+    /// From `time` on, the load factor changes by `change`: the load is multiplied by
+    /// `1 + (sum of the changes of the steps passed)`, so `+30 %` then `-30 %` returns to nominal.
     Relative { time: Param, change: Param },
     /// From `time` on, `torque` is added to the braking torque.
     Absolute { time: Param, torque: Param },

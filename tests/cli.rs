@@ -13,7 +13,12 @@ fn drivec(args: &[&str]) -> std::process::Output {
 #[test]
 fn check_exit_codes() {
     let ok = drivec(&["check", "examples/two_inertia.drive"]);
-    assert_eq!(ok.status.code(), Some(0), "{}", String::from_utf8_lossy(&ok.stderr));
+    assert_eq!(
+        ok.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
     assert!(String::from_utf8_lossy(&ok.stdout).contains("ok: drive `fan_drive`"));
 
     let bad = drivec(&["check", "--color", "never", "tests/ui/negative_mass.drive"]);
@@ -31,24 +36,40 @@ fn check_exit_codes() {
 
 #[test]
 fn several_files_in_one_run() {
-    let out = drivec(&["check", "examples/two_inertia.drive", "tests/ui/negative_mass.drive"]);
+    let out = drivec(&[
+        "check",
+        "examples/two_inertia.drive",
+        "tests/ui/negative_mass.drive",
+    ]);
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stdout).contains("two_inertia.drive: ok"));
 }
 
 #[test]
 fn json_lines() {
-    let out = drivec(&["check", "--format", "json", "tests/ui/unknown_node_did_you_mean.drive"]);
+    let out = drivec(&[
+        "check",
+        "--format",
+        "json",
+        "tests/ui/unknown_node_did_you_mean.drive",
+    ]);
     assert_eq!(out.status.code(), Some(1));
     let text = String::from_utf8(out.stdout).unwrap();
     let lines: Vec<&str> = text.lines().collect();
     assert!(!lines.is_empty());
     for l in &lines {
         let v: serde_json::Value = serde_json::from_str(l).expect("each line is a JSON object");
-        assert!(v["code"].as_str().unwrap().starts_with('E') || v["code"].as_str().unwrap().starts_with('W'));
+        assert!(
+            v["code"].as_str().unwrap().starts_with('E')
+                || v["code"].as_str().unwrap().starts_with('W')
+        );
         assert!(v["line"].as_u64().unwrap() >= 1);
         assert!(!v["help"].as_str().unwrap().is_empty());
-        assert!(v["labels"].as_array().unwrap().iter().any(|l| l["primary"] == true));
+        assert!(v["labels"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|l| l["primary"] == true));
     }
     let first: serde_json::Value = serde_json::from_str(lines[0]).unwrap();
     assert_eq!(first["code"], "E0201");
@@ -66,7 +87,10 @@ fn explain_every_code() {
     }
     assert_eq!(drivec(&["explain", "E9999"]).status.code(), Some(2));
     let list = drivec(&["explain", "--list"]);
-    assert_eq!(String::from_utf8(list.stdout).unwrap().lines().count(), drivec::codes::CODES.len());
+    assert_eq!(
+        String::from_utf8(list.stdout).unwrap().lines().count(),
+        drivec::codes::CODES.len()
+    );
 }
 
 #[test]
@@ -75,8 +99,18 @@ fn output_is_deterministic() {
     let b = drivec(&["check", "--emit-model", "examples/paper_study.drive"]);
     assert_eq!(a.status.code(), Some(0));
     assert_eq!(a.stdout, b.stdout);
-    let c = drivec(&["check", "--color", "never", "tests/ui/syntax_multiple_errors.drive"]);
-    let d = drivec(&["check", "--color", "never", "tests/ui/syntax_multiple_errors.drive"]);
+    let c = drivec(&[
+        "check",
+        "--color",
+        "never",
+        "tests/ui/syntax_multiple_errors.drive",
+    ]);
+    let d = drivec(&[
+        "check",
+        "--color",
+        "never",
+        "tests/ui/syntax_multiple_errors.drive",
+    ]);
     assert_eq!(c.stderr, d.stderr);
 }
 
@@ -85,10 +119,22 @@ fn dofs_on_the_command_line_checks_that_set_too() {
     let t = drivec(&["check", "examples/two_inertia.drive"]);
     assert_eq!(t.status.code(), Some(0));
     // The tutorial gives no masses: the planar DOF set needs them.
-    let p = drivec(&["check", "--color", "never", "--dofs", "planar", "examples/two_inertia.drive"]);
+    let p = drivec(&[
+        "check",
+        "--color",
+        "never",
+        "--dofs",
+        "planar",
+        "examples/two_inertia.drive",
+    ]);
     assert_eq!(p.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&p.stderr).contains("`mass`"));
     // The study drive gives them.
     let s = drivec(&["check", "--dofs", "planar", "examples/paper_study.drive"]);
-    assert_eq!(s.status.code(), Some(0), "{}", String::from_utf8_lossy(&s.stderr));
+    assert_eq!(
+        s.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&s.stderr)
+    );
 }

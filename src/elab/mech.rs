@@ -1081,6 +1081,9 @@ impl<'a> Elab<'a> {
                 gear.radius = r;
             }
         }
+        if angle.is_none() {
+            self.warn_centre_distance(ga, gb, kind, b);
+        }
         let idx = self.m.meshes.len();
         self.element_ids.insert(Self::name_of(b), (Kind::Mesh, idx));
         self.m.meshes.push(Mesh {
@@ -1095,6 +1098,32 @@ impl<'a> Elab<'a> {
             helix: pb,
             angle,
         });
+    }
+
+    /// Gears on positioned nodes should sit at the centre distance their radii make.
+    fn warn_centre_distance(&mut self, ga: GearId, gb: GearId, kind: MeshKind, b: Blk<'a>) {
+        let (g1, g2) = (&self.m.gears[ga.0], &self.m.gears[gb.0]);
+        let (Some(p1), Some(p2)) = (
+            self.m.nodes[g1.node.0].position.as_ref(),
+            self.m.nodes[g2.node.0].position.as_ref(),
+        ) else {
+            return;
+        };
+        let dy = p2[1].value - p1[1].value;
+        let dz = p2[2].value - p1[2].value;
+        let actual = (dy * dy + dz * dz).sqrt();
+        let want = match kind {
+            MeshKind::External => g1.radius.value + g2.radius.value,
+            MeshKind::Internal => (g1.radius.value - g2.radius.value).abs(),
+        };
+        if want.is_finite() && (actual - want).abs() > 0.01 * want {
+            let span = b.name.as_ref().map_or(b.kind.span, |n| n.span);
+            self.sink.push(
+                Diagnostic::warning("W0407", format!("the gears of mesh `{}` are not at their centre distance", Self::name_of(b)))
+                    .primary(span, format!("the nodes are {} m apart, the radii make {} m", super::props::fmt_num(actual), super::props::fmt_num(want)))
+                    .help("move the gears' nodes, check the radii (transverse pitch radius = teeth * module / (2 cos helix)), or give the mesh its `angle`"),
+            );
+        }
     }
 
     /// A property of a gear pair given on the mesh or on the gears; they must agree.

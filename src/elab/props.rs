@@ -369,7 +369,48 @@ impl<'a> Elab<'a> {
             return Got::Bad;
         }
         let path = format!("{}.{name}", p.path);
-        Got::Ok(self.param(&q, &path))
+        let param = self.param(&q, &path);
+        if matches!(check, Check::Positive) {
+            self.warn_bounds_reach_zero(&param, value, key, &p.owner);
+        }
+        Got::Ok(param)
+    }
+
+    /// A positive parameter bound to a design variable that, within the variable's bounds,
+    /// would reach zero or below (first-order estimate, exact for linear bindings).
+    fn warn_bounds_reach_zero(
+        &mut self,
+        p: &Param,
+        value: &ast::Expr,
+        key: &ast::Ident,
+        owner: &str,
+    ) {
+        for (d, g) in &p.grad {
+            let Some(dv) = self.m.designs.get(d.0) else {
+                continue;
+            };
+            let worst = [dv.lower, dv.upper]
+                .iter()
+                .map(|b| p.value + g * (b - dv.nominal))
+                .fold(f64::INFINITY, f64::min);
+            if worst <= 0.0 {
+                let name = dv.name.clone();
+                self.sink.push(
+                    Diagnostic::warning(
+                        "W0406",
+                        format!(
+                            "within its bounds, `{name}` can make `{}` of {owner} zero or negative",
+                            key.name
+                        ),
+                    )
+                    .primary(value.span, format!("bound to `{name}`"))
+                    .help(format!(
+                        "narrow the bounds of `{name}` so that `{}` stays positive",
+                        key.name
+                    )),
+                );
+            }
+        }
     }
 
     /// Evaluates and checks the dimension of one expression.

@@ -402,7 +402,11 @@ impl Builder<'_> {
                         Rule::number => {
                             text = c.as_str().to_string();
                             value = text.replace('_', "").parse::<f64>().unwrap_or(f64::NAN);
-                            if !value.is_finite() {
+                            let nonzero = text
+                                .split(['e', 'E'])
+                                .next()
+                                .is_some_and(|m| m.chars().any(|c| ('1'..='9').contains(&c)));
+                            if !value.is_finite() || (value == 0.0 && nonzero) {
                                 self.push(errors::bad_number(self.span(&c), &text));
                             }
                         }

@@ -406,7 +406,21 @@ pub(super) fn unexpected_after(text: &str, source: SourceId, pos: usize) -> Diag
 }
 
 pub(super) fn bad_number(span: Span, text: &str) -> Diagnostic {
-    Diagnostic::error("E0103", format!("the number `{text}` is too large"))
-        .primary(span, "not a finite number")
-        .help("numbers must fit a 64-bit float (about 1.8e308); check the exponent")
+    let small = text.contains("e-") || text.contains("E-");
+    Diagnostic::error(
+        "E0103",
+        format!(
+            "the number `{text}` is too {}",
+            if small { "small" } else { "large" }
+        ),
+    )
+    .primary(
+        span,
+        if small {
+            "rounds to zero"
+        } else {
+            "not a finite number"
+        },
+    )
+    .help("numbers must fit a 64-bit float (about 1e-308 to 1.8e308); check the exponent")
 }
