@@ -15,13 +15,9 @@ fn elements(text: &str) -> usize {
     let mut db = SourceDb::new();
     let id = db.add("chain.drive", text.to_string());
     let c = elab::check(&mut db, id, &Options::default());
-    let m = c.model.expect("the generated chain checks clean");
-    m.rigids.len()
-        + m.springs.len()
-        + m.gears.len()
-        + m.meshes.len()
-        + m.motors.len()
-        + m.loads.len()
+    c.model
+        .expect("the generated chain checks clean")
+        .element_count()
 }
 
 #[divan::bench(args = [500, 5000])]

@@ -151,14 +151,7 @@ fn check(
                         path.display(),
                         m.name,
                         m.nodes.len(),
-                        m.rigids.len()
-                            + m.springs.len()
-                            + m.shafts.len()
-                            + m.gears.len()
-                            + m.meshes.len()
-                            + m.planetaries.len()
-                            + m.motors.len()
-                            + m.loads.len(),
+                        m.element_count(),
                         m.designs.len(),
                         match m.analyses.len() {
                             1 => "1 analysis".to_string(),

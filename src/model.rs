@@ -161,6 +161,18 @@ impl Model {
         self.nodes.iter().position(|n| n.name == name).map(NodeId)
     }
 
+    /// Elements of every kind, as a summary counts them.
+    pub fn element_count(&self) -> usize {
+        self.rigids.len()
+            + self.springs.len()
+            + self.shafts.len()
+            + self.gears.len()
+            + self.meshes.len()
+            + self.planetaries.len()
+            + self.motors.len()
+            + self.loads.len()
+    }
+
     pub fn design_by_name(&self, name: &str) -> Option<DesignId> {
         self.designs
             .iter()

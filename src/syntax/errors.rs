@@ -301,6 +301,36 @@ fn shape_mistake(text: &str, source: SourceId, offset: usize) -> Option<Diagnost
     None
 }
 
+/// The offsets and bytes of the brackets in `text[from..to]`, outside comments.
+fn brackets(text: &str, from: usize, to: usize) -> Vec<(usize, u8)> {
+    let b = text.as_bytes();
+    let end = to.min(b.len());
+    let mut out = Vec::new();
+    let mut i = from;
+    while i < end {
+        match (b[i], b.get(i + 1)) {
+            (b'/', Some(b'/')) => {
+                while i < end && b[i] != b'\n' {
+                    i += 1;
+                }
+                continue;
+            }
+            (b'/', Some(b'*')) => {
+                i += 2;
+                while i + 1 < end && !(b[i] == b'*' && b[i + 1] == b'/') {
+                    i += 1;
+                }
+                i += 2;
+                continue;
+            }
+            (c @ (b'(' | b'[' | b'{' | b')' | b']' | b'}'), _) => out.push((i, c)),
+            _ => {}
+        }
+        i += 1;
+    }
+    out
+}
+
 /// A closing bracket before or at `pos` that closes a different kind of bracket, or that
 /// sits at the indentation of an outer block: (offset of the unclosed opener, of the closer).
 fn mismatched_closer(
@@ -315,50 +345,37 @@ fn mismatched_closer(
         text[line_start..].len() - text[line_start..].trim_start_matches([' ', '\t']).len()
     };
     let mut stack: Vec<usize> = Vec::new();
-    let end = (pos + 1).min(b.len());
-    let mut i = from;
-    while i < end {
-        match b[i] {
-            b'/' if b.get(i + 1) == Some(&b'/') => {
-                while i < end && b[i] != b'\n' {
-                    i += 1;
-                }
+    for (i, c) in brackets(text, from, pos + 1) {
+        let want = match c {
+            b')' => b'(',
+            b']' => b'[',
+            b'}' => b'{',
+            _ => {
+                stack.push(i);
                 continue;
             }
-            b'(' | b'[' | b'{' => stack.push(i),
-            c @ (b')' | b']' | b'}') => {
-                let want = match c {
-                    b')' => b'(',
-                    b']' => b'[',
-                    _ => b'{',
-                };
-                match stack.last() {
-                    Some(&top) if b[top] == want => {
-                        // A `}` at the indentation of an outer `{` line: the inner one is open.
-                        if by_indent
-                            && c == b'}'
-                            && text[..i].trim_end_matches([' ', '\t']).ends_with('\n')
-                        {
-                            let ind = indent_of(i);
-                            if indent_of(top) != ind
-                                && stack
-                                    .iter()
-                                    .rev()
-                                    .skip(1)
-                                    .any(|&o| b[o] == b'{' && indent_of(o) == ind)
-                            {
-                                return Some((top, i));
-                            }
-                        }
-                        stack.pop();
+        };
+        match stack.last() {
+            Some(&top) if b[top] == want => {
+                // A `}` at the indentation of an outer `{` line: the inner one is open.
+                if by_indent && c == b'}' && text[..i].trim_end_matches([' ', '\t']).ends_with('\n')
+                {
+                    let ind = indent_of(i);
+                    if indent_of(top) != ind
+                        && stack
+                            .iter()
+                            .rev()
+                            .skip(1)
+                            .any(|&o| b[o] == b'{' && indent_of(o) == ind)
+                    {
+                        return Some((top, i));
                     }
-                    Some(&top) => return Some((top, i)),
-                    None => {}
                 }
+                stack.pop();
             }
-            _ => {}
+            Some(&top) => return Some((top, i)),
+            None => {}
         }
-        i += 1;
     }
     None
 }
@@ -366,33 +383,13 @@ fn mismatched_closer(
 /// The byte offset of an opening bracket before `pos` that is still open at `pos`, skipping
 /// comments. Used to point at the real culprit when the parser only notices at the end.
 fn unclosed_delimiter(text: &str, pos: usize) -> Option<usize> {
-    let bytes = text.as_bytes();
     let mut stack: Vec<usize> = Vec::new();
-    let mut i = 0;
-    let end = pos.min(bytes.len());
-    while i < end {
-        match bytes[i] {
-            b'/' if bytes.get(i + 1) == Some(&b'/') => {
-                while i < end && bytes[i] != b'\n' {
-                    i += 1;
-                }
-                continue;
-            }
-            b'/' if bytes.get(i + 1) == Some(&b'*') => {
-                i += 2;
-                while i + 1 < end && !(bytes[i] == b'*' && bytes[i + 1] == b'/') {
-                    i += 1;
-                }
-                i += 2;
-                continue;
-            }
-            b'(' | b'[' | b'{' => stack.push(i),
-            b')' | b']' | b'}' => {
-                stack.pop();
-            }
-            _ => {}
+    for (i, c) in brackets(text, 0, pos) {
+        if matches!(c, b'(' | b'[' | b'{') {
+            stack.push(i);
+        } else {
+            stack.pop();
         }
-        i += 1;
     }
     stack.last().copied()
 }
