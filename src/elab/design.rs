@@ -5,7 +5,6 @@ use super::{DesignInfo, Elab};
 use crate::diag::Diagnostic;
 use crate::model::{Binding, DesignVar, Param};
 use crate::syntax::ast;
-use crate::units::Dim;
 
 impl<'a> Elab<'a> {
     /// Gives every design variable of the main file an id, in declaration order.
@@ -231,8 +230,6 @@ impl<'a> Elab<'a> {
         let name = &self.designs.get(i)?.name.name;
         self.m.designs.iter().position(|d| &d.name == name)
     }
-
-    pub(crate) fn finish_designs(&mut self) {}
 }
 
 fn is_percent(e: &ast::Expr) -> bool {
@@ -244,5 +241,3 @@ fn is_percent(e: &ast::Expr) -> bool {
         _ => false,
     }
 }
-
-pub(crate) fn _unused(_: Dim) {}

@@ -7,11 +7,16 @@
 mod analysis;
 mod design;
 mod eval;
+mod gear;
+mod load;
 mod mech;
 mod motor;
+mod outputs;
 mod planetary;
 mod props;
 mod scope;
+mod shaft;
+mod spring;
 mod topology;
 
 use crate::diag::{Diagnostic, Sink};
@@ -94,7 +99,7 @@ pub(crate) struct Elab<'a> {
     pub node_ids: HashMap<String, NodeId>,
     pub node_spans: Vec<Span>,
     pub gear_ids: HashMap<String, GearId>,
-    pub gear_sizes: Vec<mech::GearSize>,
+    pub gear_sizes: Vec<gear::GearSize>,
     pub element_ids: HashMap<String, (Kind, usize)>,
     pub dof_use: DofUse,
     /// The entries of the `drive` block.
@@ -188,7 +193,6 @@ impl<'a> Elab<'a> {
         self.unsized_gears();
         self.lower_analyses();
         self.topology();
-        self.finish_designs();
         self.unused_warnings();
         Some(std::mem::replace(&mut self.m, empty_model()))
     }

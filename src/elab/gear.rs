@@ -1,0 +1,434 @@
+//! Gears and meshes (5.3)-(5.8): sizes from teeth and module, pitch or base radius; the
+//! pair's pressure and helix angles, given once on the mesh or a gear.
+
+use super::mech::add_grad;
+use super::mech::Blk;
+use super::props::{key, Check, Got, Key, Props};
+use super::scope::Kind;
+use super::Elab;
+use crate::diag::Diagnostic;
+use crate::model::*;
+use crate::syntax::ast;
+use crate::units::Dim;
+use std::f64::consts::PI;
+
+const GEAR_KEYS: &[Key] = &[
+    key("teeth", "the number of teeth"),
+    key("module", "the normal module in m (mm)"),
+    key("radius", "the pitch radius in m"),
+    key("base_radius", "the base-circle radius in m"),
+    key(
+        "pressure_angle",
+        "the normal pressure angle, such as 20 deg",
+    ),
+    key("helix", "the helix angle (0 deg for spur gears)"),
+    key("width", "the face width in m"),
+    key(
+        "offset",
+        "the axial distance from the node to the mesh pole, in m",
+    ),
+];
+
+const MESH_KEYS: &[Key] = &[
+    key(
+        "stiffness",
+        "the mesh stiffness along the line of action, in N/m",
+    ),
+    key("damping", "the mesh damping in N*s/m"),
+    key("kind", "`external` or `internal`"),
+    key("turning", "`left` or `right`"),
+    key(
+        "pressure_angle",
+        "the normal pressure angle, such as 20 deg",
+    ),
+    key("helix", "the helix angle"),
+    key("angle", "the angle of the line of centres (gamma)"),
+];
+
+impl<'a> Elab<'a> {
+    pub(crate) fn gear(&mut self, b: Blk<'a>) {
+        if !self.need_body(b) {
+            return;
+        }
+        let node = match &b.header {
+            Some(ast::Header::On(n)) => {
+                let role = format!("the node of {}", Self::owner(b));
+                self.node_of_path(n, 0, &role)
+            }
+            _ => {
+                self.err(
+                    Diagnostic::error(
+                        "E0414",
+                        format!("{} must say which node it sits on", Self::owner(b)),
+                    )
+                    .primary(
+                        b.name.as_ref().map_or(b.kind.span, |n| n.span),
+                        "expected `on NODE`",
+                    )
+                    .help("write `gear NAME on NODE { teeth = ..., module = ... }`"),
+                );
+                return;
+            }
+        };
+        let mut p = self.block_props(b, GEAR_KEYS, &[]);
+        let teeth = self.int(&mut p, "teeth", 3);
+        let module = self.num(&mut p, "module", Dim::LENGTH, Check::Positive);
+        let radius = self.num(&mut p, "radius", Dim::LENGTH, Check::Positive);
+        let base = self.num(&mut p, "base_radius", Dim::LENGTH, Check::Positive);
+        let alpha = self
+            .num(
+                &mut p,
+                "pressure_angle",
+                Dim::ANGLE,
+                Check::Open(0.0, PI / 4.0),
+            )
+            .ok();
+        let beta = self
+            .num(&mut p, "helix", Dim::ANGLE, Check::HalfOpen(0.0, PI / 2.0))
+            .ok();
+        let width = self.num(&mut p, "width", Dim::LENGTH, Check::Positive).ok();
+        let offset = self.num(&mut p, "offset", Dim::LENGTH, Check::Any).ok();
+        let given = [
+            teeth.is_present() || module.is_present(),
+            radius.is_present(),
+            base.is_present(),
+        ];
+        if given.iter().filter(|x| **x).count() > 1 {
+            let span = p.span;
+            self.err(
+                Diagnostic::error(
+                    "E0410",
+                    format!("{} gives its size more than once", p.owner),
+                )
+                .primary(
+                    span,
+                    "give one of: `teeth` and `module`, `radius`, `base_radius`",
+                )
+                .help("keep one way of giving the gear's size, so they cannot disagree"),
+            );
+            self.finish(p);
+            return;
+        }
+        let teeth_v = match &teeth {
+            Got::Ok(t) => Some(*t),
+            _ => None,
+        };
+        let size = match (teeth, module.ok(), radius, base) {
+            (Got::Ok(z), Some(m), _, _) => Some(GearSize::Teeth(z, m)),
+            (_, _, Got::Ok(r), _) => Some(GearSize::Pitch(r)),
+            (_, _, _, Got::Ok(rb)) => Some(GearSize::Base(rb)),
+            (Got::Ok(_), None, _, _) if !p.has("module") => {
+                p.need("module");
+                None
+            }
+            (Got::Absent, _, Got::Absent, Got::Absent) if p.has("module") => {
+                p.need("teeth");
+                None
+            }
+            (Got::Absent, _, Got::Absent, Got::Absent) => {
+                p.need("radius");
+                None
+            }
+            _ => None,
+        };
+        self.finish(p);
+        let (Some(node), Some(size)) = (node, size) else {
+            return;
+        };
+        let module_v = match &size {
+            GearSize::Teeth(_, m) => Some(m.clone()),
+            _ => None,
+        };
+        // The radius may need the pair's pressure and helix angles, known once meshed.
+        let radius =
+            gear_radius(&size, alpha.as_ref(), beta.as_ref()).unwrap_or(Param::constant(f64::NAN));
+        let idx = self.m.gears.len();
+        self.gear_ids.insert(Self::name_of(b), GearId(idx));
+        self.gear_sizes.push(size);
+        self.m.gears.push(Gear {
+            name: Self::name_of(b),
+            node,
+            teeth: teeth_v,
+            module: module_v,
+            radius,
+            pressure_angle: alpha,
+            helix: beta,
+            width,
+            offset,
+        });
+    }
+
+    /// After the meshes have given every gear its pair's angles: gears still without a size.
+    pub(crate) fn unsized_gears(&mut self) {
+        for i in 0..self.m.gears.len() {
+            if self.m.gears[i].radius.value.is_nan() {
+                let name = self.m.gears[i].name.clone();
+                let span = self.scopes[0]
+                    .get(&name)
+                    .map_or(self.node_spans[0], |s| s.name.span);
+                self.err(
+                    Diagnostic::error(
+                        "E0405",
+                        format!("gear `{name}` is missing `pressure_angle`"),
+                    )
+                    .primary(
+                        span,
+                        "a base radius gives the pitch radius only with the pressure angle",
+                    )
+                    .help("add `pressure_angle = 20 deg` to the gear or to its mesh"),
+                );
+            }
+        }
+    }
+
+    pub(crate) fn gear_of(&mut self, path: &'a ast::Path, role: &str) -> Option<GearId> {
+        let s = self.resolve(0, path, &[Kind::Gear], role)?;
+        self.gear_ids.get(&s.name.name).copied()
+    }
+
+    pub(crate) fn mesh(&mut self, b: Blk<'a>) {
+        if !self.need_body(b) {
+            return;
+        }
+        let Some((x, y)) = self.connection(b, "mesh NAME: GEAR -- GEAR { stiffness = ... }") else {
+            return;
+        };
+        let role = format!("a gear of {}", Self::owner(b));
+        let ga = self.gear_of(x, &role);
+        let gb = self.gear_of(y, &role);
+        if let (Some(a), Some(g)) = (ga, gb) {
+            if a == g || self.m.gears[a.0].node == self.m.gears[g.0].node {
+                self.err(
+                    Diagnostic::error(
+                        "E0413",
+                        format!("{} meshes gears on the same node", Self::owner(b)),
+                    )
+                    .primary(x.span.to(y.span), "both gears turn together")
+                    .help("a mesh joins gears on two different nodes"),
+                );
+                return;
+            }
+        }
+        let mut p = self.block_props(b, MESH_KEYS, &[]);
+        let k = self.num(&mut p, "stiffness", Dim::STIFFNESS, Check::Positive);
+        let k = p.req("stiffness", k);
+        let c = self
+            .num(&mut p, "damping", Dim::DAMPING, Check::NonNegative)
+            .ok();
+        let kind = match self.choice(&mut p, "kind", &["external", "internal"]) {
+            Got::Ok("internal") => MeshKind::Internal,
+            _ => MeshKind::External,
+        };
+        let turning = match self.choice(&mut p, "turning", &["left", "right"]) {
+            Got::Ok("right") => Turning::Right,
+            _ => Turning::Left,
+        };
+        let alpha = self.num(
+            &mut p,
+            "pressure_angle",
+            Dim::ANGLE,
+            Check::Open(0.0, PI / 4.0),
+        );
+        let beta = self.num(&mut p, "helix", Dim::ANGLE, Check::HalfOpen(0.0, PI / 2.0));
+        let angle = self.num(&mut p, "angle", Dim::ANGLE, Check::Any).ok();
+        let (Some(ga), Some(gb)) = (ga, gb) else {
+            self.finish(p);
+            return;
+        };
+        let alpha_bad = matches!(alpha, Got::Bad);
+        let beta_bad = matches!(beta, Got::Bad);
+        let pa = self.pair_value(&mut p, alpha.ok(), ga, gb, "pressure_angle", |g| {
+            g.pressure_angle.clone()
+        });
+        let pb = self.pair_value(&mut p, beta.ok(), ga, gb, "helix", |g| g.helix.clone());
+        let pa = match pa {
+            Ok(Some(v)) => Some(v),
+            Ok(None) if !alpha_bad => {
+                p.need("pressure_angle");
+                None
+            }
+            _ => None,
+        };
+        let pb = match pb {
+            Ok(Some(v)) => Some(v),
+            Ok(None) if !beta_bad => Some(Param::constant(0.0)),
+            _ => None,
+        };
+        if self.needs(DofSet::Planar) && angle.is_none() {
+            let na = self.m.gears[ga.0].node;
+            let nb = self.m.gears[gb.0].node;
+            if self.m.nodes[na.0].position.is_none() || self.m.nodes[nb.0].position.is_none() {
+                p.need("angle");
+            }
+        }
+        self.finish(p);
+        let (Some(k), Some(pa), Some(pb)) = (k, pa, pb) else {
+            return;
+        };
+        for g in [ga, gb] {
+            let gear = &mut self.m.gears[g.0];
+            gear.pressure_angle.get_or_insert_with(|| pa.clone());
+            gear.helix.get_or_insert_with(|| pb.clone());
+            if let Some(r) = gear_radius(
+                &self.gear_sizes[g.0],
+                gear.pressure_angle.as_ref(),
+                gear.helix.as_ref(),
+            ) {
+                gear.radius = r;
+            }
+        }
+        if angle.is_none() {
+            self.warn_centre_distance(ga, gb, kind, b);
+        }
+        let idx = self.m.meshes.len();
+        self.element_ids.insert(Self::name_of(b), (Kind::Mesh, idx));
+        self.m.meshes.push(Mesh {
+            name: Self::name_of(b),
+            a: ga,
+            b: gb,
+            stiffness: k,
+            damping: c,
+            kind,
+            turning,
+            pressure_angle: pa,
+            helix: pb,
+            angle,
+        });
+    }
+
+    /// Gears on positioned nodes should sit at the centre distance their radii make.
+    fn warn_centre_distance(&mut self, ga: GearId, gb: GearId, kind: MeshKind, b: Blk<'a>) {
+        let (g1, g2) = (&self.m.gears[ga.0], &self.m.gears[gb.0]);
+        let (Some(p1), Some(p2)) = (
+            self.m.nodes[g1.node.0].position.as_ref(),
+            self.m.nodes[g2.node.0].position.as_ref(),
+        ) else {
+            return;
+        };
+        let dy = p2[1].value - p1[1].value;
+        let dz = p2[2].value - p1[2].value;
+        let actual = (dy * dy + dz * dz).sqrt();
+        let want = match kind {
+            MeshKind::External => g1.radius.value + g2.radius.value,
+            MeshKind::Internal => (g1.radius.value - g2.radius.value).abs(),
+        };
+        if want.is_finite() && (actual - want).abs() > 0.01 * want {
+            let span = b.name.as_ref().map_or(b.kind.span, |n| n.span);
+            self.sink.push(
+                Diagnostic::warning("W0407", format!("the gears of mesh `{}` are not at their centre distance", Self::name_of(b)))
+                    .primary(span, format!("the nodes are {} m apart, the radii make {} m", super::props::fmt_num(actual), super::props::fmt_num(want)))
+                    .help("move the gears' nodes, check the radii (transverse pitch radius = teeth * module / (2 cos helix)), or give the mesh its `angle`"),
+            );
+        }
+    }
+
+    /// A property of a gear pair given on the mesh or on the gears; they must agree.
+    fn pair_value(
+        &mut self,
+        p: &mut Props<'a>,
+        own: Option<Param>,
+        ga: GearId,
+        gb: GearId,
+        key: &str,
+        get: impl Fn(&Gear) -> Option<Param>,
+    ) -> Result<Option<Param>, ()> {
+        let va = get(&self.m.gears[ga.0]);
+        let vb = get(&self.m.gears[gb.0]);
+        let mut vals: Vec<(String, Param)> = Vec::new();
+        if let Some(v) = own {
+            vals.push((p.owner.clone(), v));
+        }
+        if let Some(v) = va {
+            vals.push((format!("gear `{}`", self.m.gears[ga.0].name), v));
+        }
+        if let Some(v) = vb {
+            vals.push((format!("gear `{}`", self.m.gears[gb.0].name), v));
+        }
+        let Some(first) = vals.first().cloned() else {
+            return Ok(None);
+        };
+        for (who, v) in &vals[1..] {
+            if (v.value - first.1.value).abs() > 1e-12 * first.1.value.abs().max(1.0) {
+                self.err(
+                    Diagnostic::error(
+                        "E0410",
+                        format!("the gears of {} disagree on `{key}`", p.owner),
+                    )
+                    .primary(
+                        p.span,
+                        format!(
+                            "{} gives {}, {who} gives {}",
+                            first.0,
+                            super::props::show(first.1.value, Dim::ANGLE),
+                            super::props::show(v.value, Dim::ANGLE)
+                        ),
+                    )
+                    .help(format!(
+                        "meshing gears share one `{key}`: give it once, on the mesh or on one gear"
+                    )),
+                );
+                return Err(());
+            }
+        }
+        Ok(Some(first.1))
+    }
+}
+
+/// How a gear's size was given.
+pub(crate) enum GearSize {
+    /// Teeth and normal module.
+    Teeth(u32, Param),
+    /// Pitch radius.
+    Pitch(Param),
+    /// Base-circle radius.
+    Base(Param),
+}
+
+/// The transverse pitch radius, with its derivatives: `z m_n / (2 cos beta)` from the teeth,
+/// `r_b / cos alpha_t` from the base radius, where `tan alpha_t = tan alpha_n / cos beta`.
+pub(crate) fn gear_radius(
+    size: &GearSize,
+    alpha: Option<&Param>,
+    beta: Option<&Param>,
+) -> Option<Param> {
+    let zero = Param::constant(0.0);
+    let beta = beta.unwrap_or(&zero);
+    let cb = beta.value.cos();
+    match size {
+        GearSize::Pitch(r) => Some(r.clone()),
+        GearSize::Teeth(z, m) => {
+            let z = *z as f64;
+            let r = z * m.value / (2.0 * cb);
+            let mut grad: Vec<(DesignId, f64)> = m
+                .grad
+                .iter()
+                .map(|(d, g)| (*d, z / (2.0 * cb) * g))
+                .collect();
+            for (d, g) in &beta.grad {
+                add_grad(&mut grad, *d, r * beta.value.tan() * g);
+            }
+            Some(Param { value: r, grad })
+        }
+        GearSize::Base(rb) => {
+            let a = alpha?;
+            let t = a.value.tan() / cb;
+            let at = t.atan();
+            let r = rb.value / at.cos();
+            let mut grad: Vec<(DesignId, f64)> =
+                rb.grad.iter().map(|(d, g)| (*d, g / at.cos())).collect();
+            // dr/dat = r tan(at); dat/dt = 1/(1+t^2); dt/da = sec^2(a)/cb; dt/db = tan(a) sin(b)/cb^2
+            let dr_dt = r * at.tan() / (1.0 + t * t);
+            for (d, g) in &a.grad {
+                add_grad(&mut grad, *d, dr_dt / (a.value.cos().powi(2) * cb) * g);
+            }
+            for (d, g) in &beta.grad {
+                add_grad(
+                    &mut grad,
+                    *d,
+                    dr_dt * a.value.tan() * beta.value.sin() / (cb * cb) * g,
+                );
+            }
+            Some(Param { value: r, grad })
+        }
+    }
+}

@@ -1,0 +1,260 @@
+//! Shafts as beam elements between nodes, with their materials and generated interior
+//! nodes.
+
+use super::mech::add_grad;
+use super::mech::Blk;
+use super::props::{key, Check, Got, Key, Props};
+use super::scope::Kind;
+use super::Elab;
+use crate::diag::Diagnostic;
+use crate::model::*;
+use crate::syntax::ast;
+use crate::units::Dim;
+
+/// More elements than this per shaft is a typo, not a model.
+const MAX_SHAFT_ELEMENTS: u32 = 1000;
+
+const SHAFT_KEYS: &[Key] = &[
+    key("length", "the length in m"),
+    key("diameter", "the outer diameter in m"),
+    key("bore", "the inner diameter in m (0 for a solid shaft)"),
+    key(
+        "material",
+        "a material such as `steel` (import materials.steel)",
+    ),
+    key("E", "Young's modulus in Pa"),
+    key("G", "the shear modulus in Pa"),
+    key("rho", "the density in kg/m^3"),
+    key("elements", "the number of beam elements"),
+];
+
+const MATERIAL_KEYS: &[Key] = &[
+    key("E", "Young's modulus in Pa"),
+    key("G", "the shear modulus in Pa"),
+    key("rho", "the density in kg/m^3"),
+];
+
+impl<'a> Elab<'a> {
+    pub(crate) fn material(&mut self, p: &mut Props<'a>) -> Option<Material> {
+        let sym = match p.find("material") {
+            Some((_, value, module)) => match &value.kind {
+                ast::ExprKind::Name(path) => {
+                    let role = format!("the material of {}", p.owner);
+                    self.resolve(module, path, &[Kind::Material], &role)
+                }
+                _ => {
+                    self.err(
+                        Diagnostic::error(
+                            "E0414",
+                            format!("the material of {} must be named", p.owner),
+                        )
+                        .primary(value.span, "expected a material name")
+                        .help("write `material = steel` (after `import materials.steel`)"),
+                    );
+                    return None;
+                }
+            },
+            None => None,
+        };
+        let mut base: Option<Material> = None;
+        if let Some(s) = sym {
+            let mb = s.block()?;
+            let mut mp = self.props(
+                format!("material `{}`", s.name.name),
+                s.name.name.clone(),
+                s.name.span,
+                &[(Self::body_of(mb), s.module)],
+                MATERIAL_KEYS,
+                &[],
+            );
+            let e = self.num(&mut mp, "E", Dim::PRESSURE, Check::Positive);
+            let g = self.num(&mut mp, "G", Dim::PRESSURE, Check::Positive);
+            let rho = self.num(&mut mp, "rho", Dim::DENSITY, Check::Positive);
+            let e = mp.req("E", e);
+            let g = mp.req("G", g);
+            let rho = mp.req("rho", rho);
+            self.finish(mp);
+            base = Some(Material {
+                name: s.name.name.clone(),
+                e: e?,
+                g: g?,
+                rho: rho?,
+            });
+        }
+        let e = self.num(p, "E", Dim::PRESSURE, Check::Positive);
+        let g = self.num(p, "G", Dim::PRESSURE, Check::Positive);
+        let rho = self.num(p, "rho", Dim::DENSITY, Check::Positive);
+        let mut bad = matches!(e, Got::Bad) || matches!(g, Got::Bad) || matches!(rho, Got::Bad);
+        let (e, g, rho) = match base {
+            Some(m) => (
+                e.ok().unwrap_or(m.e),
+                g.ok().unwrap_or(m.g),
+                rho.ok().unwrap_or(m.rho),
+            ),
+            None => {
+                if !p.has("material") {
+                    let e = p.req("E", e);
+                    let g = p.req("G", g);
+                    let rho = p.req("rho", rho);
+                    match (e, g, rho) {
+                        (Some(e), Some(g), Some(rho)) => (e, g, rho),
+                        _ => {
+                            if !p.missing.is_empty() {
+                                p.missing.retain(|m| !matches!(*m, "E" | "G" | "rho"));
+                                p.need("material");
+                            }
+                            return None;
+                        }
+                    }
+                } else {
+                    bad = true;
+                    (
+                        Param::constant(0.0),
+                        Param::constant(0.0),
+                        Param::constant(0.0),
+                    )
+                }
+            }
+        };
+        if bad {
+            return None;
+        }
+        let name = sym.map_or_else(|| "custom".to_string(), |s| s.name.name.clone());
+        Some(Material { name, e, g, rho })
+    }
+
+    pub(crate) fn shaft(&mut self, b: Blk<'a>) {
+        if !self.need_body(b) {
+            return;
+        }
+        let Some((x, y)) = self.connection(
+            b,
+            "shaft NAME: NODE -- NODE { length = ..., diameter = ... }",
+        ) else {
+            return;
+        };
+        let role = format!("an end of {}", Self::owner(b));
+        self.shaft_ends.insert(x.text());
+        self.shaft_ends.insert(y.text());
+        let na = self.node_of_path(x, 0, &role);
+        let nb = self.node_of_path(y, 0, &role);
+        if let (Some(a), Some(bn)) = (na, nb) {
+            if a == bn {
+                self.err(
+                    Diagnostic::error(
+                        "E0413",
+                        format!("{} connects `{}` to itself", Self::owner(b), x.text()),
+                    )
+                    .primary(x.span.to(y.span), "both ends are the same node")
+                    .help("a shaft joins two different nodes"),
+                );
+                return;
+            }
+        }
+        let mut p = self.block_props(b, SHAFT_KEYS, &[]);
+        let length = self.num(&mut p, "length", Dim::LENGTH, Check::Positive);
+        let diameter = self.num(&mut p, "diameter", Dim::LENGTH, Check::Positive);
+        let bore = self.num(&mut p, "bore", Dim::LENGTH, Check::NonNegative);
+        let elements = self.int(&mut p, "elements", 1);
+        let material = self.material(&mut p);
+        let length = match (length, na, nb) {
+            (Got::Absent, Some(a), Some(bn)) => match self.distance(a, bn) {
+                Some(l) => Some(l),
+                None => {
+                    p.need("length");
+                    None
+                }
+            },
+            (g, _, _) => p.req("length", g),
+        };
+        let diameter = p.req("diameter", diameter);
+        let bore = match bore {
+            Got::Absent => Some(Param::constant(0.0)),
+            g => g.ok(),
+        };
+        let elements = match elements {
+            Got::Absent => Some(1),
+            Got::Ok(n) if n > MAX_SHAFT_ELEMENTS => {
+                let span = p.find("elements").map_or(p.span, |(_, v, _)| v.span);
+                self.err(
+                    Diagnostic::error("E0402", format!("{} asks for {n} beam elements", p.owner))
+                        .primary(span, format!("at most {MAX_SHAFT_ELEMENTS} per shaft"))
+                        .help("a few elements per shaft section resolve its low modes; split a long shaft at its bearings and gears"),
+                );
+                None
+            }
+            g => g.ok(),
+        };
+        if let (Some(d), Some(bo)) = (&diameter, &bore) {
+            if bo.value >= d.value {
+                let span = p.find("bore").map_or(p.span, |(_, v, _)| v.span);
+                self.err(
+                    Diagnostic::error(
+                        "E0402",
+                        format!("the bore of {} is not smaller than its diameter", p.owner),
+                    )
+                    .primary(span, format!("bore {} m, diameter {} m", bo.value, d.value))
+                    .help("the bore (inner diameter) must be smaller than the outer diameter"),
+                );
+                self.finish(p);
+                return;
+            }
+        }
+        self.finish(p);
+        let (Some(a), Some(bn), Some(length), Some(diameter), Some(bore), Some(n), Some(material)) =
+            (na, nb, length, diameter, bore, elements, material)
+        else {
+            return;
+        };
+        let idx = self.m.shafts.len();
+        let name = Self::name_of(b);
+        let mut nodes = vec![a];
+        let span = b.name.as_ref().map_or(b.kind.span, |n| n.span);
+        for k in 1..n as usize {
+            nodes.push(self.add_node(
+                format!("{name}[{k}]"),
+                NodeOrigin::ShaftInterior {
+                    shaft: idx,
+                    index: k,
+                },
+                span,
+            ));
+        }
+        nodes.push(bn);
+        self.element_ids.insert(name.clone(), (Kind::Shaft, idx));
+
+        self.m.shafts.push(Shaft {
+            name,
+            a,
+            b: bn,
+            nodes,
+            elements: n as usize,
+            length,
+            outer_diameter: diameter,
+            inner_diameter: bore,
+            material,
+        });
+    }
+
+    /// The distance between two positioned nodes, with its derivatives.
+    pub(crate) fn distance(&self, a: NodeId, b: NodeId) -> Option<Param> {
+        let pa = self.m.nodes[a.0].position.as_ref()?;
+        let pb = self.m.nodes[b.0].position.as_ref()?;
+        let d: Vec<f64> = (0..3).map(|i| pb[i].value - pa[i].value).collect();
+        let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        if l <= 0.0 {
+            return None;
+        }
+        // dl = sum_i d_i/l (d pb_i - d pa_i)
+        let mut grad: Vec<(DesignId, f64)> = Vec::new();
+        for i in 0..3 {
+            for (id, g) in &pb[i].grad {
+                add_grad(&mut grad, *id, d[i] / l * g);
+            }
+            for (id, g) in &pa[i].grad {
+                add_grad(&mut grad, *id, -d[i] / l * g);
+            }
+        }
+        Some(Param { value: l, grad })
+    }
+}
