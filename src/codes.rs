@@ -47,6 +47,12 @@ of an element a few lines above, or one is doubled inside it.",
 Check the exponent: `2.1e5`, not `2.1e500`.",
     ),
     c(
+        "E0104",
+        "not UTF-8",
+        "The file is not valid UTF-8 text. drivec reads .drive files as UTF-8 (units such as `µm`
+and `Ω` need it); the error points at the first byte that is not. Save the file as UTF-8.",
+    ),
+    c(
         "E0201",
         "unknown name",
         "A name is used that no declaration introduces.

@@ -117,15 +117,8 @@ fn check(
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     for path in files {
-        let text = match std::fs::read(path) {
-            Ok(bytes) => match String::from_utf8(bytes) {
-                Ok(t) => t,
-                Err(_) => {
-                    eprintln!("error: {} is not UTF-8 text", path.display());
-                    io_error = true;
-                    continue;
-                }
-            },
+        let bytes = match std::fs::read(path) {
+            Ok(bytes) => bytes,
             Err(e) => {
                 eprintln!("error: cannot read {}: {e}", path.display());
                 io_error = true;
@@ -133,8 +126,7 @@ fn check(
             }
         };
         let mut db = SourceDb::new();
-        let id = db.add(path.display().to_string(), text);
-        let checked = elab::check(&mut db, id, &opts);
+        let checked = elab::check_bytes(&mut db, &path.display().to_string(), &bytes, &opts);
         let errors = checked.diagnostics.iter().filter(|d| d.is_error()).count();
         let warnings = checked.diagnostics.len() - errors;
         any_error |= errors > 0;

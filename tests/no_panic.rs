@@ -1,6 +1,7 @@
-//! No input may panic the checker. A property test mutates the shipped examples (character
+//! No input may panic the checker. A property test mutates the shipped examples (byte and character
 //! edits, truncation, deleted ranges, swapped tokens, duplicated lines) and checks that
-//! `check` returns either a model and no error, or at least one error with a valid span, and
+//! `check` returns either a model and no error, or at least one error with a valid span (raw
+//! byte edits may make the text invalid UTF-8, which is an error like any other), and
 //! that rendering the diagnostics succeeds. A few mutants also go through the binary, whose
 //! exit code must be 0 or 1.
 
@@ -21,8 +22,10 @@ const ALPHABET: &[char] = &[
     'e', 'k', 'm', 'x', ' ', '\n', '"', '#', 'µ', 'Ω', '\u{0}',
 ];
 
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Copy)]
 enum Edit {
+    /// A raw byte, possibly making the text invalid UTF-8.
+    Byte(usize, u8),
     Replace(usize, char),
     Insert(usize, char),
     Truncate(usize),
@@ -34,6 +37,7 @@ enum Edit {
 fn edit_strategy() -> impl Strategy<Value = Edit> {
     let c = proptest::sample::select(ALPHABET);
     prop_oneof![
+        (any::<usize>(), any::<u8>()).prop_map(|(i, b)| Edit::Byte(i, b)),
         (any::<usize>(), c.clone()).prop_map(|(i, c)| Edit::Replace(i, c)),
         (any::<usize>(), c).prop_map(|(i, c)| Edit::Insert(i, c)),
         any::<usize>().prop_map(Edit::Truncate),
@@ -43,10 +47,27 @@ fn edit_strategy() -> impl Strategy<Value = Edit> {
     ]
 }
 
+/// Applies an edit; text that is no longer UTF-8 comes back as bytes.
+fn apply_bytes(text: &[u8], edit: &Edit) -> Vec<u8> {
+    match (*edit, std::str::from_utf8(text)) {
+        (Edit::Byte(i, b), _) => {
+            let mut v = text.to_vec();
+            if !v.is_empty() {
+                let k = i % v.len();
+                v[k] = b;
+            }
+            v
+        }
+        (_, Ok(t)) => apply(t, edit).into_bytes(),
+        (_, Err(_)) => text.to_vec(),
+    }
+}
+
 fn apply(text: &str, edit: &Edit) -> String {
     let chars: Vec<char> = text.chars().collect();
     let n = chars.len().max(1);
     match *edit {
+        Edit::Byte(..) => text.to_string(),
         Edit::Replace(i, c) => {
             let mut v = chars.clone();
             if !v.is_empty() {
@@ -83,9 +104,12 @@ fn apply(text: &str, edit: &Edit) -> String {
 }
 
 fn assert_clean_outcome(text: &str) {
+    assert_clean_bytes(text.as_bytes())
+}
+
+fn assert_clean_bytes(bytes: &[u8]) {
     let mut db = SourceDb::new();
-    let id = db.add("mutant.drive", text.to_string());
-    let checked = elab::check(&mut db, id, &Options::default());
+    let checked = elab::check_bytes(&mut db, "mutant.drive", bytes, &Options::default());
     let errors = checked.diagnostics.iter().filter(|d| d.is_error()).count();
     assert_eq!(
         checked.model.is_some(),
@@ -115,11 +139,11 @@ proptest! {
 
     #[test]
     fn mutated_examples_never_panic(which in 0..EXAMPLES.len(), edits in proptest::collection::vec(edit_strategy(), 1..4)) {
-        let mut text = EXAMPLES[which].to_string();
+        let mut text = EXAMPLES[which].as_bytes().to_vec();
         for e in &edits {
-            text = apply(&text, e);
+            text = apply_bytes(&text, e);
         }
-        assert_clean_outcome(&text);
+        assert_clean_bytes(&text);
     }
 }
 
@@ -164,6 +188,7 @@ fn the_binary_exits_0_or_1_on_mutants() {
     let dir = std::env::temp_dir().join(format!("drivec-no-panic-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let edits = [
+        Edit::Byte(700, 0xC3),
         Edit::Truncate(500),
         Edit::Replace(300, '{'),
         Edit::DeleteRange(100, 30),
@@ -171,7 +196,7 @@ fn the_binary_exits_0_or_1_on_mutants() {
     ];
     for (i, e) in edits.iter().enumerate() {
         let path = dir.join(format!("m{i}.drive"));
-        std::fs::write(&path, apply(EXAMPLES[1], e)).unwrap();
+        std::fs::write(&path, apply_bytes(EXAMPLES[1].as_bytes(), e)).unwrap();
         let out = std::process::Command::new(env!("CARGO_BIN_EXE_drivec"))
             .args(["check", "--color", "never"])
             .arg(&path)

@@ -8,11 +8,10 @@ use drivec::source::SourceDb;
 use std::path::Path;
 
 fn render(path: &Path) -> (String, Vec<drivec::diag::Diagnostic>) {
-    let text = std::fs::read_to_string(path).expect("readable test file");
+    let bytes = std::fs::read(path).expect("readable test file");
     let mut db = SourceDb::new();
     let name = format!("tests/ui/{}", path.file_name().unwrap().to_string_lossy());
-    let id = db.add(name, text);
-    let checked = elab::check(&mut db, id, &Options::default());
+    let checked = elab::check_bytes(&mut db, &name, &bytes, &Options::default());
     let out = drivec::diag::render_plain(&db, &checked.diagnostics);
     (out, checked.diagnostics)
 }

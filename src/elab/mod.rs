@@ -53,6 +53,32 @@ pub(crate) struct Module {
     pub file: ast::File,
 }
 
+/// Checks the bytes of a file: text that is not UTF-8 gets a diagnostic at its first bad
+/// byte, like any other mistake in the input.
+pub fn check_bytes(db: &mut SourceDb, name: &str, bytes: &[u8], opts: &Options) -> Checked {
+    match std::str::from_utf8(bytes) {
+        Ok(text) => {
+            let id = db.add(name, text);
+            check(db, id, opts)
+        }
+        Err(e) => {
+            let good = e.valid_up_to();
+            let text = String::from_utf8_lossy(bytes).into_owned();
+            let id = db.add(name, text);
+            let d = Diagnostic::error("E0104", "the file is not valid UTF-8 text")
+                .primary(
+                    Span::new(id, good, good + '\u{FFFD}'.len_utf8()),
+                    format!("byte {good} is not UTF-8"),
+                )
+                .help("save the file as UTF-8 (any editor can), then check it again");
+            Checked {
+                model: None,
+                diagnostics: vec![d],
+            }
+        }
+    }
+}
+
 /// Parses, imports and elaborates the file `main` of `db`.
 pub fn check(db: &mut SourceDb, main: SourceId, opts: &Options) -> Checked {
     let mut sink = Sink::new();
