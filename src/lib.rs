@@ -2,11 +2,15 @@
 //! trains. This crate is the pure core; `src/main.rs` is the command line around it.
 //! ARCHITECTURE.md describes the pipeline.
 
+pub mod ad;
+pub mod assemble;
 pub mod codes;
 pub mod diag;
 pub mod elab;
 pub mod generate;
+pub mod modal;
 pub mod model;
+pub mod report;
 pub mod source;
 pub mod stdlib;
 pub mod suggest;

@@ -40,6 +40,23 @@ enum Command {
         #[arg(long)]
         emit_model: bool,
     },
+    /// Natural frequencies and mode shapes, with energy shares and sensitivities.
+    Modes {
+        file: std::path::PathBuf,
+        /// The `modes` block to run (default: the file's first, else 10 modes in the drive's DOF set).
+        #[arg(long)]
+        analysis: Option<String>,
+        /// Number of modes (overrides the block's `count`).
+        #[arg(long)]
+        count: Option<usize>,
+        /// DOF set (overrides the block's `dofs`).
+        #[arg(long, value_enum)]
+        dofs: Option<Dofs>,
+        #[arg(long, value_enum, default_value_t = Format::Human)]
+        format: Format,
+        #[arg(long, value_enum, default_value_t = Color::Auto)]
+        color: Color,
+    },
     /// Explain a diagnostic code, such as E0301.
     Explain {
         /// The code; `drivec explain --list` lists them all.
@@ -90,6 +107,117 @@ fn main() -> ExitCode {
             emit_model,
         } => check(&files, format, dofs, color, emit_model),
         Command::Explain { code, list } => explain(code.as_deref(), list),
+        Command::Modes {
+            file,
+            analysis,
+            count,
+            dofs,
+            format,
+            color,
+        } => modes(
+            &file,
+            analysis.as_deref(),
+            count,
+            dofs.map(dof_set),
+            format,
+            color,
+        ),
+    }
+}
+
+fn dof_set(d: Dofs) -> DofSet {
+    match d {
+        Dofs::Torsional => DofSet::Torsional,
+        Dofs::Planar => DofSet::Planar,
+        Dofs::Spatial => DofSet::Spatial,
+    }
+}
+
+fn use_color(c: Color) -> bool {
+    match c {
+        Color::Always => true,
+        Color::Never => false,
+        Color::Auto => std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none(),
+    }
+}
+
+/// Reads and checks one file; on errors, renders them and gives the exit code.
+fn checked_model(
+    path: &std::path::Path,
+    opts: &Options,
+    color: bool,
+) -> Result<drivec::model::Model, ExitCode> {
+    let bytes = std::fs::read(path).map_err(|e| {
+        eprintln!("error: cannot read {}: {e}", path.display());
+        ExitCode::from(2)
+    })?;
+    let mut db = SourceDb::new();
+    let checked = elab::check_bytes(&mut db, &path.display().to_string(), &bytes, opts);
+    let _ = diag::render_to(&db, &checked.diagnostics, color, &mut std::io::stderr());
+    checked.model.ok_or(ExitCode::from(1))
+}
+
+fn modes(
+    path: &std::path::Path,
+    analysis: Option<&str>,
+    count: Option<usize>,
+    dofs: Option<DofSet>,
+    format: Format,
+    color: Color,
+) -> ExitCode {
+    let opts = Options { dofs };
+    let model = match checked_model(path, &opts, use_color(color)) {
+        Ok(m) => m,
+        Err(code) => return code,
+    };
+    let blocks: Vec<&drivec::model::Modes> = model
+        .analyses
+        .iter()
+        .filter_map(|a| match a {
+            drivec::model::Analysis::Modes(m) => Some(m),
+            _ => None,
+        })
+        .collect();
+    let block = match analysis {
+        Some(name) => match blocks.iter().find(|b| b.name == name) {
+            Some(b) => Some(*b),
+            None => {
+                let names: Vec<&str> = blocks.iter().map(|b| b.name.as_str()).collect();
+                eprintln!(
+                    "error: no `modes {name}` block in {}; it has: {}",
+                    path.display(),
+                    if names.is_empty() {
+                        "none".to_string()
+                    } else {
+                        names.join(", ")
+                    }
+                );
+                return ExitCode::from(2);
+            }
+        },
+        None => blocks.first().copied(),
+    };
+    let set = dofs.or(block.map(|b| b.dofs)).unwrap_or(model.dofs);
+    let n = count.or(block.map(|b| b.count)).unwrap_or(10);
+    let result = match drivec::modal::modes(&model, set, n) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(1);
+        }
+    };
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    let written = match format {
+        Format::Human => drivec::report::modes::table(&model, &result, &mut out),
+        Format::Json => drivec::report::modes::json(&model, &result, &mut out),
+    };
+    match written {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: cannot write the report: {e}");
+            ExitCode::from(2)
+        }
     }
 }
 
@@ -101,17 +229,9 @@ fn check(
     emit_model: bool,
 ) -> ExitCode {
     let opts = Options {
-        dofs: dofs.map(|d| match d {
-            Dofs::Torsional => DofSet::Torsional,
-            Dofs::Planar => DofSet::Planar,
-            Dofs::Spatial => DofSet::Spatial,
-        }),
+        dofs: dofs.map(dof_set),
     };
-    let color = match color {
-        Color::Always => true,
-        Color::Never => false,
-        Color::Auto => std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none(),
-    };
+    let color = use_color(color);
     let mut any_error = false;
     let mut io_error = false;
     let stdout = std::io::stdout();

@@ -138,3 +138,47 @@ fn dofs_on_the_command_line_checks_that_set_too() {
         String::from_utf8_lossy(&s.stderr)
     );
 }
+
+#[test]
+fn modes_command() {
+    let out = drivec(&["modes", "examples/chain_8.drive"]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("rigid body") && text.contains("22.6"));
+    let json = drivec(&[
+        "modes",
+        "--format",
+        "json",
+        "--count",
+        "3",
+        "examples/two_inertia.drive",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    assert_eq!(
+        v["modes"].as_array().unwrap().len(),
+        2,
+        "two coordinates give two modes"
+    );
+    assert_eq!(v["modes"][0]["rigid_body"], true);
+    assert!(v["modes"][1]["sensitivities"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|s| s["design"] == "k_c"));
+    // A check error stops before any analysis.
+    assert_eq!(
+        drivec(&["modes", "tests/ui/negative_mass.drive"])
+            .status
+            .code(),
+        Some(1)
+    );
+    // What cannot be assembled yet is said, with exit 1.
+    let p = drivec(&["modes", "examples/planetary.drive"]);
+    assert_eq!(p.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&p.stderr).contains("planetary set cannot be assembled yet"));
+}

@@ -1,0 +1,59 @@
+//! The numbering of generalized coordinates: node by node in model order, and within a node
+//! in [`Axis`] order (axial x, lateral y, lateral z, torsion about x, tilt about y, tilt
+//! about z). The paper orders a node `[u, v, psi, w, theta, phi]`, which is
+//! `[x, y, tilt_z, z, tilt_y, torsion]` here.
+
+use crate::model::{Axis, DofSet, Model, NodeId};
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct DofMap {
+    pub set: DofSet,
+    /// The node and axis of each coordinate, in order.
+    pub dofs: Vec<(NodeId, Axis)>,
+    index: Vec<[Option<usize>; 6]>,
+}
+
+impl DofMap {
+    /// Torsional: torsion at every node. Planar: lateral y, z and torsion at every node, plus
+    /// the two tilts at the nodes of shafts (beam bending needs the slopes). Spatial: all six.
+    pub fn new(model: &Model, set: DofSet) -> DofMap {
+        let mut beam_node = vec![false; model.nodes.len()];
+        for s in &model.shafts {
+            for n in &s.nodes {
+                beam_node[n.0] = true;
+            }
+        }
+        let mut dofs = Vec::new();
+        let mut index = vec![[None; 6]; model.nodes.len()];
+        for (i, idx) in index.iter_mut().enumerate() {
+            for ax in Axis::ALL {
+                let keep = set.axes().contains(&ax)
+                    || (set == DofSet::Planar
+                        && beam_node[i]
+                        && matches!(ax, Axis::TiltY | Axis::TiltZ));
+                if keep {
+                    idx[ax.index()] = Some(dofs.len());
+                    dofs.push((NodeId(i), ax));
+                }
+            }
+        }
+        DofMap { set, dofs, index }
+    }
+
+    pub fn len(&self) -> usize {
+        self.dofs.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.dofs.is_empty()
+    }
+
+    pub fn get(&self, node: NodeId, axis: Axis) -> Option<usize> {
+        self.index.get(node.0)?[axis.index()]
+    }
+
+    /// The six coordinates of a node, `None` where the set does not keep one.
+    pub fn node(&self, node: NodeId) -> [Option<usize>; 6] {
+        self.index.get(node.0).copied().unwrap_or([None; 6])
+    }
+}

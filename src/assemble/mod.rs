@@ -1,0 +1,443 @@
+//! Model to matrices: sparse M, C, K over a DOF set, and their exact derivatives with respect
+//! to every design variable (element formulas evaluated with dual numbers, never finite
+//! differences). Reads the [`Model`] only, never the AST.
+
+mod dofs;
+pub mod elements;
+
+pub use dofs::DofMap;
+
+use crate::ad::{Dual, Scalar};
+use crate::model::*;
+use elements::MeshSide;
+use faer::sparse::{SparseColMat, Triplet};
+use std::fmt;
+
+/// Why assembly cannot build the matrices.
+#[derive(Clone, Debug, PartialEq)]
+pub enum AssembleError {
+    /// A part of the model this version cannot assemble yet, named.
+    NotYet { what: String },
+    /// faer refused the triplets (it cannot for valid indices; kept typed, not a panic).
+    Sparse(String),
+}
+
+impl fmt::Display for AssembleError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            AssembleError::NotYet { what } => write!(f, "{what} cannot be assembled yet"),
+            AssembleError::Sparse(e) => write!(f, "sparse matrix construction failed: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for AssembleError {}
+
+/// Entries of one matrix, as triplets; duplicates add up.
+#[derive(Clone, Debug, Default)]
+pub struct Entries(pub Vec<(usize, usize, f64)>);
+
+impl Entries {
+    fn push(&mut self, i: usize, j: usize, v: f64) {
+        if v != 0.0 {
+            self.0.push((i, j, v));
+        }
+    }
+
+    pub fn to_sparse(&self, n: usize) -> Result<SparseColMat<usize, f64>, AssembleError> {
+        let t: Vec<Triplet<usize, usize, f64>> = self
+            .0
+            .iter()
+            .map(|&(i, j, v)| Triplet::new(i, j, v))
+            .collect();
+        SparseColMat::try_new_from_triplets(n, n, &t)
+            .map_err(|e| AssembleError::Sparse(format!("{e:?}")))
+    }
+
+    /// `x^T A x`
+    pub fn quadratic(&self, x: &[f64]) -> f64 {
+        self.0.iter().map(|&(i, j, v)| x[i] * v * x[j]).sum()
+    }
+}
+
+/// One element's share of a matrix, kept for energy shares per element.
+#[derive(Clone, Debug)]
+pub struct Part {
+    pub element: String,
+    pub entries: Entries,
+}
+
+/// The assembled mechanical system in one DOF set.
+pub struct System {
+    pub dofs: DofMap,
+    pub m: Entries,
+    pub k: Entries,
+    pub c: Entries,
+    /// Per design variable (indexed by `DesignId`): dM/db, dK/db, dC/db.
+    pub dm: Vec<Entries>,
+    pub dk: Vec<Entries>,
+    pub dc: Vec<Entries>,
+    /// Stiffness by element, for strain-energy shares.
+    pub stiffness_parts: Vec<Part>,
+}
+
+impl System {
+    pub fn len(&self) -> usize {
+        self.dofs.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.dofs.is_empty()
+    }
+}
+
+/// Which matrix an element adds to.
+#[derive(Clone, Copy, PartialEq)]
+enum Target {
+    M,
+    K,
+    C,
+}
+
+struct Asm<'m> {
+    model: &'m Model,
+    sys: System,
+}
+
+/// Assembles M, K and C (Rayleigh damping plus discrete dampers) of `model` in `set`.
+pub fn assemble(model: &Model, set: DofSet) -> Result<System, AssembleError> {
+    if !model.planetaries.is_empty() {
+        return Err(AssembleError::NotYet {
+            what: "a planetary set".to_string(),
+        });
+    }
+    let dofs = DofMap::new(model, set);
+    let nd = model.designs.len();
+    let mut a = Asm {
+        model,
+        sys: System {
+            dofs,
+            m: Entries::default(),
+            k: Entries::default(),
+            c: Entries::default(),
+            dm: vec![Entries::default(); nd],
+            dk: vec![Entries::default(); nd],
+            dc: vec![Entries::default(); nd],
+            stiffness_parts: Vec::new(),
+        },
+    };
+    a.rigids();
+    a.springs();
+    a.shafts();
+    a.meshes();
+    a.rayleigh();
+    Ok(a.sys)
+}
+
+/// The designs any of `params` depends on.
+fn designs_of(params: &[&Param]) -> Vec<DesignId> {
+    let mut d: Vec<DesignId> = params
+        .iter()
+        .flat_map(|p| p.grad.iter().map(|(id, _)| *id))
+        .collect();
+    d.sort();
+    d.dedup();
+    d
+}
+
+fn seed(params: &[&Param], d: Option<DesignId>) -> Vec<Dual> {
+    params
+        .iter()
+        .map(|p| Dual::new(p.value, d.map_or(0.0, |d| p.derivative(d))))
+        .collect()
+}
+
+fn opt(p: &Option<Param>) -> Param {
+    p.clone().unwrap_or(Param::constant(0.0))
+}
+
+impl Asm<'_> {
+    /// Adds an element: `f` gives its matrix over `map` (global index of each local row)
+    /// from the parameters; it is evaluated once for the values and once per design variable
+    /// the parameters depend on, seeded with their derivatives.
+    fn add(
+        &mut self,
+        target: Target,
+        name: &str,
+        params: &[&Param],
+        map: &[Option<usize>],
+        f: &dyn Fn(&[Dual]) -> Vec<Vec<Dual>>,
+    ) {
+        let vals = f(&seed(params, None));
+        let mut part = Entries::default();
+        for (a, row) in vals.iter().enumerate() {
+            let Some(i) = map[a] else { continue };
+            for (b, v) in row.iter().enumerate() {
+                let Some(j) = map[b] else { continue };
+                part.push(i, j, v.re);
+            }
+        }
+        for d in designs_of(params) {
+            let der = f(&seed(params, Some(d)));
+            let out = match target {
+                Target::M => &mut self.sys.dm[d.0],
+                Target::K => &mut self.sys.dk[d.0],
+                Target::C => &mut self.sys.dc[d.0],
+            };
+            for (a, row) in der.iter().enumerate() {
+                let Some(i) = map[a] else { continue };
+                for (b, v) in row.iter().enumerate() {
+                    let Some(j) = map[b] else { continue };
+                    out.push(i, j, v.eps);
+                }
+            }
+        }
+        let whole = match target {
+            Target::M => &mut self.sys.m,
+            Target::K => &mut self.sys.k,
+            Target::C => &mut self.sys.c,
+        };
+        whole.0.extend_from_slice(&part.0);
+        if target == Target::K {
+            self.sys.stiffness_parts.push(Part {
+                element: name.to_string(),
+                entries: part,
+            });
+        }
+    }
+
+    fn two(&self, a: NodeId, b: Option<NodeId>) -> Vec<Option<usize>> {
+        let mut map: Vec<Option<usize>> = self.sys.dofs.node(a).to_vec();
+        match b {
+            Some(b) => map.extend(self.sys.dofs.node(b)),
+            None => map.extend([None; 6]),
+        }
+        map
+    }
+
+    fn rigids(&mut self) {
+        let model = self.model;
+        for r in &model.rigids {
+            let m = opt(&r.mass);
+            let iy = opt(&r.inertia_y);
+            let iz = opt(&r.inertia_z);
+            let z = Param::constant(0.0);
+            let (oa, ob, oc) = match &r.orientation {
+                Some([a, b, c]) => (a.clone(), b.clone(), c.clone()),
+                None => (z.clone(), z.clone(), z.clone()),
+            };
+            let rotated = r.orientation.is_some();
+            let map = self.sys.dofs.node(r.node).to_vec();
+            let params = [&m, &r.inertia, &iy, &iz, &oa, &ob, &oc];
+            self.add(Target::M, &r.name, &params, &map, &|p| {
+                let rot = rotated.then(|| elements::rotation(p[4], p[5], p[6]));
+                elements::rigid_mass(p[0], [p[1], p[2], p[3]], rot)
+                    .iter()
+                    .map(|row| row.to_vec())
+                    .collect()
+            });
+        }
+    }
+
+    fn springs(&mut self) {
+        let model = self.model;
+        for s in &model.springs {
+            let map = self.two(s.a, s.b);
+            let z = Param::constant(0.0);
+            let v3 = |v: &Option<Vec3>| match v {
+                Some([a, b, c]) => [a.clone(), b.clone(), c.clone()],
+                None => [z.clone(), z.clone(), z.clone()],
+            };
+            let (ra, rb, or) = (v3(&s.offset_a), v3(&s.offset_b), v3(&s.orientation));
+            let rotated = s.orientation.is_some();
+            for (target, vals) in [(Target::K, &s.stiffness), (Target::C, &s.damping)] {
+                if vals.iter().all(Option::is_none) {
+                    continue;
+                }
+                let k: Vec<Param> = vals.iter().map(opt).collect();
+                let mut params: Vec<&Param> = k.iter().collect();
+                params.extend(ra.iter().chain(rb.iter()).chain(or.iter()));
+                self.add(target, &s.name, &params, &map, &|p| {
+                    let rot = rotated.then(|| elements::rotation(p[12], p[13], p[14]));
+                    elements::spring(
+                        [p[0], p[1], p[2], p[3], p[4], p[5]],
+                        [p[6], p[7], p[8]],
+                        [p[9], p[10], p[11]],
+                        rot,
+                    )
+                });
+            }
+        }
+    }
+
+    fn shafts(&mut self) {
+        let model = self.model;
+        for s in &model.shafts {
+            let n = s.elements as f64;
+            let mat = &s.material;
+            let params = [
+                &mat.e,
+                &mat.g,
+                &mat.rho,
+                &s.outer_diameter,
+                &s.inner_diameter,
+                &s.length,
+            ];
+            for (k, w) in s.nodes.windows(2).enumerate() {
+                let map = self.two(w[0], Some(w[1]));
+                let name = if s.elements == 1 {
+                    s.name.clone()
+                } else {
+                    format!("{}[{}]", s.name, k + 1)
+                };
+                for target in [Target::K, Target::M] {
+                    self.add(target, &name, &params, &map, &|p| {
+                        let (kk, mm) =
+                            elements::beam(p[0], p[1], p[2], p[3], p[4], p[5] / Dual::cst(n));
+                        if target == Target::K {
+                            kk
+                        } else {
+                            mm
+                        }
+                    });
+                }
+            }
+        }
+    }
+
+    fn meshes(&mut self) {
+        let model = self.model;
+        for me in &model.meshes {
+            let (ga, gb) = (&model.gears[me.a.0], &model.gears[me.b.0]);
+            let map = self.two(ga.node, Some(gb.node));
+            let angle = mesh_angle(model, me);
+            let z = Param::constant(0.0);
+            let (oa, ob) = (
+                ga.offset.clone().unwrap_or(z.clone()),
+                gb.offset.clone().unwrap_or(z.clone()),
+            );
+            let right = me.turning == Turning::Right;
+            let side_b = if me.kind == MeshKind::External {
+                -1.0
+            } else {
+                1.0
+            };
+            for (target, coef) in [
+                (Target::K, Some(me.stiffness.clone())),
+                (Target::C, me.damping.clone()),
+            ] {
+                let Some(coef) = coef else { continue };
+                let params = [
+                    &coef,
+                    &me.pressure_angle,
+                    &me.helix,
+                    &angle,
+                    &ga.radius,
+                    &gb.radius,
+                    &oa,
+                    &ob,
+                ];
+                self.add(target, &me.name, &params, &map, &|p| {
+                    let alpha = if right {
+                        Dual::cst(std::f64::consts::PI) - p[1]
+                    } else {
+                        p[1]
+                    };
+                    // gamma (the tangent's angle) is the line of centres' angle plus 90 deg.
+                    let gamma = p[3] + Dual::cst(std::f64::consts::FRAC_PI_2);
+                    let da = elements::mesh_delta(
+                        alpha,
+                        p[2],
+                        gamma,
+                        &MeshSide {
+                            radius: p[4],
+                            side: 1.0,
+                            offset: p[6],
+                        },
+                    );
+                    let db = elements::mesh_delta(
+                        alpha,
+                        p[2],
+                        gamma,
+                        &MeshSide {
+                            radius: p[5],
+                            side: side_b,
+                            offset: p[7],
+                        },
+                    );
+                    elements::mesh(p[0], &da, &db)
+                });
+            }
+        }
+    }
+
+    /// `C += alpha M + beta K`, and its derivatives
+    /// `dC += d(alpha) M + alpha dM + d(beta) K + beta dK`.
+    fn rayleigh(&mut self) {
+        let Some(r) = &self.model.damping else { return };
+        let (al, be) = (r.alpha.value, r.beta.value);
+        let sys = &mut self.sys;
+        let add = |c: &mut Entries, src: &Entries, f: f64| {
+            if f != 0.0 {
+                c.0.extend(src.0.iter().map(|&(i, j, v)| (i, j, f * v)));
+            }
+        };
+        for d in 0..sys.dm.len() {
+            let id = DesignId(d);
+            let (dm, dk) = (sys.dm[d].clone(), sys.dk[d].clone());
+            add(&mut sys.dc[d], &dm, al);
+            add(&mut sys.dc[d], &dk, be);
+            add(&mut sys.dc[d], &sys.m, r.alpha.derivative(id));
+            add(&mut sys.dc[d], &sys.k, r.beta.derivative(id));
+        }
+        let (m, k) = (sys.m.clone(), sys.k.clone());
+        add(&mut sys.c, &m, al);
+        add(&mut sys.c, &k, be);
+    }
+}
+
+/// The direction from gear a's centre towards the pitch point (for an internal pair, from the
+/// ring's centre through the pinion's), in the y-z plane from +y towards +z: the mesh's `angle`,
+/// or the direction between the gears' node positions, or 0 when neither is known (only the
+/// torsional DOF set, where it does not matter).
+pub fn mesh_angle(model: &Model, me: &Mesh) -> Param {
+    if let Some(a) = &me.angle {
+        return a.clone();
+    }
+    let (ga, gb) = (&model.gears[me.a.0], &model.gears[me.b.0]);
+    let (Some(pa), Some(pb)) = (
+        &model.nodes[ga.node.0].position,
+        &model.nodes[gb.node.0].position,
+    ) else {
+        return Param::constant(0.0);
+    };
+    // Internal pair: the pitch point lies beyond the pinion, away from the ring's centre.
+    let ring_first = ga.radius.value > gb.radius.value;
+    let sign = match me.kind {
+        MeshKind::External => 1.0,
+        MeshKind::Internal if ring_first => 1.0,
+        MeshKind::Internal => -1.0,
+    };
+    let dy = sign * (pb[1].value - pa[1].value);
+    let dz = sign * (pb[2].value - pa[2].value);
+    let r2 = dy * dy + dz * dz;
+    // d atan2(dz, dy) = (dy d(dz) - dz d(dy)) / r2
+    let mut grad: Vec<(DesignId, f64)> = Vec::new();
+    let mut acc = |p: &Param, f: f64| {
+        for (d, g) in &p.grad {
+            match grad.iter_mut().find(|(x, _)| x == d) {
+                Some(e) => e.1 += f * g,
+                None => grad.push((*d, f * g)),
+            }
+        }
+    };
+    acc(&pb[2], sign * dy / r2);
+    acc(&pa[2], -sign * dy / r2);
+    acc(&pb[1], -sign * dz / r2);
+    acc(&pa[1], sign * dz / r2);
+    grad.sort_by_key(|(d, _)| *d);
+    Param {
+        value: dz.atan2(dy),
+        grad,
+    }
+}

@@ -1,0 +1,3 @@
+//! Reports over `impl Write`: tables for people and JSON for programs. Computes no physics.
+
+pub mod modes;

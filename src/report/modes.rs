@@ -1,0 +1,174 @@
+//! The modal report: a table of frequencies with the element and node that carry most of each
+//! mode's energy and the relative sensitivities of the frequencies, and the same as JSON.
+
+use crate::modal::Modes;
+use crate::model::Model;
+use serde::Serialize;
+use std::io::{self, Write};
+
+/// (b / f) df/db = (b / (2 lambda)) d lambda / db, for elastic modes.
+fn relative(model: &Model, lambda: f64, d: usize, dl: f64) -> f64 {
+    if lambda <= 0.0 {
+        return 0.0;
+    }
+    model.designs[d].nominal / (2.0 * lambda) * dl
+}
+
+pub fn table(model: &Model, modes: &Modes, out: &mut dyn Write) -> io::Result<()> {
+    writeln!(
+        out,
+        "modes of drive `{}`: {} DOF set, {} coordinates",
+        model.name,
+        modes.set.name(),
+        modes.dofs.len()
+    )?;
+    writeln!(out)?;
+    writeln!(
+        out,
+        "{:>5}  {:>12}  {:<10}  {:<30}  most kinetic energy",
+        "mode", "f [Hz]", "kind", "most strain energy"
+    )?;
+    for (i, m) in modes.modes.iter().enumerate() {
+        let strain = match m.strain_energy.first() {
+            Some((e, s)) if !m.rigid_body => format!("{e} ({:.0} %)", 100.0 * s),
+            _ => "-".to_string(),
+        };
+        let kinetic = match m.kinetic_energy.first() {
+            Some((n, s)) => format!("{} ({:.0} %)", model.nodes[n.0].name, 100.0 * s),
+            None => "-".to_string(),
+        };
+        let kind = if m.rigid_body {
+            "rigid body"
+        } else {
+            "elastic"
+        };
+        writeln!(
+            out,
+            "{:>5}  {:>12.4}  {:<10}  {:<30}  {kinetic}",
+            i + 1,
+            m.frequency,
+            kind,
+            strain
+        )?;
+    }
+    if model.designs.is_empty() {
+        return Ok(());
+    }
+    writeln!(out)?;
+    writeln!(
+        out,
+        "relative sensitivities (b/f) df/db of the elastic modes:"
+    )?;
+    write!(out, "{:>5}", "mode")?;
+    for d in &model.designs {
+        write!(out, "  {:>12}", truncate(&d.name, 12))?;
+    }
+    writeln!(out)?;
+    for (i, m) in modes
+        .modes
+        .iter()
+        .enumerate()
+        .filter(|(_, m)| !m.rigid_body)
+    {
+        write!(out, "{:>5}", i + 1)?;
+        for (d, dl) in &m.sensitivities {
+            write!(out, "  {:>12.4}", relative(model, m.lambda, d.0, *dl))?;
+        }
+        writeln!(out)?;
+    }
+    Ok(())
+}
+
+fn truncate(s: &str, n: usize) -> String {
+    s.chars().take(n).collect()
+}
+
+#[derive(Serialize)]
+struct JsonCoordinate<'a> {
+    node: &'a str,
+    axis: &'a str,
+}
+
+#[derive(Serialize)]
+struct JsonShare<'a> {
+    name: &'a str,
+    share: f64,
+}
+
+#[derive(Serialize)]
+struct JsonSensitivity<'a> {
+    design: &'a str,
+    dlambda: f64,
+    relative_frequency: f64,
+}
+
+#[derive(Serialize)]
+struct JsonMode<'a> {
+    mode: usize,
+    frequency_hz: f64,
+    lambda: f64,
+    rigid_body: bool,
+    shape: &'a [f64],
+    strain_energy: Vec<JsonShare<'a>>,
+    kinetic_energy: Vec<JsonShare<'a>>,
+    sensitivities: Vec<JsonSensitivity<'a>>,
+}
+
+#[derive(Serialize)]
+struct JsonModes<'a> {
+    drive: &'a str,
+    dofs: &'a str,
+    coordinates: Vec<JsonCoordinate<'a>>,
+    modes: Vec<JsonMode<'a>>,
+}
+
+pub fn json(model: &Model, modes: &Modes, out: &mut dyn Write) -> io::Result<()> {
+    let j = JsonModes {
+        drive: &model.name,
+        dofs: modes.set.name(),
+        coordinates: modes
+            .dofs
+            .iter()
+            .map(|(n, a)| JsonCoordinate {
+                node: &model.nodes[n.0].name,
+                axis: a.name(),
+            })
+            .collect(),
+        modes: modes
+            .modes
+            .iter()
+            .enumerate()
+            .map(|(i, m)| JsonMode {
+                mode: i + 1,
+                frequency_hz: m.frequency,
+                lambda: m.lambda,
+                rigid_body: m.rigid_body,
+                shape: &m.shape,
+                strain_energy: m
+                    .strain_energy
+                    .iter()
+                    .map(|(e, s)| JsonShare { name: e, share: *s })
+                    .collect(),
+                kinetic_energy: m
+                    .kinetic_energy
+                    .iter()
+                    .map(|(n, s)| JsonShare {
+                        name: &model.nodes[n.0].name,
+                        share: *s,
+                    })
+                    .collect(),
+                sensitivities: m
+                    .sensitivities
+                    .iter()
+                    .map(|(d, dl)| JsonSensitivity {
+                        design: &model.designs[d.0].name,
+                        dlambda: *dl,
+                        relative_frequency: relative(model, m.lambda, d.0, *dl),
+                    })
+                    .collect(),
+            })
+            .collect(),
+    };
+    serde_json::to_writer_pretty(&mut *out, &j).map_err(io::Error::other)?;
+    writeln!(out)
+}

@@ -1,0 +1,381 @@
+//! Assembly and modes against closed forms, and every matrix derivative against central
+//! finite differences of the whole elaboration and assembly.
+
+use drivec::assemble::{self, Entries};
+use drivec::elab::{self, Options};
+use drivec::modal;
+use drivec::model::*;
+use drivec::source::SourceDb;
+use std::f64::consts::PI;
+
+fn model(text: &str) -> Model {
+    let mut db = SourceDb::new();
+    let id = db.add("t.drive", text.to_string());
+    let c = elab::check(&mut db, id, &Options::default());
+    match c.model {
+        Some(m) => m,
+        None => panic!("{}", drivec::diag::render_plain(&db, &c.diagnostics)),
+    }
+}
+
+fn freqs(m: &Model, set: DofSet, count: usize) -> Vec<f64> {
+    modal::modes(m, set, count)
+        .unwrap()
+        .modes
+        .iter()
+        .map(|m| m.frequency)
+        .collect()
+}
+
+fn close(a: f64, b: f64, rel: f64) -> bool {
+    (a - b).abs() <= rel * b.abs().max(1e-12)
+}
+
+#[test]
+fn two_inertias() {
+    let m = model(
+        "drive d { rigid a { inertia = 5 kg*m^2 } rigid b { inertia = 0.8 kg*m^2 }
+         spring s: a -- b { torsion = 2e5 N*m/rad } }",
+    );
+    let ms = modal::modes(&m, DofSet::Torsional, 2).unwrap();
+    assert!(ms.modes[0].rigid_body && ms.modes[0].frequency == 0.0);
+    let w2: f64 = 2e5 * (1.0 / 5.0 + 1.0 / 0.8);
+    assert!(close(ms.modes[1].frequency, w2.sqrt() / (2.0 * PI), 1e-12));
+    // All strain energy is in the one spring; kinetic shares add up to one.
+    assert!(close(ms.modes[1].strain_energy[0].1, 1.0, 1e-12));
+    let ke: f64 = ms.modes[1].kinetic_energy.iter().map(|x| x.1).sum();
+    assert!(close(ke, 1.0, 1e-12));
+}
+
+#[test]
+fn free_free_chain_matches_its_closed_form() {
+    let n = 12;
+    let mut text = String::from("drive d {\n");
+    for i in 0..n {
+        text.push_str(&format!("rigid n{i} {{ inertia = 2 kg*m^2 }}\n"));
+    }
+    for i in 1..n {
+        text.push_str(&format!(
+            "spring s{i}: n{} -- n{i} {{ torsion = 3e4 N*m/rad }}\n",
+            i - 1
+        ));
+    }
+    text.push('}');
+    let f = freqs(&model(&text), DofSet::Torsional, n);
+    for (j, fj) in f.iter().enumerate() {
+        let lambda = 4.0 * 3e4 / 2.0 * (j as f64 * PI / (2.0 * n as f64)).sin().powi(2);
+        assert!(
+            close(*fj, lambda.sqrt() / (2.0 * PI), 1e-9),
+            "mode {j}: {fj}"
+        );
+    }
+}
+
+/// Torsional gear pair: w^2 = k_z (rb1^2 / J1 + rb2^2 / J2), rb = r cos(alpha) cos(beta).
+#[test]
+fn gear_pair_torsional() {
+    for (beta, turning) in [(0.0, "left"), (15.0, "right")] {
+        let m = model(&format!(
+            "drive d {{ rigid a {{ inertia = 0.4 kg*m^2 }} rigid b {{ inertia = 6 kg*m^2 }}
+             gear z1 on a {{ radius = 0.1 m, pressure_angle = 20 deg, helix = {beta} deg }}
+             gear z2 on b {{ radius = 0.35 m }}
+             mesh m: z1 -- z2 {{ stiffness = 1.2e9 N/m, turning = {turning} }} }}"
+        ));
+        let f = freqs(&m, DofSet::Torsional, 2);
+        let c = (20f64.to_radians()).cos() * f64::to_radians(beta).cos();
+        let w2 = 1.2e9 * ((0.1 * c).powi(2) / 0.4 + (0.35 * c).powi(2) / 6.0);
+        assert!(
+            close(f[1], w2.sqrt() / (2.0 * PI), 1e-10),
+            "{} vs {}",
+            f[1],
+            w2.sqrt() / (2.0 * PI)
+        );
+    }
+}
+
+/// The lateral-torsional pair on bearings: 6 coordinates (y, z, torsion per gear). The
+/// stiffness is built here independently, from the paper's (5.7) in its own coordinate order.
+#[test]
+fn lateral_torsional_gear_pair() {
+    let (alpha, ri, rj, kz, kb) = (20f64.to_radians(), 0.08, 0.24, 8e8, 3e8);
+    let (mi, mj, ji, jj): (f64, f64, f64, f64) = (12.0, 60.0, 0.05, 1.9);
+    let m = model(&format!(
+        "drive d {{ rigid a {{ inertia = {ji} kg*m^2, mass = {mi} kg, position = (0 m, 0 m, 0 m) }}
+         rigid b {{ inertia = {jj} kg*m^2, mass = {mj} kg, position = (0 m, {} m, 0 m) }}
+         bearing ba on a {{ radial = {kb} N/m }} bearing bb on b {{ radial = {kb} N/m }}
+         gear z1 on a {{ radius = {ri} m, pressure_angle = 20 deg }} gear z2 on b {{ radius = {rj} m }}
+         mesh m: z1 -- z2 {{ stiffness = {kz} N/m }} }}",
+        ri + rj
+    ));
+    let f = freqs(&m, DofSet::Planar, 6);
+    // Line of centres along +y: the tangent's angle gamma is 90 deg.
+    let gamma = PI / 2.0;
+    let (sa, ca, sg, cg) = (alpha.sin(), alpha.cos(), gamma.sin(), gamma.cos());
+    // (5.7) for beta = 0, u_o = 0, restricted to [v, w, phi].
+    let di = [sa * sg + ca * cg, -sa * cg + ca * sg, ri * ca];
+    let dj = [sa * sg + ca * cg, -sa * cg + ca * sg, -rj * ca];
+    let v = [di[0], di[1], di[2], -dj[0], -dj[1], -dj[2]];
+    let mut k = [[0.0; 6]; 6];
+    for a in 0..6 {
+        for b in 0..6 {
+            k[a][b] = kz * v[a] * v[b];
+        }
+    }
+    for d in [0, 1, 3, 4] {
+        k[d][d] += kb;
+    }
+    let mass: [f64; 6] = [mi, mi, ji, mj, mj, jj];
+    // Eigenvalues of M^-1/2 K M^-1/2 by Jacobi rotations.
+    let mut a = [[0.0; 6]; 6];
+    for i in 0..6 {
+        for j in 0..6 {
+            a[i][j] = k[i][j] / (mass[i] * mass[j]).sqrt();
+        }
+    }
+    let mut expected = jacobi(a);
+    expected.sort_by(f64::total_cmp);
+    // The drivec order is per node [y, z, torsion]; eigenvalues do not depend on order.
+    let top = expected.iter().fold(0.0f64, |a, l| a.max(*l));
+    for (fi, l) in f.iter().zip(&expected) {
+        if *l < 1e-9 * top {
+            assert_eq!(
+                *fi, 0.0,
+                "the pair turns freely on its bearings: a rigid-body mode"
+            );
+            continue;
+        }
+        assert!(
+            close(*fi, l.max(0.0).sqrt() / (2.0 * PI), 1e-9),
+            "{fi} vs {}",
+            l.sqrt() / (2.0 * PI)
+        );
+    }
+}
+
+// Index loops read as the textbook rotation they implement.
+#[allow(clippy::needless_range_loop)]
+fn jacobi(mut a: [[f64; 6]; 6]) -> Vec<f64> {
+    for _ in 0..100 {
+        for p in 0..6 {
+            for q in p + 1..6 {
+                if a[p][q].abs() < 1e-300 {
+                    continue;
+                }
+                let th = 0.5 * (2.0 * a[p][q]).atan2(a[q][q] - a[p][p]);
+                let (c, s) = (th.cos(), th.sin());
+                for k in 0..6 {
+                    let (akp, akq) = (a[k][p], a[k][q]);
+                    a[k][p] = c * akp - s * akq;
+                    a[k][q] = s * akp + c * akq;
+                }
+                for k in 0..6 {
+                    let (apk, aqk) = (a[p][k], a[q][k]);
+                    a[p][k] = c * apk - s * aqk;
+                    a[q][k] = s * apk + c * aqk;
+                }
+            }
+        }
+    }
+    (0..6).map(|i| a[i][i]).collect()
+}
+
+fn beam_model(elements: usize, clamped: bool) -> Model {
+    let ground = if clamped {
+        "spring clamp: a -- ground { axial = 1e12 N/m, radial = 1e12 N/m, torsion = 1e12 N*m/rad, tilt = 1e12 N*m/rad }"
+    } else {
+        ""
+    };
+    model(&format!(
+        "import materials.steel
+         drive d {{ node a {{}} node b {{}}
+         shaft s: a -- b {{ length = 1.5 m, diameter = 60 mm, material = steel, elements = {elements} }}
+         {ground} }}"
+    ))
+}
+
+/// Euler-Bernoulli bending frequencies: f = (beta L)^2 / (2 pi) sqrt(E I / (rho A L^4)).
+#[test]
+fn beams_converge_to_euler_bernoulli() {
+    let (e, rho, d, l): (f64, f64, f64, f64) = (210e9, 7850.0, 0.06, 1.5);
+    let (a, i) = (PI / 4.0 * d * d, PI / 64.0 * d.powi(4));
+    let f = |bl: f64| bl * bl / (2.0 * PI) * (e * i / (rho * a * l.powi(4))).sqrt();
+    let mut last_err = f64::INFINITY;
+    for n in [1, 2, 4, 8] {
+        // Cantilever: first bending mode, double (y and z).
+        let fr = freqs(&beam_model(n, true), DofSet::Spatial, 2);
+        let err = (fr[0] - f(1.875_104_068_711_961)).abs() / f(1.875_104_068_711_961);
+        // The stiff clamp conditions the problem (about 1e7): pairs agree to its round-off.
+        assert!(close(fr[0], fr[1], 1e-5), "bending modes come in pairs");
+        assert!(
+            err < last_err || err < 1e-5,
+            "converges: n = {n}, error {err}"
+        );
+        last_err = err;
+    }
+    assert!(last_err < 1e-5, "cantilever error {last_err}");
+    // Free-free: six rigid-body modes, then the first bending pair at beta L = 4.730.
+    let ms = modal::modes(&beam_model(16, false), DofSet::Spatial, 8).unwrap();
+    assert_eq!(ms.modes.iter().filter(|m| m.rigid_body).count(), 6);
+    assert!(
+        close(ms.modes[6].frequency, f(4.730_040_744_862_704), 1e-4),
+        "{}",
+        ms.modes[6].frequency
+    );
+}
+
+/// In the torsional set a shaft is exactly the torsional element GJ/L with consistent inertia.
+#[test]
+fn shaft_reduces_to_the_torsional_element() {
+    let m = beam_model(1, false);
+    let sys = assemble::assemble(&m, DofSet::Torsional).unwrap();
+    let (g, rho, d, l): (f64, f64, f64, f64) = (81e9, 7850.0, 0.06, 1.5);
+    let j = PI / 32.0 * d.powi(4);
+    let k = dense(2, &sys.k);
+    let mm = dense(2, &sys.m);
+    assert!(close(k[0][0], g * j / l, 1e-12) && close(k[0][1], -g * j / l, 1e-12));
+    assert!(close(mm[0][0], rho * j * l / 3.0, 1e-12) && close(mm[0][1], rho * j * l / 6.0, 1e-12));
+}
+
+fn dense(n: usize, e: &Entries) -> Vec<Vec<f64>> {
+    let mut m = vec![vec![0.0; n]; n];
+    for &(i, j, v) in &e.0 {
+        m[i][j] += v;
+    }
+    m
+}
+
+/// A model whose every kind of parameter is a design variable: inertia, mass, stiffness,
+/// damping, radius, angle, offsets, diameters, Rayleigh factors.
+fn all_kinds(b: &[f64]) -> String {
+    format!(
+        "import materials.steel
+design J = {} kg*m^2 in 1 kg*m^2 .. 10 kg*m^2
+design mass = {} kg in 10 kg .. 100 kg
+design k = {} N*m/rad in 1e4 N*m/rad .. 1e6 N*m/rad
+design c = {} N*m*s/rad in 1 N*m*s/rad .. 100 N*m*s/rad
+design r = {} m in 0.05 m .. 0.2 m
+design alpha = {} deg in 15 deg .. 25 deg
+design helix = {} deg in 0 deg .. 30 deg
+design off = {} m in 0 m .. 0.1 m
+design dia = {} m in 0.05 m .. 0.1 m
+design beta = {} s in 0 s .. 1e-3 s
+design gap = {} m in 0.3 m .. 0.5 m
+design kz = {} N/m in 1e8 N/m .. 1e10 N/m
+drive d {{
+    rigid a {{ inertia = J, mass = mass, inertia_y = 2 kg*m^2, inertia_z = 2 kg*m^2, position = (0 m, 0 m, 0 m) }}
+    rigid b {{ inertia = 3 kg*m^2, mass = 80 kg, inertia_y = 4 kg*m^2, inertia_z = 4 kg*m^2, position = (0 m, gap, 0.05 m) }}
+    rigid e {{ inertia = 1 kg*m^2, mass = 40 kg, inertia_y = 1 kg*m^2, inertia_z = 1 kg*m^2, orientation = (0 deg, 10 deg, alpha) }}
+    node f {{}}
+    spring s: a -- e {{ torsion = k, torsion_damping = c, radial = 1e8 N/m, offset_a = (off, 0.02 m, 0 m), tilt = 5e6 N*m/rad }}
+    bearing ba on a {{ radial = 2e8 N/m, axial = 1e8 N/m, tilt = 1e6 N*m/rad }}
+    bearing bb on b {{ radial = 2e8 N/m, axial = 1e8 N/m, tilt = 1e6 N*m/rad }}
+    shaft sh: e -- f {{ length = 0.8 m, diameter = dia, bore = 0.01 m, material = steel, elements = 2 }}
+    bearing bf on f {{ radial = 1e8 N/m, axial = 1e8 N/m }}
+    gear z1 on a {{ radius = r, pressure_angle = alpha, helix = helix, offset = off }}
+    gear z2 on b {{ radius = 0.3 m }}
+    mesh m: z1 -- z2 {{ stiffness = kz, damping = 1e3 N*s/m }}
+    damping rayleigh {{ alpha = 0 1/s, beta = beta }}
+}}
+modes free {{ count = 4, dofs = spatial }}",
+        b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7], b[8], b[9], b[10], b[11]
+    )
+}
+
+const NOMINAL: [f64; 12] = [
+    5.0, 50.0, 2e5, 40.0, 0.1, 20.0, 12.0, 0.04, 0.07, 2e-4, 0.4, 1e9,
+];
+
+#[test]
+fn every_matrix_derivative_matches_central_differences() {
+    let m0 = model(&all_kinds(&NOMINAL));
+    for set in DofSet::ALL {
+        let sys = assemble::assemble(&m0, set).unwrap();
+        let n = sys.len();
+        for d in 0..NOMINAL.len() {
+            let h = NOMINAL[d] * 1e-6;
+            let mut bp = NOMINAL;
+            bp[d] += h;
+            let mut bm = NOMINAL;
+            bm[d] -= h;
+            let sp = assemble::assemble(&model(&all_kinds(&bp)), set).unwrap();
+            let sm = assemble::assemble(&model(&all_kinds(&bm)), set).unwrap();
+            // The design variable in SI: degrees become radians.
+            let hsi = if d == 5 || d == 6 { h.to_radians() } else { h };
+            for (name, exact, p, mm) in [
+                ("M", &sys.dm[d], &sp.m, &sm.m),
+                ("K", &sys.dk[d], &sp.k, &sm.k),
+                ("C", &sys.dc[d], &sp.c, &sm.c),
+            ] {
+                let ex = dense(n, exact);
+                let (dp, dmn) = (dense(n, p), dense(n, mm));
+                let scale = dp.iter().flatten().fold(0.0f64, |a, v| a.max(v.abs()))
+                    / NOMINAL[d].abs().max(1e-300);
+                for i in 0..n {
+                    for j in 0..n {
+                        let fd = (dp[i][j] - dmn[i][j]) / (2.0 * hsi);
+                        let tol = 1e-6 * (fd.abs() + ex[i][j].abs()) + 1e-9 * scale.max(1.0);
+                        assert!(
+                            (ex[i][j] - fd).abs() <= tol,
+                            "{:?} d{name}/d(design {d}) [{i},{j}]: exact {} vs fd {fd}",
+                            set,
+                            ex[i][j]
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn eigenvalue_sensitivities_match_central_differences() {
+    let m0 = model(&all_kinds(&NOMINAL));
+    let base = modal::modes(&m0, DofSet::Torsional, 4).unwrap();
+    let all = modal::modes(&m0, DofSet::Torsional, usize::MAX).unwrap();
+    let top = all.modes.iter().fold(0.0f64, |a, m| a.max(m.lambda));
+    for d in 0..NOMINAL.len() {
+        // Eigenvalues carry round-off of about eps * max(lambda): a relative step of 1e-3
+        // keeps it below the O(h^2) truncation of the central difference.
+        let h = NOMINAL[d] * 1e-3;
+        let (mut bp, mut bm) = (NOMINAL, NOMINAL);
+        bp[d] += h;
+        bm[d] -= h;
+        let hsi = if d == 5 || d == 6 { h.to_radians() } else { h };
+        let lp = modal::modes(&model(&all_kinds(&bp)), DofSet::Torsional, 4).unwrap();
+        let lm = modal::modes(&model(&all_kinds(&bm)), DofSet::Torsional, 4).unwrap();
+        for (i, mode) in base.modes.iter().enumerate().filter(|(_, m)| !m.rigid_body) {
+            let fd = (lp.modes[i].lambda - lm.modes[i].lambda) / (2.0 * hsi);
+            let exact = mode.sensitivities[d].1;
+            // Round-off of each eigenvalue, about n eps max(lambda), divided by the step.
+            let noise = 100.0 * f64::EPSILON * top / hsi;
+            assert!(
+                (exact - fd).abs() <= 2e-5 * fd.abs() + noise,
+                "mode {i}, design {d}: {exact} vs {fd}"
+            );
+        }
+    }
+}
+
+/// The peers' benchmark chain (tests/data/peers_frequencies.json): its undamped low modes.
+/// The two lowest do not depend on N; the next two move with the shaft's discretization, and
+/// the peers' figures are those of N = 8.
+#[test]
+fn benchmark_chain_matches_the_peers_frequencies() {
+    let data: serde_json::Value =
+        serde_json::from_str(include_str!("data/peers_frequencies.json")).unwrap();
+    let want: Vec<f64> = data["frequencies_hz"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let tol = data["printed_digits_relative_tolerance"].as_f64().unwrap();
+    for n in [8, 64, 512] {
+        let f = freqs(&model(&drivec::generate::chain(n)), DofSet::Torsional, 5);
+        assert_eq!(f[0], 0.0, "the free chain has one rigid-body mode");
+        let k = if n == 8 { want.len() } else { 2 };
+        for (got, want) in f[1..].iter().zip(&want[..k]) {
+            assert!(close(*got, *want, tol), "N = {n}: {got} Hz vs {want} Hz");
+        }
+    }
+}
