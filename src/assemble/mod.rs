@@ -4,6 +4,7 @@
 
 mod dofs;
 pub mod elements;
+pub mod motor;
 
 pub use dofs::DofMap;
 
