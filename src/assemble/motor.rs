@@ -140,9 +140,13 @@ impl MotorMatrices {
     pub fn r_star(&self, omega_x: f64, omega_1: f64) -> Dense {
         let o = self.omega(omega_x, omega_1);
         let mut rs = self.r.clone();
-        for i in 0..self.n {
-            for j in 0..self.n {
-                rs[i][j] += (0..self.n).map(|k| o[i][k] * self.l[k][j]).sum::<f64>();
+        for (row, orow) in rs.iter_mut().zip(&o) {
+            for (j, v) in row.iter_mut().enumerate() {
+                *v += orow
+                    .iter()
+                    .zip(&self.l)
+                    .map(|(ok, lk)| ok * lk[j])
+                    .sum::<f64>();
             }
         }
         rs
