@@ -86,6 +86,8 @@ fn steady(mm: &MotorMatrices, m: &Motor, s: f64) -> (f64, f64) {
     (mm.torque(&i), (i[0] * i[0] + i[1] * i[1]).sqrt())
 }
 
+// Gaussian elimination with partial pivoting, written as index loops like the textbook.
+#[allow(clippy::needless_range_loop)]
 fn solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Vec<f64> {
     let n = b.len();
     for c in 0..n {
