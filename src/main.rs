@@ -57,6 +57,19 @@ enum Command {
         #[arg(long, value_enum, default_value_t = Color::Auto)]
         color: Color,
     },
+    /// Write M, C, K, the motors' L* and R, and every derivative as Matrix Market files, with
+    /// the DOF map as CSV.
+    Matrices {
+        file: std::path::PathBuf,
+        /// The directory to write into (created if missing).
+        #[arg(long)]
+        out: std::path::PathBuf,
+        /// DOF set (default: the drive's).
+        #[arg(long, value_enum)]
+        dofs: Option<Dofs>,
+        #[arg(long, value_enum, default_value_t = Color::Auto)]
+        color: Color,
+    },
     /// Explain a diagnostic code, such as E0301.
     Explain {
         /// The code; `drivec explain --list` lists them all.
@@ -107,6 +120,12 @@ fn main() -> ExitCode {
             emit_model,
         } => check(&files, format, dofs, color, emit_model),
         Command::Explain { code, list } => explain(code.as_deref(), list),
+        Command::Matrices {
+            file,
+            out,
+            dofs,
+            color,
+        } => matrices(&file, &out, dofs.map(dof_set), color),
         Command::Modes {
             file,
             analysis,
@@ -155,6 +174,159 @@ fn checked_model(
     let checked = elab::check_bytes(&mut db, &path.display().to_string(), &bytes, opts);
     let _ = diag::render_to(&db, &checked.diagnostics, color, &mut std::io::stderr());
     checked.model.ok_or(ExitCode::from(1))
+}
+
+/// Something that writes one output file.
+type Writer<'a> = Box<dyn Fn(&mut dyn Write) -> std::io::Result<()> + 'a>;
+
+/// Writes `name` in `dir` through a temporary file, so a reader never sees half a file.
+fn write_atomically(
+    dir: &std::path::Path,
+    name: &str,
+    f: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> std::io::Result<()> {
+    let tmp = dir.join(format!(".{name}.tmp"));
+    {
+        let mut w = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
+        f(&mut w)?;
+        w.flush()?;
+    }
+    std::fs::rename(&tmp, dir.join(name))
+}
+
+fn matrices(
+    path: &std::path::Path,
+    dir: &std::path::Path,
+    dofs: Option<DofSet>,
+    color: Color,
+) -> ExitCode {
+    use drivec::report::matrices as mm;
+    let model = match checked_model(path, &Options { dofs }, use_color(color)) {
+        Ok(m) => m,
+        Err(code) => return code,
+    };
+    let set = dofs.unwrap_or(model.dofs);
+    let sys = match drivec::assemble::assemble(&model, set) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(1);
+        }
+    };
+    let motors: Vec<_> = model
+        .motors
+        .iter()
+        .map(|m| {
+            (
+                m,
+                drivec::assemble::motor::motor_matrices(m, model.designs.len()),
+            )
+        })
+        .collect();
+    let n = sys.len();
+    let what = |m: &str| {
+        format!(
+            "{m} of drive `{}`, {} DOF set, SI units; rows and columns as in dofs.csv",
+            model.name,
+            set.name()
+        )
+    };
+    let mut files: Vec<(String, Writer<'_>)> = vec![
+        (
+            "dofs.csv".into(),
+            Box::new(|w: &mut dyn Write| mm::dof_csv(&model, &sys.dofs, w)),
+        ),
+        (
+            "M.mtx".into(),
+            Box::new(|w: &mut dyn Write| mm::matrix_market(n, &sys.m, &what("mass matrix M"), w)),
+        ),
+        (
+            "K.mtx".into(),
+            Box::new(|w: &mut dyn Write| {
+                mm::matrix_market(n, &sys.k, &what("stiffness matrix K"), w)
+            }),
+        ),
+        (
+            "C.mtx".into(),
+            Box::new(|w: &mut dyn Write| {
+                mm::matrix_market(n, &sys.c, &what("damping matrix C"), w)
+            }),
+        ),
+    ];
+    for (d, dv) in model.designs.iter().enumerate() {
+        for (m, e) in [("M", &sys.dm[d]), ("K", &sys.dk[d]), ("C", &sys.dc[d])] {
+            if e.0.iter().all(|(_, _, v)| *v == 0.0) {
+                continue;
+            }
+            let comment = what(&format!("d{m}/d{} (per {})", dv.name, dv.unit));
+            files.push((
+                format!("d{m}_d{}.mtx", dv.name),
+                Box::new(move |w: &mut dyn Write| mm::matrix_market(n, e, &comment, w)),
+            ));
+        }
+    }
+    for (m, mx) in &motors {
+        let c = |x: &str| {
+            format!(
+                "{x} of motor `{}`, currents [i_sx, i_sy, i_rx, i_ry{}], SI units",
+                m.name,
+                if mx.n == 6 { ", i_px, i_py" } else { "" }
+            )
+        };
+        files.push((
+            format!("{}_L.mtx", m.name),
+            Box::new(move |w: &mut dyn Write| mm::matrix_market_dense(&mx.l, &c("L*"), w)),
+        ));
+        let c = |x: &str| {
+            format!(
+                "{x} of motor `{}` (R* = R + Omega L*, Omega from the speeds)",
+                m.name
+            )
+        };
+        files.push((
+            format!("{}_R.mtx", m.name),
+            Box::new(move |w: &mut dyn Write| mm::matrix_market_dense(&mx.r, &c("R"), w)),
+        ));
+        for (d, dv) in model.designs.iter().enumerate() {
+            if mx.dl[d]
+                .iter()
+                .flatten()
+                .chain(mx.dr[d].iter().flatten())
+                .all(|v| *v == 0.0)
+            {
+                continue;
+            }
+            let (cl, cr) = (
+                format!("dL*/d{} of motor `{}`", dv.name, m.name),
+                format!("dR/d{} of motor `{}`", dv.name, m.name),
+            );
+            files.push((
+                format!("{}_dL_d{}.mtx", m.name, dv.name),
+                Box::new(move |w: &mut dyn Write| mm::matrix_market_dense(&mx.dl[d], &cl, w)),
+            ));
+            files.push((
+                format!("{}_dR_d{}.mtx", m.name, dv.name),
+                Box::new(move |w: &mut dyn Write| mm::matrix_market_dense(&mx.dr[d], &cr, w)),
+            ));
+        }
+    }
+    if let Err(e) = std::fs::create_dir_all(dir) {
+        eprintln!("error: cannot create {}: {e}", dir.display());
+        return ExitCode::from(2);
+    }
+    for (name, f) in &files {
+        if let Err(e) = write_atomically(dir, name, |w| f(w)) {
+            eprintln!("error: cannot write {}: {e}", dir.join(name).display());
+            return ExitCode::from(2);
+        }
+    }
+    println!(
+        "{}: wrote {} files to {} ({n} coordinates)",
+        path.display(),
+        files.len(),
+        dir.display()
+    );
+    ExitCode::SUCCESS
 }
 
 fn modes(

@@ -182,3 +182,31 @@ fn modes_command() {
     assert_eq!(p.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&p.stderr).contains("planetary set cannot be assembled yet"));
 }
+
+#[test]
+fn matrices_command_writes_matrix_market() {
+    let dir = std::env::temp_dir().join(format!("drivec-mtx-{}", std::process::id()));
+    let out = drivec(&[
+        "matrices",
+        "examples/two_inertia.drive",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let k = std::fs::read_to_string(dir.join("K.mtx")).unwrap();
+    assert!(k.starts_with("%%MatrixMarket matrix coordinate real general"));
+    let size = k.lines().find(|l| !l.starts_with('%')).unwrap();
+    assert_eq!(size, "2 2 4", "a torsional spring between two nodes");
+    assert!(dir.join("dK_dk_c.mtx").exists() && dir.join("dM_dJ_rotor.mtx").exists());
+    assert!(
+        !dir.join("dM_dk_c.mtx").exists(),
+        "zero derivatives are not written"
+    );
+    assert!(dir.join("m1_L.mtx").exists() && dir.join("dofs.csv").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}

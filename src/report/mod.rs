@@ -1,3 +1,4 @@
 //! Reports over `impl Write`: tables for people and JSON for programs. Computes no physics.
 
+pub mod matrices;
 pub mod modes;
