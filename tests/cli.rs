@@ -177,10 +177,22 @@ fn modes_command() {
             .code(),
         Some(1)
     );
-    // What cannot be assembled yet is said, with exit 1.
+    // Planetary sets in the planar DOF set.
     let p = drivec(&["modes", "examples/planetary.drive"]);
-    assert_eq!(p.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&p.stderr).contains("planetary set cannot be assembled yet"));
+    assert_eq!(
+        p.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&p.stderr)
+    );
+    assert!(String::from_utf8_lossy(&p.stdout).contains("p1.planet_bearing"));
+    // What the dense solver cannot take is said, with exit 1.
+    let big = std::env::temp_dir().join(format!("drivec-big-{}.drive", std::process::id()));
+    std::fs::write(&big, drivec::generate::chain(4100)).unwrap();
+    let b = drivec(&["modes", big.to_str().unwrap()]);
+    let _ = std::fs::remove_file(&big);
+    assert_eq!(b.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&b.stderr).contains("dense solver's limit"));
 }
 
 #[test]

@@ -151,7 +151,7 @@ drive d {
     planetary p {
         sun on b { teeth = 19 }
         ring fixed { teeth = 71 }
-        planets 3 { teeth = 26, inertia = 0.2 kg*m^2, bearing = 2e9 N/m }
+        planets 3 { teeth = 26, mass = 10 kg, inertia = 0.2 kg*m^2, bearing = 2e9 N/m }
         carrier on c
         module = 10 mm, pressure_angle = 20 deg, mesh_stiffness = 1e9 N/m
     }

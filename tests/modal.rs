@@ -379,3 +379,114 @@ fn benchmark_chain_matches_the_peers_frequencies() {
         }
     }
 }
+
+fn planetary_set(planets: usize, b: &[f64]) -> String {
+    format!(
+        "design mn = {} mm in 4 mm .. 10 mm
+design ks = {} N/m in 1e8 N/m .. 1e10 N/m
+design kb = {} N/m in 1e8 N/m .. 1e10 N/m
+design mp = {} kg in 1 kg .. 20 kg
+design alpha = {} deg in 15 deg .. 25 deg
+drive d {{
+    rigid s {{ inertia = 0.05 kg*m^2, mass = 8 kg, inertia_y = 0.03 kg*m^2, inertia_z = 0.03 kg*m^2 }}
+    rigid c {{ inertia = 0.9 kg*m^2, mass = 30 kg, inertia_y = 0.5 kg*m^2, inertia_z = 0.5 kg*m^2 }}
+    bearing bs on s {{ radial = 5e8 N/m, axial = 1e9 N/m, tilt = 1e7 N*m/rad }}
+    bearing bc on c {{ radial = 8e8 N/m, axial = 1e9 N/m, tilt = 1e7 N*m/rad }}
+    spring hold_s: s -- ground {{ torsion = 2e5 N*m/rad }}
+    spring hold_c: c -- ground {{ torsion = 9e6 N*m/rad }}
+    planetary p {{
+        sun on s {{ teeth = 24 }}
+        ring fixed {{ teeth = 84 }}
+        planets {planets} {{ teeth = 30, mass = mp, inertia = 0.08 kg*m^2, inertia_tilt = 0.05 kg*m^2, bearing = kb }}
+        carrier on c
+        module = mn, pressure_angle = alpha, mesh_stiffness = ks
+    }}
+}}",
+        b[0], b[1], b[2], b[3], b[4]
+    )
+}
+
+/// Lin and Parker's structure of planetary free vibration (tuned set, ring fixed, planar):
+/// with the sun and carrier as central members, 5 rotational modes (single), 5 translational
+/// modes (double) and 3 planet modes of multiplicity N - 3, in which the central members rest.
+#[test]
+fn planetary_free_vibration_has_the_known_structure() {
+    let nominal = [6.0, 1e9, 1e9, 5.0, 20.0];
+    let m = model(&planetary_set(6, &nominal));
+    let ms = modal::modes(&m, DofSet::Planar, usize::MAX).unwrap();
+    assert_eq!(ms.modes.len(), 3 * (6 + 2));
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    for (i, mode) in ms.modes.iter().enumerate() {
+        match groups.last_mut() {
+            Some(g) if close(mode.lambda, ms.modes[g[0]].lambda, 1e-8) => g.push(i),
+            _ => groups.push(vec![i]),
+        }
+    }
+    let count = |k: usize| groups.iter().filter(|g| g.len() == k).count();
+    assert_eq!(
+        (count(1), count(2), count(3)),
+        (5, 5, 3),
+        "multiplicities {:?}",
+        groups.iter().map(Vec::len).collect::<Vec<_>>()
+    );
+    let central: Vec<usize> = ms
+        .dofs
+        .iter()
+        .enumerate()
+        .filter(|(_, (n, _))| n.0 < 2)
+        .map(|(i, _)| i)
+        .collect();
+    for g in groups.iter().filter(|g| g.len() == 3) {
+        for &i in g {
+            let v = &ms.modes[i].shape;
+            let total: f64 = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let at_centre: f64 = central.iter().map(|&d| v[d] * v[d]).sum::<f64>().sqrt();
+            assert!(
+                at_centre < 1e-8 * total,
+                "planet mode {i}: the sun and carrier rest"
+            );
+        }
+    }
+}
+
+#[test]
+fn planetary_derivatives_match_central_differences() {
+    let nominal = [6.0, 1e9, 1e9, 5.0, 20.0];
+    for set in DofSet::ALL {
+        let sys = assemble::assemble(&model(&planetary_set(3, &nominal)), set).unwrap();
+        let n = sys.len();
+        for d in 0..nominal.len() {
+            let h = nominal[d] * 1e-4;
+            let (mut bp, mut bm) = (nominal, nominal);
+            bp[d] += h;
+            bm[d] -= h;
+            let hsi = match d {
+                0 => h * 1e-3,
+                4 => h.to_radians(),
+                _ => h,
+            };
+            let sp = assemble::assemble(&model(&planetary_set(3, &bp)), set).unwrap();
+            let sm = assemble::assemble(&model(&planetary_set(3, &bm)), set).unwrap();
+            for (name, exact, p, q) in [
+                ("M", &sys.dm[d], &sp.m, &sm.m),
+                ("K", &sys.dk[d], &sp.k, &sm.k),
+            ] {
+                let (ex, dp, dq) = (dense(n, exact), dense(n, p), dense(n, q));
+                let scale = dp.iter().flatten().fold(0.0f64, |a, v| a.max(v.abs()));
+                for i in 0..n {
+                    for j in 0..n {
+                        let fd = (dp[i][j] - dq[i][j]) / (2.0 * hsi);
+                        assert!(
+                            // Entries that cancel to round-off differ by eps * scale / step.
+                            (ex[i][j] - fd).abs()
+                                <= 1e-6 * (fd.abs() + ex[i][j].abs())
+                                    + 100.0 * f64::EPSILON * scale / hsi,
+                            "{set:?} d{name}/d(design {d}) [{i},{j}]: {} vs {fd}",
+                            ex[i][j]
+                        );
+                    }
+                }
+            }
+        }
+    }
+}

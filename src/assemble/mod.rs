@@ -5,6 +5,7 @@
 mod dofs;
 pub mod elements;
 pub mod motor;
+pub mod planetary;
 
 pub use dofs::DofMap;
 
@@ -107,11 +108,6 @@ struct Asm<'m> {
 
 /// Assembles M, K and C (Rayleigh damping plus discrete dampers) of `model` in `set`.
 pub fn assemble(model: &Model, set: DofSet) -> Result<System, AssembleError> {
-    if !model.planetaries.is_empty() {
-        return Err(AssembleError::NotYet {
-            what: "a planetary set".to_string(),
-        });
-    }
     let dofs = DofMap::new(model, set);
     let nd = model.designs.len();
     let mut a = Asm {
@@ -131,6 +127,7 @@ pub fn assemble(model: &Model, set: DofSet) -> Result<System, AssembleError> {
     a.springs();
     a.shafts();
     a.meshes();
+    a.planetaries();
     a.rayleigh();
     Ok(a.sys)
 }
@@ -367,6 +364,90 @@ impl Asm<'_> {
                         },
                     );
                     elements::mesh(p[0], &da, &db)
+                });
+            }
+        }
+    }
+
+    /// Per planet: the sun and ring meshes, the planet bearing and the planet's inertia, all at
+    /// carrier angle zero (frozen geometry).
+    fn planetaries(&mut self) {
+        let model = self.model;
+        for ps in &model.planetaries {
+            let dofs = self.sys.dofs.clone();
+            let node = |n: NodeId| dofs.node(n).to_vec();
+            let (sun, carrier) = (node(ps.sun), node(ps.carrier));
+            let ring = match ps.ring {
+                Ring::OnNode(r) => node(r),
+                Ring::Fixed => vec![None; 6],
+            };
+            let m = opt(&ps.planet_mass);
+            let it = opt(&ps.planet_inertia_tilt);
+            for (k, pl) in ps.planets.iter().enumerate() {
+                let planet = node(pl.node);
+                let tag = |what: &str| format!("{}.{what}[{}]", ps.name, k + 1);
+                let scp: Vec<Option<usize>> =
+                    [sun.clone(), carrier.clone(), planet.clone()].concat();
+                let cpr: Vec<Option<usize>> =
+                    [carrier.clone(), planet.clone(), ring.clone()].concat();
+                let cp: Vec<Option<usize>> = [carrier.clone(), planet.clone()].concat();
+                for (target, ks, kr) in [
+                    (
+                        Target::K,
+                        Some(&ps.sun_mesh_stiffness),
+                        Some(&ps.ring_mesh_stiffness),
+                    ),
+                    (
+                        Target::C,
+                        ps.mesh_damping.as_ref(),
+                        ps.mesh_damping.as_ref(),
+                    ),
+                ] {
+                    let (Some(ks), Some(kr)) = (ks, kr) else {
+                        continue;
+                    };
+                    let sp = [
+                        ks,
+                        &ps.pressure_angle,
+                        &ps.helix,
+                        &ps.sun_radius,
+                        &ps.planet_radius,
+                        &pl.angle,
+                    ];
+                    self.add(target, &tag("sun_mesh"), &sp, &scp, &planetary::sun_mesh);
+                    let rp = [
+                        kr,
+                        &ps.pressure_angle,
+                        &ps.helix,
+                        &ps.sun_radius,
+                        &ps.planet_radius,
+                        &ps.ring_radius,
+                        &pl.angle,
+                    ];
+                    self.add(target, &tag("ring_mesh"), &rp, &cpr, &planetary::ring_mesh);
+                }
+                self.add(
+                    Target::K,
+                    &tag("planet_bearing"),
+                    &[&ps.planet_bearing_stiffness],
+                    &planet,
+                    &|p| planetary::bearing(p[0]),
+                );
+                if let Some(c) = &ps.planet_bearing_damping {
+                    self.add(Target::C, &tag("planet_bearing"), &[c], &planet, &|p| {
+                        planetary::bearing(p[0])
+                    });
+                }
+                let mp = [
+                    &m,
+                    &ps.planet_inertia,
+                    &it,
+                    &ps.sun_radius,
+                    &ps.planet_radius,
+                    &pl.angle,
+                ];
+                self.add(Target::M, &tag("planet"), &mp, &cp, &|p| {
+                    planetary::planet_mass(&[p[0], p[1], p[2], p[3] + p[4], p[5]])
                 });
             }
         }

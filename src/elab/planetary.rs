@@ -403,8 +403,10 @@ impl<'a> Elab<'a> {
         let bearing_damping = self
             .num(&mut p, "bearing_damping", Dim::DAMPING, Check::NonNegative)
             .ok();
+        // Required in every DOF set: the planets' orbit adds m (r_sun + r_planet)^2 to the
+        // carrier's inertia even in the torsional model.
         let mass = self.num(&mut p, "mass", Dim::MASS, Check::Positive);
-        if self.needs(DofSet::Planar) && mass.is_absent() {
+        if mass.is_absent() {
             p.need("mass");
         }
         let inertia_tilt = self.num(&mut p, "inertia_tilt", Dim::INERTIA, Check::Positive);
