@@ -490,3 +490,74 @@ fn planetary_derivatives_match_central_differences() {
         }
     }
 }
+
+/// A stiffer and stiffer mesh tends to the rigid gear constraint: the pinion and wheel turn
+/// as one inertia `Jp + Jw (rp / rw)^2` seen from the pinion; the error falls like 1 / k_z.
+/// Internal and external pairs alike.
+#[test]
+fn stiff_mesh_converges_to_the_rigid_gear_constraint() {
+    let (j1, ks, jp, jw, rp, rw) = (2.0f64, 5e4f64, 0.05f64, 1.5f64, 0.06f64, 0.24f64);
+    let c = 20f64.to_radians().cos();
+    let jr = jp + jw * (rp / rw).powi(2);
+    let rigid = (ks * (1.0 / j1 + 1.0 / jr)).sqrt() / (2.0 * PI);
+    for kind in ["external", "internal"] {
+        let mut last = f64::INFINITY;
+        let mut errs = Vec::new();
+        for kz in [1e7, 1e8, 1e9, 1e10] {
+            let m = model(&format!(
+                "drive d {{ rigid a {{ inertia = {j1} kg*m^2 }} rigid p {{ inertia = {jp} kg*m^2 }} rigid w {{ inertia = {jw} kg*m^2 }}
+                 spring s: a -- p {{ torsion = {ks} N*m/rad }}
+                 gear zp on p {{ base_radius = {} m, pressure_angle = 20 deg }} gear zw on w {{ base_radius = {} m }}
+                 mesh m: zp -- zw {{ stiffness = {kz} N/m, kind = {kind} }} }}",
+                rp * c,
+                rw * c
+            ));
+            let f = freqs(&m, DofSet::Torsional, 2)[1];
+            let err = (f - rigid).abs() / rigid;
+            assert!(err < last, "{kind}: k_z = {kz}: error {err} does not fall");
+            last = err;
+            errs.push(err);
+        }
+        // First order in the mesh compliance: ten times stiffer, ten times closer.
+        let rate = errs[2] / errs[3];
+        assert!((rate - 10.0).abs() < 0.5, "{kind}: convergence rate {rate}");
+        assert!(last < 1e-3, "{kind}: {last}");
+    }
+}
+
+/// K and M turn with the carrier: their exact rates dK/dphi and dM/dphi against central
+/// differences of the assembly at turned carrier angles.
+#[test]
+fn carrier_angle_rates_match_central_differences() {
+    let m = model(&planetary_set(3, &[6.0, 1e9, 1e9, 5.0, 20.0]));
+    for set in [DofSet::Planar, DofSet::Spatial] {
+        let phi = 0.3;
+        let h = 1e-5;
+        let s0 = assemble::assemble_at(&m, set, &[phi]).unwrap();
+        let sp = assemble::assemble_at(&m, set, &[phi + h]).unwrap();
+        let sm = assemble::assemble_at(&m, set, &[phi - h]).unwrap();
+        let n = s0.len();
+        for (name, exact, p, q) in [
+            ("K", &s0.dk_dcarrier[0], &sp.k, &sm.k),
+            ("M", &s0.dm_dcarrier[0], &sp.m, &sm.m),
+        ] {
+            let (ex, dp, dq) = (dense(n, exact), dense(n, p), dense(n, q));
+            let scale = dp.iter().flatten().fold(0.0f64, |a, v| a.max(v.abs()));
+            let mut moved = 0;
+            for i in 0..n {
+                for j in 0..n {
+                    let fd = (dp[i][j] - dq[i][j]) / (2.0 * h);
+                    moved += usize::from(fd.abs() > 1e-6 * scale);
+                    assert!(
+                        (ex[i][j] - fd).abs()
+                            <= 1e-6 * (fd.abs() + ex[i][j].abs())
+                                + 100.0 * f64::EPSILON * scale / h,
+                        "{set:?} d{name}/dphi [{i},{j}]: {} vs {fd}",
+                        ex[i][j]
+                    );
+                }
+            }
+            assert!(moved > 0, "{set:?}: {name} depends on the carrier angle");
+        }
+    }
+}

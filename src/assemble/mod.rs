@@ -81,6 +81,10 @@ pub struct System {
     pub dc: Vec<Entries>,
     /// Stiffness by element, for strain-energy shares.
     pub stiffness_parts: Vec<Part>,
+    /// Per planetary set: dK/d(carrier angle) and dM/d(carrier angle), exact, for the
+    /// integrator's Jacobian (the planets' position angles turn with the carrier).
+    pub dk_dcarrier: Vec<Entries>,
+    pub dm_dcarrier: Vec<Entries>,
 }
 
 impl System {
@@ -104,10 +108,17 @@ enum Target {
 struct Asm<'m> {
     model: &'m Model,
     sys: System,
+    carrier: &'m [f64],
 }
 
-/// Assembles M, K and C (Rayleigh damping plus discrete dampers) of `model` in `set`.
+/// Assembles M, K and C (Rayleigh damping plus discrete dampers) of `model` in `set`, with
+/// every carrier at angle zero.
 pub fn assemble(model: &Model, set: DofSet) -> Result<System, AssembleError> {
+    assemble_at(model, set, &vec![0.0; model.planetaries.len()])
+}
+
+/// As [`assemble`], with the carrier of planetary set `i` turned by `carrier[i]` (rad).
+pub fn assemble_at(model: &Model, set: DofSet, carrier: &[f64]) -> Result<System, AssembleError> {
     let dofs = DofMap::new(model, set);
     let nd = model.designs.len();
     let mut a = Asm {
@@ -121,7 +132,10 @@ pub fn assemble(model: &Model, set: DofSet) -> Result<System, AssembleError> {
             dk: vec![Entries::default(); nd],
             dc: vec![Entries::default(); nd],
             stiffness_parts: Vec::new(),
+            dk_dcarrier: vec![Entries::default(); model.planetaries.len()],
+            dm_dcarrier: vec![Entries::default(); model.planetaries.len()],
         },
+        carrier,
     };
     a.rigids();
     a.springs();
@@ -141,6 +155,15 @@ fn designs_of(params: &[&Param]) -> Vec<DesignId> {
     d.sort();
     d.dedup();
     d
+}
+
+/// The values, with derivative 1 on parameter `k` alone.
+fn seed_one(params: &[&Param], k: usize) -> Vec<Dual> {
+    params
+        .iter()
+        .enumerate()
+        .map(|(i, p)| Dual::new(p.value, if i == k { 1.0 } else { 0.0 }))
+        .collect()
 }
 
 fn seed(params: &[&Param], d: Option<DesignId>) -> Vec<Dual> {
@@ -201,6 +224,25 @@ impl Asm<'_> {
                 element: name.to_string(),
                 entries: part,
             });
+        }
+    }
+
+    /// The derivative of an element with respect to its parameter `k` (a planet's angle),
+    /// added to `out`.
+    fn rate(
+        out: &mut Entries,
+        params: &[&Param],
+        k: usize,
+        map: &[Option<usize>],
+        f: &dyn Fn(&[Dual]) -> Vec<Vec<Dual>>,
+    ) {
+        let der = f(&seed_one(params, k));
+        for (a, row) in der.iter().enumerate() {
+            let Some(i) = map[a] else { continue };
+            for (b, v) in row.iter().enumerate() {
+                let Some(j) = map[b] else { continue };
+                out.push(i, j, v.eps);
+            }
         }
     }
 
@@ -373,7 +415,8 @@ impl Asm<'_> {
     /// carrier angle zero (frozen geometry).
     fn planetaries(&mut self) {
         let model = self.model;
-        for ps in &model.planetaries {
+        for (si, ps) in model.planetaries.iter().enumerate() {
+            let turned = self.carrier.get(si).copied().unwrap_or(0.0);
             let dofs = self.sys.dofs.clone();
             let node = |n: NodeId| dofs.node(n).to_vec();
             let (sun, carrier) = (node(ps.sun), node(ps.carrier));
@@ -385,6 +428,10 @@ impl Asm<'_> {
             let it = opt(&ps.planet_inertia_tilt);
             for (k, pl) in ps.planets.iter().enumerate() {
                 let planet = node(pl.node);
+                let psi = Param {
+                    value: pl.angle.value + turned,
+                    grad: pl.angle.grad.clone(),
+                };
                 let tag = |what: &str| format!("{}.{what}[{}]", ps.name, k + 1);
                 let scp: Vec<Option<usize>> =
                     [sun.clone(), carrier.clone(), planet.clone()].concat();
@@ -412,7 +459,7 @@ impl Asm<'_> {
                         &ps.helix,
                         &ps.sun_radius,
                         &ps.planet_radius,
-                        &pl.angle,
+                        &psi,
                     ];
                     self.add(target, &tag("sun_mesh"), &sp, &scp, &planetary::sun_mesh);
                     let rp = [
@@ -422,9 +469,14 @@ impl Asm<'_> {
                         &ps.sun_radius,
                         &ps.planet_radius,
                         &ps.ring_radius,
-                        &pl.angle,
+                        &psi,
                     ];
                     self.add(target, &tag("ring_mesh"), &rp, &cpr, &planetary::ring_mesh);
+                    if target == Target::K {
+                        let out = &mut self.sys.dk_dcarrier[si];
+                        Self::rate(out, &sp, 5, &scp, &planetary::sun_mesh);
+                        Self::rate(out, &rp, 6, &cpr, &planetary::ring_mesh);
+                    }
                 }
                 self.add(
                     Target::K,
@@ -444,11 +496,12 @@ impl Asm<'_> {
                     &it,
                     &ps.sun_radius,
                     &ps.planet_radius,
-                    &pl.angle,
+                    &psi,
                 ];
-                self.add(Target::M, &tag("planet"), &mp, &cp, &|p| {
-                    planetary::planet_mass(&[p[0], p[1], p[2], p[3] + p[4], p[5]])
-                });
+                let mass =
+                    |p: &[Dual]| planetary::planet_mass(&[p[0], p[1], p[2], p[3] + p[4], p[5]]);
+                self.add(Target::M, &tag("planet"), &mp, &cp, &mass);
+                Self::rate(&mut self.sys.dm_dcarrier[si], &mp, 5, &cp, &mass);
             }
         }
     }
