@@ -56,6 +56,10 @@ enum Command {
         format: Format,
         #[arg(long, value_enum, default_value_t = Color::Auto)]
         color: Color,
+        /// Also plot mode shapes into this SVG file (the block's `plot`, else the first
+        /// three elastic modes).
+        #[arg(long)]
+        svg: Option<std::path::PathBuf>,
     },
     /// Write M, C, K, the motors' L* and R, and every derivative as Matrix Market files, with
     /// the DOF map as CSV.
@@ -133,12 +137,14 @@ fn main() -> ExitCode {
             dofs,
             format,
             color,
+            svg,
         } => modes(
             &file,
             analysis.as_deref(),
             count,
             dofs.map(dof_set),
             format,
+            svg.as_deref(),
             color,
         ),
     }
@@ -335,6 +341,7 @@ fn modes(
     count: Option<usize>,
     dofs: Option<DofSet>,
     format: Format,
+    svg: Option<&std::path::Path>,
     color: Color,
 ) -> ExitCode {
     let opts = Options { dofs };
@@ -378,6 +385,29 @@ fn modes(
             return ExitCode::from(1);
         }
     };
+    if let Some(path) = svg {
+        let mut which: Vec<usize> = block.map(|b| b.plot.clone()).unwrap_or_default();
+        if which.is_empty() {
+            which = (1..=result.modes.len())
+                .filter(|&i| !result.modes[i - 1].rigid_body)
+                .take(3)
+                .collect();
+        }
+        let dir = path
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(std::path::Path::new("."));
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "modes.svg".into());
+        if let Err(e) = write_atomically(dir, &name, |w| {
+            drivec::report::svg::mode_shapes(&model, &result, &which, w)
+        }) {
+            eprintln!("error: cannot write {}: {e}", path.display());
+            return ExitCode::from(2);
+        }
+    }
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     let written = match format {

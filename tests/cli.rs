@@ -222,3 +222,40 @@ fn matrices_command_writes_matrix_market() {
     assert!(dir.join("m1_L.mtx").exists() && dir.join("dofs.csv").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn modes_svg_plot() {
+    let path = std::env::temp_dir().join(format!("drivec-modes-{}.svg", std::process::id()));
+    let out = drivec(&[
+        "modes",
+        "examples/chain_8.drive",
+        "--svg",
+        path.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let a = std::fs::read_to_string(&path).unwrap();
+    assert!(a.starts_with("<svg") && a.trim_end().ends_with("</svg>"));
+    assert_eq!(
+        a.matches("<polyline").count(),
+        3,
+        "the first three elastic modes"
+    );
+    assert!(a.contains("mode 2: 22.65 Hz"));
+    drivec(&[
+        "modes",
+        "examples/chain_8.drive",
+        "--svg",
+        path.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        a,
+        std::fs::read_to_string(&path).unwrap(),
+        "the same input gives the same bytes"
+    );
+    let _ = std::fs::remove_file(&path);
+}

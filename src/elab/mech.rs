@@ -55,7 +55,11 @@ impl<'a> Elab<'a> {
             })
             .collect();
         let of = |k: &'static str| blocks.clone().into_iter().filter(move |b| b.kind.name == k);
-        for b in of("rigid").chain(of("node")).collect::<Vec<_>>() {
+        // Nodes in source order, so that coordinates and plots follow the file.
+        for b in blocks
+            .iter()
+            .filter(|b| matches!(b.kind.name.as_str(), "rigid" | "node"))
+        {
             self.declare_node(b);
         }
         for b in of("rigid").collect::<Vec<_>>() {

@@ -2,3 +2,4 @@
 
 pub mod matrices;
 pub mod modes;
+pub mod svg;

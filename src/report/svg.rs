@@ -1,0 +1,117 @@
+//! Mode shapes as an SVG line plot along the drive: one line per mode, the torsional amplitude
+//! of each node (normalized to the mode's largest), nodes in model order. Plain SVG text,
+//! deterministic to the byte.
+
+use crate::modal::Modes;
+use crate::model::{Axis, Model};
+use std::fmt::Write as _;
+use std::io::{self, Write};
+
+const COLORS: [&str; 6] = [
+    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf",
+];
+
+/// Plots modes `which` (1-based) of `modes`; a mode without torsion at any node is left out.
+pub fn mode_shapes(
+    model: &Model,
+    modes: &Modes,
+    which: &[usize],
+    out: &mut dyn Write,
+) -> io::Result<()> {
+    let nodes: Vec<usize> = {
+        let mut v: Vec<usize> = modes
+            .dofs
+            .iter()
+            .filter(|(_, a)| *a == Axis::Torsion)
+            .map(|(n, _)| n.0)
+            .collect();
+        v.dedup();
+        v
+    };
+    let (w, h, left, right, top, bottom) = (900.0, 440.0, 60.0, 70.0, 30.0, 120.0);
+    let pw = w - left - right;
+    let ph = h - top - bottom;
+    let x = |i: usize| {
+        left + if nodes.len() > 1 {
+            pw * i as f64 / (nodes.len() - 1) as f64
+        } else {
+            pw / 2.0
+        }
+    };
+    let y = |v: f64| top + ph * (1.0 - v) / 2.0;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="11">"#
+    );
+    let _ = writeln!(
+        s,
+        r#"<text x="{left}" y="18" font-size="13">torsional mode shapes of drive `{}` ({} DOF set)</text>"#,
+        esc(&model.name),
+        modes.set.name()
+    );
+    let _ = writeln!(
+        s,
+        r##"<rect x="{left}" y="{top}" width="{pw}" height="{ph}" fill="none" stroke="#888"/>"##
+    );
+    let _ = writeln!(
+        s,
+        r##"<line x1="{left}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="#bbb"/>"##,
+        y(0.0),
+        left + pw,
+        y(0.0)
+    );
+    for (i, n) in nodes.iter().enumerate() {
+        let (xi, yb) = (x(i), top + ph + 8.0);
+        let _ = writeln!(
+            s,
+            r#"<text x="{xi:.1}" y="{yb:.1}" transform="rotate(60 {xi:.1} {yb:.1})">{}</text>"#,
+            esc(&model.nodes[*n].name)
+        );
+    }
+    for (k, &m) in which.iter().enumerate() {
+        let Some(mode) = modes.modes.get(m.wrapping_sub(1)) else {
+            continue;
+        };
+        let amp: Vec<f64> = nodes
+            .iter()
+            .map(|n| {
+                modes
+                    .dofs
+                    .iter()
+                    .position(|(d, a)| d.0 == *n && *a == Axis::Torsion)
+                    .map_or(0.0, |i| mode.shape[i])
+            })
+            .collect();
+        let peak = amp.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        if peak == 0.0 {
+            continue;
+        }
+        let color = COLORS[k % COLORS.len()];
+        let pts: Vec<String> = amp
+            .iter()
+            .enumerate()
+            .map(|(i, v)| format!("{:.1},{:.1}", x(i), y(v / peak)))
+            .collect();
+        let _ = writeln!(
+            s,
+            r#"<polyline fill="none" stroke="{color}" stroke-width="1.8" points="{}"/>"#,
+            pts.join(" ")
+        );
+        let ly = top + 14.0 + 14.0 * k as f64;
+        let _ = writeln!(
+            s,
+            r#"<text x="{:.1}" y="{ly:.1}" fill="{color}">mode {m}: {:.2} Hz</text>"#,
+            left + pw - 150.0,
+            mode.frequency
+        );
+    }
+    let _ = writeln!(s, "</svg>");
+    out.write_all(s.as_bytes())
+}
+
+fn esc(t: &str) -> String {
+    t.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
