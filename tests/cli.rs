@@ -186,13 +186,22 @@ fn modes_command() {
         String::from_utf8_lossy(&p.stderr)
     );
     assert!(String::from_utf8_lossy(&p.stdout).contains("p1.planet_bearing"));
-    // What the dense solver cannot take is said, with exit 1.
+    // A large model goes to the sparse solver; too many of its modes would need the dense
+    // one, which says so, with exit 1.
     let big = std::env::temp_dir().join(format!("drivec-big-{}.drive", std::process::id()));
-    std::fs::write(&big, drivec::generate::chain(4100)).unwrap();
-    let b = drivec(&["modes", big.to_str().unwrap()]);
+    std::fs::write(&big, drivec::generate::chain(6100)).unwrap();
+    let b = drivec(&["modes", "--count", "4", big.to_str().unwrap()]);
+    assert_eq!(
+        b.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&b.stderr)
+    );
+    assert!(String::from_utf8_lossy(&b.stdout).contains(" 22.6"));
+    let t = drivec(&["modes", "--count", "3000", big.to_str().unwrap()]);
     let _ = std::fs::remove_file(&big);
-    assert_eq!(b.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&b.stderr).contains("dense solver's limit"));
+    assert_eq!(t.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&t.stderr).contains("dense solver's limit"));
 }
 
 #[test]

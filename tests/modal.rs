@@ -561,3 +561,53 @@ fn carrier_angle_rates_match_central_differences() {
         }
     }
 }
+
+/// The sparse shift-invert solver agrees with the dense one, rigid-body modes included.
+#[test]
+fn sparse_and_dense_solvers_agree() {
+    // The chain has inertias only: torsional. The other model has every element, in space too.
+    for (text, sets) in [
+        (drivec::generate::chain(300), vec![DofSet::Torsional]),
+        (
+            all_kinds(&NOMINAL),
+            vec![DofSet::Torsional, DofSet::Planar, DofSet::Spatial],
+        ),
+    ] {
+        let m = model(&text);
+        for set in sets {
+            let sys = assemble::assemble(&m, set).unwrap();
+            let count = 8.min(sys.len() / 3);
+            let d = modal::solve_with(&sys, count, modal::Method::Dense).unwrap();
+            let s = modal::solve_with(&sys, count, modal::Method::Sparse).unwrap();
+            for (a, b) in d.modes.iter().zip(&s.modes) {
+                assert_eq!(
+                    a.rigid_body, b.rigid_body,
+                    "{set:?}: dense {} {} sparse {} {}",
+                    a.lambda, a.frequency, b.lambda, b.frequency
+                );
+                assert!(
+                    close(b.frequency, a.frequency, 1e-8) || (a.rigid_body && b.rigid_body),
+                    "{set:?}: {} vs {}",
+                    b.frequency,
+                    a.frequency
+                );
+                // The same mode up to sign: |v_a . M v_b| = 1 (distinct frequencies only).
+                let dot: f64 = sys
+                    .m
+                    .0
+                    .iter()
+                    .map(|&(i, j, v)| a.shape[i] * v * b.shape[j])
+                    .sum();
+                if !a.rigid_body
+                    && d.modes
+                        .iter()
+                        .filter(|o| close(o.frequency, a.frequency, 1e-6))
+                        .count()
+                        == 1
+                {
+                    assert!(close(dot.abs(), 1.0, 1e-6), "{set:?}: mode overlap {dot}");
+                }
+            }
+        }
+    }
+}

@@ -2,10 +2,13 @@
 //! eigenvalue sensitivities `d lambda / d b = v^T (dK/db - lambda dM/db) v` of mass-normalized
 //! modes, and the share of strain energy per element and of kinetic energy per node.
 //!
-//! Method: dense. `M = L L^T` (Cholesky), `A = L^-1 K L^-T`, symmetric eigen-decomposition,
-//! `v = L^-T y`. It is exact and robust for the models drives are built of (hundreds to a few
-//! thousand coordinates); above [`DENSE_LIMIT`] coordinates the sparse shift-invert solver is
-//! needed, which this version does not have yet, and says so.
+//! Methods: up to [`DENSE_LIMIT`] coordinates, or when most modes are wanted, dense:
+//! `M = L L^T` (Cholesky), `A = L^-1 K L^-T`, symmetric eigen-decomposition, `v = L^-T y`;
+//! exact and robust for the models drives are built of. Above, sparse shift-invert Lanczos
+//! ([`lanczos`]): one sparse Cholesky factorization of `K - sigma M`, cost linear in the
+//! coordinates for a banded drive.
+
+mod lanczos;
 
 use crate::assemble::{self, AssembleError, System};
 use crate::model::{Axis, DesignId, DofSet, Model, NodeId};
@@ -13,7 +16,19 @@ use faer::{Mat, Side};
 use std::fmt;
 
 /// Largest system solved densely (a dense n x n eigenproblem costs about n^3).
-pub const DENSE_LIMIT: usize = 4000;
+pub const DENSE_LIMIT: usize = 1500;
+
+/// Largest system solved densely when most of its modes are wanted.
+const DENSE_MAX: usize = 6000;
+
+/// How to solve the eigenproblem.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// Dense below [`DENSE_LIMIT`] or when most modes are wanted, sparse above.
+    Auto,
+    Dense,
+    Sparse,
+}
 
 #[derive(Clone, Debug)]
 pub struct Mode {
@@ -64,7 +79,7 @@ impl fmt::Display for ModalError {
             ),
             ModalError::TooLarge { dofs } => write!(
                 f,
-                "{dofs} coordinates is above the dense solver's limit of {DENSE_LIMIT}; the sparse solver is not built yet"
+                "{dofs} coordinates is above the dense solver's limit of {DENSE_MAX}; ask for fewer modes (at most a third) to use the sparse solver"
             ),
             ModalError::Eigen(e) => write!(f, "the eigensolver failed: {e}"),
         }
@@ -95,9 +110,38 @@ pub fn modes(model: &Model, set: DofSet, count: usize) -> Result<Modes, ModalErr
 
 /// The lowest `count` modes of an assembled system.
 pub fn solve(sys: &System, count: usize) -> Result<Modes, ModalError> {
+    solve_with(sys, count, Method::Auto)
+}
+
+pub fn solve_with(sys: &System, count: usize, method: Method) -> Result<Modes, ModalError> {
     let n = sys.len();
-    if n > DENSE_LIMIT {
+    let count = count.min(n);
+    let use_dense = match method {
+        Method::Dense => true,
+        Method::Sparse => false,
+        Method::Auto => n <= DENSE_LIMIT || 3 * count >= n,
+    };
+    if use_dense && n > DENSE_MAX {
         return Err(ModalError::TooLarge { dofs: n });
+    }
+    if !use_dense {
+        let pairs = lanczos::lowest(n, &sys.k, &sys.m, count)?;
+        let modes = pairs
+            .into_iter()
+            .map(|(l, v)| {
+                // Shift-invert leaves a rigid-body mode at the accuracy of solves with the
+                // ill-conditioned K - sigma M of a stiff drive: up to about 1e-2 1/s^2 (0.016 Hz)
+                // at 10,000 coordinates. No drive has an elastic mode that low, so below it a
+                // mode is reported as rigid-body, with the frequency as computed.
+                let rigid = l.abs() <= 1e-2;
+                describe(sys, l, rigid, v)
+            })
+            .collect();
+        return Ok(Modes {
+            set: sys.dofs.set,
+            dofs: sys.dofs.dofs.clone(),
+            modes,
+        });
     }
     let m = dense(n, &sys.m);
     let k = dense(n, &sys.k);
