@@ -75,17 +75,8 @@ impl<'a> Elab<'a> {
         let module = self.num(&mut p, "module", Dim::LENGTH, Check::Positive);
         let radius = self.num(&mut p, "radius", Dim::LENGTH, Check::Positive);
         let base = self.num(&mut p, "base_radius", Dim::LENGTH, Check::Positive);
-        let alpha = self
-            .num(
-                &mut p,
-                "pressure_angle",
-                Dim::ANGLE,
-                Check::Open(0.0, PI / 4.0),
-            )
-            .ok();
-        let beta = self
-            .num(&mut p, "helix", Dim::ANGLE, Check::HalfOpen(0.0, PI / 2.0))
-            .ok();
+        let (alpha, beta) = self.gear_angles(&mut p);
+        let (alpha, beta) = (alpha.ok(), beta.ok());
         let width = self.num(&mut p, "width", Dim::LENGTH, Check::Positive).ok();
         let offset = self.num(&mut p, "offset", Dim::LENGTH, Check::Any).ok();
         let given = [
@@ -158,6 +149,13 @@ impl<'a> Elab<'a> {
         });
     }
 
+    /// The normal pressure angle, in (0, 45) deg, and the helix angle, in [0, 90) deg.
+    pub(crate) fn gear_angles(&mut self, p: &mut Props<'a>) -> (Got<Param>, Got<Param>) {
+        let alpha = self.num(p, "pressure_angle", Dim::ANGLE, Check::Open(0.0, PI / 4.0));
+        let beta = self.num(p, "helix", Dim::ANGLE, Check::HalfOpen(0.0, PI / 2.0));
+        (alpha, beta)
+    }
+
     /// After the meshes have given every gear its pair's angles: gears still without a size.
     pub(crate) fn unsized_gears(&mut self) {
         for i in 0..self.m.gears.len() {
@@ -223,13 +221,7 @@ impl<'a> Elab<'a> {
             Got::Ok("right") => Turning::Right,
             _ => Turning::Left,
         };
-        let alpha = self.num(
-            &mut p,
-            "pressure_angle",
-            Dim::ANGLE,
-            Check::Open(0.0, PI / 4.0),
-        );
-        let beta = self.num(&mut p, "helix", Dim::ANGLE, Check::HalfOpen(0.0, PI / 2.0));
+        let (alpha, beta) = self.gear_angles(&mut p);
         let angle = self.num(&mut p, "angle", Dim::ANGLE, Check::Any).ok();
         let (Some(ga), Some(gb)) = (ga, gb) else {
             self.finish(p);

@@ -177,6 +177,30 @@ impl<'a> Elab<'a> {
         self.add_node(n.name.clone(), origin, n.span);
     }
 
+    /// Reports an element whose two ends are the same node (E0413); true if so.
+    pub(crate) fn self_loop(
+        &mut self,
+        b: &ast::Block,
+        a: Option<NodeId>,
+        c: Option<NodeId>,
+        x: &ast::Path,
+        y: &ast::Path,
+        help: &str,
+    ) -> bool {
+        if a.is_none() || a != c {
+            return false;
+        }
+        self.err(
+            Diagnostic::error(
+                "E0413",
+                format!("{} connects `{}` to itself", Self::owner(b), x.text()),
+            )
+            .primary(x.span.to(y.span), "both ends are the same node")
+            .help(help),
+        );
+        true
+    }
+
     pub(crate) fn need_body(&mut self, b: &ast::Block) -> bool {
         if b.body.is_some() {
             return true;

@@ -85,13 +85,7 @@ impl<'a> Elab<'a> {
         let module = self
             .num(&mut p, "module", Dim::LENGTH, Check::Positive)
             .ok();
-        let alpha = self.num(
-            &mut p,
-            "pressure_angle",
-            Dim::ANGLE,
-            Check::Open(0.0, PI / 4.0),
-        );
-        let beta = self.num(&mut p, "helix", Dim::ANGLE, Check::HalfOpen(0.0, PI / 2.0));
+        let (alpha, beta) = self.gear_angles(&mut p);
         let both = self.num(&mut p, "mesh_stiffness", Dim::STIFFNESS, Check::Positive);
         let ks = self.num(
             &mut p,

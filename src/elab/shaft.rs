@@ -138,18 +138,8 @@ impl<'a> Elab<'a> {
         self.shaft_ends.insert(y.text());
         let na = self.node_of_path(x, 0, &role);
         let nb = self.node_of_path(y, 0, &role);
-        if let (Some(a), Some(bn)) = (na, nb) {
-            if a == bn {
-                self.err(
-                    Diagnostic::error(
-                        "E0413",
-                        format!("{} connects `{}` to itself", Self::owner(b), x.text()),
-                    )
-                    .primary(x.span.to(y.span), "both ends are the same node")
-                    .help("a shaft joins two different nodes"),
-                );
-                return;
-            }
+        if self.self_loop(b, na, nb, x, y, "a shaft joins two different nodes") {
+            return;
         }
         let mut p = self.block_props(b, SHAFT_KEYS, &[]);
         let length = self.num(&mut p, "length", Dim::LENGTH, Check::Positive);

@@ -122,18 +122,15 @@ impl<'a> Elab<'a> {
             } else {
                 Some(self.node_of_path(y, 0, &role))
             };
-            if let (Some(a), Some(Some(bn))) = (a, other) {
-                if a == bn {
-                    self.err(
-                        Diagnostic::error(
-                            "E0413",
-                            format!("{} connects `{}` to itself", Self::owner(b), x.text()),
-                        )
-                        .primary(x.span.to(y.span), "both ends are the same node")
-                        .help("connect two different nodes, or a node to `ground`"),
-                    );
-                    return;
-                }
+            if self.self_loop(
+                b,
+                a,
+                other.flatten(),
+                x,
+                y,
+                "connect two different nodes, or a node to `ground`",
+            ) {
+                return;
             }
             (a, other)
         };
