@@ -70,7 +70,9 @@ pub fn chain(n: usize) -> String {
         s,
         "//! regenerate with `cargo run --example chain -- {n} > examples/chain_{n}.drive`."
     );
-    s.push_str("//! Source: the peers' README.md and model.json (copy: tests/data/peers_model.json).\n");
+    s.push_str(
+        "//! Source: the peers' README.md and model.json (copy: tests/data/peers_model.json).\n",
+    );
     s.push_str("//! A 315 kW, 690 V, 50 Hz, 4-pole double-cage induction motor started direct-on-line drives\n");
     s.push_str("//! rotor (J0) -- safety shaft (k_s) -- hub (J1) -- N shaft segments (N * 8e6 N*m/rad) with\n");
     s.push_str("//! N lumps of 2/N kg*m^2 -- pinion (r1 = 0.1 m) / wheel (r2 = 0.5 m) mesh (k_z) -- wheel --\n");
