@@ -115,8 +115,9 @@ impl Sink {
         self.diags.iter().any(Diagnostic::is_error)
     }
 
-    pub fn last_mut(&mut self) -> Option<&mut Diagnostic> {
-        self.diags.last_mut()
+    /// Moves another sink's diagnostics into this one.
+    pub fn append(&mut self, mut other: Sink) {
+        self.diags.append(&mut other.diags);
     }
 
     pub fn diagnostics(&self) -> &[Diagnostic] {

@@ -1,24 +1,10 @@
 //! The elaborated model: SI values, resolved references, design-variable bindings and their
 //! exact derivatives (checked against central finite differences of the elaboration itself).
 
-use drivec::elab::{self, Checked, Options};
+mod common;
+use common::{check_text, model};
+
 use drivec::model::*;
-use drivec::source::SourceDb;
-
-fn check_text(text: &str) -> (SourceDb, Checked) {
-    let mut db = SourceDb::new();
-    let id = db.add("test.drive", text.to_string());
-    let c = elab::check(&mut db, id, &Options::default());
-    (db, c)
-}
-
-fn model(text: &str) -> Model {
-    let (db, c) = check_text(text);
-    match c.model {
-        Some(m) => m,
-        None => panic!("{}", drivec::diag::render_plain(&db, &c.diagnostics)),
-    }
-}
 
 const TWO_INERTIA: &str = r#"
 import materials.steel

@@ -121,17 +121,24 @@ fn keywords_are_not_names() {
 
 #[test]
 fn comments_and_docs() {
-    assert!(matches_rule(
-        Rule::file,
-        "// a comment\n/* block\n comment */\n"
-    ));
-    assert!(matches_rule(
-        Rule::file,
-        "//! file doc\n/// doc\nconst a = 1\n"
-    ));
-    // A doc comment is not a division: `dofs = torsional` then a documented element.
-    assert!(matches_rule(
-        Rule::file,
-        "drive d {\n dofs = torsional\n /// doc\n rigid r { inertia = 1 kg*m^2 }\n}\n"
-    ));
+    // `file` always matches (its recovery rules swallow anything), so these parse and count
+    // the syntax errors instead.
+    for ok in [
+        "// a comment\n/* block\n comment */\n",
+        "//! file doc\n/// doc\nconst a = 1\n",
+        // A doc comment is not a division: `dofs = torsional` then a documented element.
+        "drive d {\n dofs = torsional\n /// doc\n rigid r { inertia = 1 kg*m^2 }\n}\n",
+    ] {
+        assert_eq!(syntax_errors(ok), 0, "{ok}");
+    }
+    assert_eq!(syntax_errors("/* never closed\nconst a = 1\n"), 1);
+    assert_eq!(syntax_errors("drive d {\n /// dangling\n}\n"), 1);
+}
+
+fn syntax_errors(text: &str) -> usize {
+    let mut db = drivec::source::SourceDb::new();
+    let id = db.add("t.drive", text.to_string());
+    let mut sink = drivec::diag::Sink::new();
+    drivec::syntax::parse(&db, id, &mut sink);
+    sink.error_count()
 }

@@ -1,22 +1,13 @@
 //! Assembly and modes against closed forms, and every matrix derivative against central
 //! finite differences of the whole elaboration and assembly.
 
-use drivec::assemble::{self, Entries};
-use drivec::elab::{self, Options};
+mod common;
+use common::{dense, model};
+
+use drivec::assemble::{self};
 use drivec::modal;
 use drivec::model::*;
-use drivec::source::SourceDb;
 use std::f64::consts::PI;
-
-fn model(text: &str) -> Model {
-    let mut db = SourceDb::new();
-    let id = db.add("t.drive", text.to_string());
-    let c = elab::check(&mut db, id, &Options::default());
-    match c.model {
-        Some(m) => m,
-        None => panic!("{}", drivec::diag::render_plain(&db, &c.diagnostics)),
-    }
-}
 
 fn freqs(m: &Model, set: DofSet, count: usize) -> Vec<f64> {
     modal::modes(m, set, count)
@@ -236,14 +227,6 @@ fn shaft_reduces_to_the_torsional_element() {
     assert!(close(mm[0][0], rho * j * l / 3.0, 1e-12) && close(mm[0][1], rho * j * l / 6.0, 1e-12));
 }
 
-fn dense(n: usize, e: &Entries) -> Vec<Vec<f64>> {
-    let mut m = vec![vec![0.0; n]; n];
-    for &(i, j, v) in &e.0 {
-        m[i][j] += v;
-    }
-    m
-}
-
 /// A model whose every kind of parameter is a design variable: inertia, mass, stiffness,
 /// damping, radius, angle, offsets, diameters, Rayleigh factors.
 fn all_kinds(b: &[f64]) -> String {
@@ -329,31 +312,63 @@ fn every_matrix_derivative_matches_central_differences() {
 
 #[test]
 fn eigenvalue_sensitivities_match_central_differences() {
-    let m0 = model(&all_kinds(&NOMINAL));
-    let base = modal::modes(&m0, DofSet::Torsional, 4).unwrap();
-    let all = modal::modes(&m0, DofSet::Torsional, usize::MAX).unwrap();
-    let top = all.modes.iter().fold(0.0f64, |a, m| a.max(m.lambda));
-    for d in 0..NOMINAL.len() {
-        // Eigenvalues carry round-off of about eps * max(lambda): a relative step of 1e-3
-        // keeps it below the O(h^2) truncation of the central difference.
-        let h = NOMINAL[d] * 1e-3;
-        let (mut bp, mut bm) = (NOMINAL, NOMINAL);
+    // A well-conditioned drive (max lambda / min lambda about 1e3): the round-off of the
+    // eigenvalues stays far below the differences, so the comparison is tight for every
+    // design variable. The stiff all-kinds model above checks the matrices themselves.
+    const B0: [f64; 7] = [2.0, 1e5, 0.1, 20.0, 12.0, 1e8, 0.05];
+    let text = |b: &[f64; 7]| {
+        format!(
+            "import materials.steel
+design J = {} kg*m^2 in 1 kg*m^2 .. 5 kg*m^2
+design k = {} N*m/rad in 1e4 N*m/rad .. 1e6 N*m/rad
+design r = {} m in 0.05 m .. 0.2 m
+design alpha = {} deg in 15 deg .. 25 deg
+design helix = {} deg in 0 deg .. 30 deg
+design kz = {} N/m in 1e7 N/m .. 1e9 N/m
+design dia = {} m in 0.03 m .. 0.08 m
+drive d {{
+    rigid a {{ inertia = J }} rigid b {{ inertia = 3 kg*m^2 }} rigid c {{ inertia = 8 kg*m^2 }} rigid e {{ inertia = 2 kg*m^2 }}
+    spring s: a -- b {{ torsion = k }}
+    gear z1 on b {{ radius = r, pressure_angle = alpha, helix = helix }} gear z2 on c {{ radius = 0.3 m }}
+    mesh m: z1 -- z2 {{ stiffness = kz }}
+    shaft sh: c -- e {{ length = 1 m, diameter = dia, material = steel }}
+}}",
+            b[0], b[1], b[2], b[3], b[4], b[5], b[6]
+        )
+    };
+    let base = modal::modes(&model(&text(&B0)), DofSet::Torsional, usize::MAX).unwrap();
+    let top = base.modes.iter().fold(0.0f64, |a, m| a.max(m.lambda));
+    let mut compared = 0;
+    for d in 0..B0.len() {
+        let h = B0[d] * 1e-4;
+        let (mut bp, mut bm) = (B0, B0);
         bp[d] += h;
         bm[d] -= h;
-        let hsi = if d == 5 || d == 6 { h.to_radians() } else { h };
-        let lp = modal::modes(&model(&all_kinds(&bp)), DofSet::Torsional, 4).unwrap();
-        let lm = modal::modes(&model(&all_kinds(&bm)), DofSet::Torsional, 4).unwrap();
+        let hsi = if d == 3 || d == 4 { h.to_radians() } else { h };
+        let lp = modal::modes(&model(&text(&bp)), DofSet::Torsional, usize::MAX).unwrap();
+        let lm = modal::modes(&model(&text(&bm)), DofSet::Torsional, usize::MAX).unwrap();
+        // Round-off of each eigenvalue, about n eps max(lambda), divided by the step.
+        let noise = 100.0 * f64::EPSILON * top / hsi;
         for (i, mode) in base.modes.iter().enumerate().filter(|(_, m)| !m.rigid_body) {
             let fd = (lp.modes[i].lambda - lm.modes[i].lambda) / (2.0 * hsi);
             let exact = mode.sensitivities[d].1;
-            // Round-off of each eigenvalue, about n eps max(lambda), divided by the step.
-            let noise = 100.0 * f64::EPSILON * top / hsi;
             assert!(
-                (exact - fd).abs() <= 2e-5 * fd.abs() + noise,
+                (exact - fd).abs() <= 1e-6 * fd.abs() + noise,
                 "mode {i}, design {d}: {exact} vs {fd}"
             );
+            if fd != 0.0 {
+                assert!(
+                    noise < 1e-4 * fd.abs(),
+                    "mode {i}, design {d}: the allowance {noise} would hide an error"
+                );
+                compared += 1;
+            }
         }
     }
+    assert!(
+        compared >= 15,
+        "only {compared} nonzero sensitivities compared"
+    );
 }
 
 /// The peers' benchmark chain (tests/data/peers_frequencies.json): its undamped low modes.

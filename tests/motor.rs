@@ -1,21 +1,12 @@
 //! The motor's electrical matrices against the steady-state equivalent circuit, the peers'
 //! rated point (tests/data/peers_model.json), and their derivatives against finite differences.
 
-use drivec::assemble::motor::{motor_matrices, MotorMatrices};
-use drivec::elab::{self, Options};
-use drivec::model::*;
-use drivec::source::SourceDb;
-use std::f64::consts::PI;
+mod common;
+use common::model;
 
-fn model(text: &str) -> Model {
-    let mut db = SourceDb::new();
-    let id = db.add("t.drive", text.to_string());
-    let c = elab::check(&mut db, id, &Options::default());
-    match c.model {
-        Some(m) => m,
-        None => panic!("{}", drivec::diag::render_plain(&db, &c.diagnostics)),
-    }
-}
+use drivec::assemble::motor::{motor_matrices, MotorMatrices};
+use drivec::model::*;
+use std::f64::consts::PI;
 
 #[derive(Clone, Copy, Debug)]
 struct C(f64, f64);

@@ -267,8 +267,13 @@ pub fn mesh<T: Scalar>(k: T, da: &[T; 6], db: &[T; 6]) -> Vec<Vec<T>> {
         v[i] = da[i];
         v[6 + i] = -db[i];
     }
-    (0..12)
-        .map(|i| (0..12).map(|j| k * v[i] * v[j]).collect())
+    outer(k, &v)
+}
+
+/// `k w w^T`: the stiffness of a deflection `w . q`.
+pub fn outer<T: Scalar>(k: T, w: &[T]) -> Vec<Vec<T>> {
+    w.iter()
+        .map(|a| w.iter().map(|b| k * *a * *b).collect())
         .collect()
 }
 

@@ -157,6 +157,18 @@ fn designs_of(params: &[&Param]) -> Vec<DesignId> {
     d
 }
 
+/// Adds an element matrix to `out` through `map` (the global index of each local row; `None`
+/// for coordinates the DOF set does not keep), taking the value or the derivative part.
+fn scatter(out: &mut Entries, mat: &[Vec<Dual>], map: &[Option<usize>], part: fn(&Dual) -> f64) {
+    for (a, row) in mat.iter().enumerate() {
+        let Some(i) = map[a] else { continue };
+        for (b, v) in row.iter().enumerate() {
+            let Some(j) = map[b] else { continue };
+            out.push(i, j, part(v));
+        }
+    }
+}
+
 /// The values, with derivative 1 on parameter `k` alone.
 fn seed_one(params: &[&Param], k: usize) -> Vec<Dual> {
     params
@@ -189,29 +201,15 @@ impl Asm<'_> {
         map: &[Option<usize>],
         f: &dyn Fn(&[Dual]) -> Vec<Vec<Dual>>,
     ) {
-        let vals = f(&seed(params, None));
         let mut part = Entries::default();
-        for (a, row) in vals.iter().enumerate() {
-            let Some(i) = map[a] else { continue };
-            for (b, v) in row.iter().enumerate() {
-                let Some(j) = map[b] else { continue };
-                part.push(i, j, v.re);
-            }
-        }
+        scatter(&mut part, &f(&seed(params, None)), map, |v| v.re);
         for d in designs_of(params) {
-            let der = f(&seed(params, Some(d)));
             let out = match target {
                 Target::M => &mut self.sys.dm[d.0],
                 Target::K => &mut self.sys.dk[d.0],
                 Target::C => &mut self.sys.dc[d.0],
             };
-            for (a, row) in der.iter().enumerate() {
-                let Some(i) = map[a] else { continue };
-                for (b, v) in row.iter().enumerate() {
-                    let Some(j) = map[b] else { continue };
-                    out.push(i, j, v.eps);
-                }
-            }
+            scatter(out, &f(&seed(params, Some(d))), map, |v| v.eps);
         }
         let whole = match target {
             Target::M => &mut self.sys.m,
@@ -236,14 +234,7 @@ impl Asm<'_> {
         map: &[Option<usize>],
         f: &dyn Fn(&[Dual]) -> Vec<Vec<Dual>>,
     ) {
-        let der = f(&seed_one(params, k));
-        for (a, row) in der.iter().enumerate() {
-            let Some(i) = map[a] else { continue };
-            for (b, v) in row.iter().enumerate() {
-                let Some(j) = map[b] else { continue };
-                out.push(i, j, v.eps);
-            }
-        }
+        scatter(out, &f(&seed_one(params, k)), map, |v| v.eps);
     }
 
     fn two(&self, a: NodeId, b: Option<NodeId>) -> Vec<Option<usize>> {
@@ -511,23 +502,29 @@ impl Asm<'_> {
     fn rayleigh(&mut self) {
         let Some(r) = &self.model.damping else { return };
         let (al, be) = (r.alpha.value, r.beta.value);
-        let sys = &mut self.sys;
+        let System {
+            m,
+            k,
+            c,
+            dm,
+            dk,
+            dc,
+            ..
+        } = &mut self.sys;
         let add = |c: &mut Entries, src: &Entries, f: f64| {
             if f != 0.0 {
                 c.0.extend(src.0.iter().map(|&(i, j, v)| (i, j, f * v)));
             }
         };
-        for d in 0..sys.dm.len() {
+        for (d, dcd) in dc.iter_mut().enumerate() {
             let id = DesignId(d);
-            let (dm, dk) = (sys.dm[d].clone(), sys.dk[d].clone());
-            add(&mut sys.dc[d], &dm, al);
-            add(&mut sys.dc[d], &dk, be);
-            add(&mut sys.dc[d], &sys.m, r.alpha.derivative(id));
-            add(&mut sys.dc[d], &sys.k, r.beta.derivative(id));
+            add(dcd, &dm[d], al);
+            add(dcd, &dk[d], be);
+            add(dcd, m, r.alpha.derivative(id));
+            add(dcd, k, r.beta.derivative(id));
         }
-        let (m, k) = (sys.m.clone(), sys.k.clone());
-        add(&mut sys.c, &m, al);
-        add(&mut sys.c, &k, be);
+        add(c, m, al);
+        add(c, k, be);
     }
 }
 

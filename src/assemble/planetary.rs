@@ -6,7 +6,7 @@
 //! the pin, plus the planet's. The planet at position angle `psi` (from +y towards +z, at
 //! carrier angle zero) sits at radius `r_sun + r_planet` in direction `(0, cos psi, sin psi)`.
 
-use super::elements::{mesh_delta, MeshSide};
+use super::elements::{mesh_delta, outer, MeshSide};
 use crate::ad::Scalar;
 
 /// The rotation about x by `psi`: planet (turning) axes to global axes.
@@ -50,12 +50,6 @@ fn through_planet<T: Scalar>(delta: &[T; 6], psi: T, arm: T) -> ([T; 6], [T; 6])
         [dt[0], dt[1], dt[2], m[0], m[1], m[2]],
         [pt[0], pt[1], pt[2], pr[0], pr[1], pr[2]],
     )
-}
-
-fn outer<T: Scalar>(k: T, w: &[T]) -> Vec<Vec<T>> {
-    w.iter()
-        .map(|a| w.iter().map(|b| k * *a * *b).collect())
-        .collect()
 }
 
 /// Sun-planet mesh, 18 x 18 over (sun, carrier, planet). `p`: stiffness, pressure angle,

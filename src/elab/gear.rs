@@ -50,25 +50,12 @@ impl<'a> Elab<'a> {
         if !self.need_body(b) {
             return;
         }
-        let node = match &b.header {
-            Some(ast::Header::On(n)) => {
-                let role = format!("the node of {}", Self::owner(b));
-                self.node_of_path(n, 0, &role)
-            }
-            _ => {
-                self.err(
-                    Diagnostic::error(
-                        "E0414",
-                        format!("{} must say which node it sits on", Self::owner(b)),
-                    )
-                    .primary(
-                        b.name.as_ref().map_or(b.kind.span, |n| n.span),
-                        "expected `on NODE`",
-                    )
-                    .help("write `gear NAME on NODE { teeth = ..., module = ... }`"),
-                );
-                return;
-            }
+        let Ok(node) = self.attached(
+            b,
+            "sits on",
+            "gear NAME on NODE { teeth = ..., module = ... }",
+        ) else {
+            return;
         };
         let mut p = self.block_props(b, GEAR_KEYS, &[]);
         let teeth = self.int(&mut p, "teeth", 3);

@@ -26,16 +26,8 @@ impl<'a> Elab<'a> {
     pub(crate) fn load(&mut self, b: &'a ast::Block) {
         let owner = Self::owner(b);
         let span = b.name.as_ref().map_or(b.kind.span, |n| n.span);
-        let node = match &b.header {
-            Some(ast::Header::On(n)) => self.node_of_path(n, 0, &format!("the node of {owner}")),
-            _ => {
-                self.err(
-                    Diagnostic::error("E0414", format!("{owner} must say which node it acts on"))
-                        .primary(span, "expected `on NODE`")
-                        .help("write `load NAME on NODE { torque = ... }`"),
-                );
-                return;
-            }
+        let Ok(node) = self.attached(b, "acts on", "load NAME on NODE { torque = ... }") else {
+            return;
         };
         if b.body.is_none() {
             return;

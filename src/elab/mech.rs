@@ -177,6 +177,36 @@ impl<'a> Elab<'a> {
         self.add_node(n.name.clone(), origin, n.span);
     }
 
+    /// The node of `kind NAME on NODE`: `Err` (reported) without the `on` header, `Ok(None)`
+    /// when the node does not resolve (reported too). `verb` ends "must say which node it ...".
+    pub(crate) fn attached(
+        &mut self,
+        b: &'a ast::Block,
+        verb: &str,
+        shape: &str,
+    ) -> Result<Option<NodeId>, ()> {
+        match &b.header {
+            Some(ast::Header::On(n)) => {
+                let role = format!("the node of {}", Self::owner(b));
+                Ok(self.node_of_path(n, 0, &role))
+            }
+            _ => {
+                self.err(
+                    Diagnostic::error(
+                        "E0414",
+                        format!("{} must say which node it {verb}", Self::owner(b)),
+                    )
+                    .primary(
+                        b.name.as_ref().map_or(b.kind.span, |n| n.span),
+                        "expected `on NODE`",
+                    )
+                    .help(format!("write `{shape}`")),
+                );
+                Err(())
+            }
+        }
+    }
+
     /// Reports an element whose two ends are the same node (E0413); true if so.
     pub(crate) fn self_loop(
         &mut self,

@@ -92,9 +92,7 @@ pub fn check(db: &mut SourceDb, main: SourceId, opts: &Options) -> Checked {
     let model = {
         let mut e = Elab::new(&modules, opts, sink.has_errors());
         let model = e.run();
-        for d in e.sink.into_sorted() {
-            sink.push(d);
-        }
+        sink.append(e.sink);
         model
     };
     let has_errors = sink.has_errors();
@@ -164,23 +162,7 @@ impl<'a> Elab<'a> {
             designs: Vec::new(),
             design_ids: HashMap::new(),
             used: Default::default(),
-            m: Model {
-                name: String::new(),
-                doc: None,
-                dofs: DofSet::Torsional,
-                designs: Vec::new(),
-                nodes: Vec::new(),
-                rigids: Vec::new(),
-                springs: Vec::new(),
-                shafts: Vec::new(),
-                gears: Vec::new(),
-                meshes: Vec::new(),
-                planetaries: Vec::new(),
-                motors: Vec::new(),
-                loads: Vec::new(),
-                damping: None,
-                analyses: Vec::new(),
-            },
+            m: empty_model(),
             node_ids: HashMap::new(),
             node_spans: Vec::new(),
             gear_ids: HashMap::new(),

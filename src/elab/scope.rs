@@ -326,7 +326,7 @@ impl<'a> Elab<'a> {
                     all.sort_by_key(|s| s.name.span.start);
                     for s in all {
                         if s.kind != Kind::Const {
-                            self.import_one(s, first);
+                            self.import_one_as(s, s.name);
                         }
                     }
                     continue;
@@ -397,10 +397,6 @@ impl<'a> Elab<'a> {
                 self.failed_imports.insert("*".to_string());
             }
         }
-    }
-
-    fn import_one(&mut self, s: Sym<'a>, _at: &ast::Ident) {
-        self.import_one_as(s, s.name)
     }
 
     fn import_one_as(&mut self, s: Sym<'a>, at: &'a ast::Ident) {

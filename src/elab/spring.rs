@@ -7,7 +7,6 @@ use super::scope::Kind;
 use super::Elab;
 use crate::diag::Diagnostic;
 use crate::model::*;
-use crate::syntax::ast;
 use crate::units::Dim;
 
 /// Stiffness keys of spring-damper elements: (key, axes it sets).
@@ -90,26 +89,11 @@ impl<'a> Elab<'a> {
         }
         let bearing = b.kind.name == "bearing";
         let (a, other) = if bearing {
-            match &b.header {
-                Some(ast::Header::On(n)) => {
-                    let role = format!("the node of {}", Self::owner(b));
-                    (self.node_of_path(n, 0, &role), None)
-                }
-                _ => {
-                    self.err(
-                        Diagnostic::error(
-                            "E0414",
-                            format!("{} must say which node it supports", Self::owner(b)),
-                        )
-                        .primary(
-                            b.name.as_ref().map_or(b.kind.span, |n| n.span),
-                            "expected `on NODE`",
-                        )
-                        .help("write `bearing NAME on NODE { radial = ..., axial = ... }`"),
-                    );
-                    return;
-                }
-            }
+            let shape = "bearing NAME on NODE { radial = ..., axial = ... }";
+            let Ok(node) = self.attached(b, "supports", shape) else {
+                return;
+            };
+            (node, None)
         } else {
             let Some((x, y)) = self.connection(b, "spring NAME: NODE -- NODE { torsion = ... }")
             else {

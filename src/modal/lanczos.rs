@@ -8,7 +8,6 @@
 use super::ModalError;
 use crate::assemble::Entries;
 use faer::linalg::solvers::Solve;
-use faer::sparse::{SparseColMat, Triplet};
 use faer::{Mat, Side};
 
 /// A matrix as rows of (column, value), duplicates summed, for products.
@@ -67,11 +66,11 @@ pub fn lowest(
     let mc = Csr::new(n, m);
     // The shift: below every eigenvalue, small against the first elastic ones of a drive.
     let sigma = -1.0;
-    let mut t: Vec<Triplet<usize, usize, f64>> =
-        k.0.iter().map(|&(i, j, v)| Triplet::new(i, j, v)).collect();
-    t.extend(m.0.iter().map(|&(i, j, v)| Triplet::new(i, j, -sigma * v)));
-    let a = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &t)
-        .map_err(|e| ModalError::Eigen(format!("{e:?}")))?;
+    let mut shifted = k.clone();
+    shifted
+        .0
+        .extend(m.0.iter().map(|&(i, j, v)| (i, j, -sigma * v)));
+    let a = shifted.to_sparse(n)?;
     let llt = a.sp_cholesky(Side::Lower).map_err(|_| {
         ModalError::Eigen("K - sigma M is not positive definite: a coordinate without mass, or a negative stiffness".into())
     })?;

@@ -13,6 +13,7 @@ mod lanczos;
 use crate::assemble::{self, AssembleError, System};
 use crate::model::{Axis, DesignId, DofSet, Model, NodeId};
 use faer::{Mat, Side};
+use std::collections::HashMap;
 use std::fmt;
 
 /// Largest system solved densely (a dense n x n eigenproblem costs about n^3).
@@ -189,14 +190,18 @@ pub fn solve_with(sys: &System, count: usize, method: Method) -> Result<Modes, M
 }
 
 fn describe(sys: &System, lambda: f64, rigid: bool, shape: Vec<f64>) -> Mode {
+    // Shares are summed through index maps: a linear search per part or per coordinate is
+    // quadratic in the model size, and dominated the sparse solve at 10,000 coordinates.
     let mut strain: Vec<(String, f64)> = Vec::new();
     if lambda > 0.0 {
+        let mut at: HashMap<&str, usize> = HashMap::new();
         for p in &sys.stiffness_parts {
             let e = p.entries.quadratic(&shape) / lambda;
-            match strain.iter_mut().find(|(n, _)| *n == p.element) {
-                Some(x) => x.1 += e,
-                None => strain.push((p.element.clone(), e)),
-            }
+            let k = *at.entry(p.element.as_str()).or_insert_with(|| {
+                strain.push((p.element.clone(), 0.0));
+                strain.len() - 1
+            });
+            strain[k].1 += e;
         }
     }
     strain.sort_by(|a, b| b.1.total_cmp(&a.1));
@@ -204,14 +209,22 @@ fn describe(sys: &System, lambda: f64, rigid: bool, shape: Vec<f64>) -> Mode {
     for &(i, j, v) in &sys.m.0 {
         mv[i] += v * shape[j];
     }
-    let mut kinetic: Vec<(NodeId, f64)> = Vec::new();
+    let nodes = sys
+        .dofs
+        .dofs
+        .iter()
+        .map(|(n, _)| n.0 + 1)
+        .max()
+        .unwrap_or(0);
+    let mut per_node = vec![None::<f64>; nodes];
     for (i, (node, _)) in sys.dofs.dofs.iter().enumerate() {
-        let e = shape[i] * mv[i];
-        match kinetic.iter_mut().find(|(n, _)| n == node) {
-            Some(x) => x.1 += e,
-            None => kinetic.push((*node, e)),
-        }
+        *per_node[node.0].get_or_insert(0.0) += shape[i] * mv[i];
     }
+    let mut kinetic: Vec<(NodeId, f64)> = per_node
+        .into_iter()
+        .enumerate()
+        .filter_map(|(n, e)| e.map(|e| (NodeId(n), e)))
+        .collect();
     kinetic.sort_by(|a, b| b.1.total_cmp(&a.1));
     let sensitivities = (0..sys.dk.len())
         .map(|d| {
