@@ -122,6 +122,121 @@ impl Scalar for Dual {
     }
 }
 
+/// A hyper-dual number: a value with derivatives in two directions and the mixed second
+/// derivative, `f(x + a e1 + b e2) = re + a e1 + b e2 + ab e1 e2` with `e1^2 = e2^2 = 0`. It gives
+/// d/db of dK/d(carrier angle) exactly, in one pass per design variable.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Dual2 {
+    pub re: f64,
+    pub a: f64,
+    pub b: f64,
+    pub ab: f64,
+}
+
+impl Dual2 {
+    pub fn new(re: f64, a: f64, b: f64) -> Dual2 {
+        Dual2 { re, a, b, ab: 0.0 }
+    }
+
+    /// `g(self)` from `g`, `g'` and `g''` at the value.
+    fn chain(self, g: f64, g1: f64, g2: f64) -> Dual2 {
+        Dual2 {
+            re: g,
+            a: g1 * self.a,
+            b: g1 * self.b,
+            ab: g1 * self.ab + g2 * self.a * self.b,
+        }
+    }
+}
+
+impl Add for Dual2 {
+    type Output = Dual2;
+    fn add(self, o: Dual2) -> Dual2 {
+        Dual2 {
+            re: self.re + o.re,
+            a: self.a + o.a,
+            b: self.b + o.b,
+            ab: self.ab + o.ab,
+        }
+    }
+}
+
+impl Sub for Dual2 {
+    type Output = Dual2;
+    fn sub(self, o: Dual2) -> Dual2 {
+        self + (-o)
+    }
+}
+
+impl Mul for Dual2 {
+    type Output = Dual2;
+    fn mul(self, o: Dual2) -> Dual2 {
+        Dual2 {
+            re: self.re * o.re,
+            a: self.a * o.re + self.re * o.a,
+            b: self.b * o.re + self.re * o.b,
+            ab: self.ab * o.re + self.a * o.b + self.b * o.a + self.re * o.ab,
+        }
+    }
+}
+
+impl Div for Dual2 {
+    type Output = Dual2;
+    fn div(self, o: Dual2) -> Dual2 {
+        let r = o.re;
+        self * o.chain(1.0 / r, -1.0 / (r * r), 2.0 / (r * r * r))
+    }
+}
+
+impl Neg for Dual2 {
+    type Output = Dual2;
+    fn neg(self) -> Dual2 {
+        Dual2 {
+            re: -self.re,
+            a: -self.a,
+            b: -self.b,
+            ab: -self.ab,
+        }
+    }
+}
+
+impl Scalar for Dual2 {
+    fn cst(v: f64) -> Dual2 {
+        Dual2::new(v, 0.0, 0.0)
+    }
+    fn value(self) -> f64 {
+        self.re
+    }
+    fn sin(self) -> Dual2 {
+        let (s, c) = self.re.sin_cos();
+        self.chain(s, c, -s)
+    }
+    fn cos(self) -> Dual2 {
+        let (s, c) = self.re.sin_cos();
+        self.chain(c, -s, -c)
+    }
+    fn sqrt(self) -> Dual2 {
+        let r = self.re.sqrt();
+        if r > 0.0 {
+            self.chain(r, 0.5 / r, -0.25 / (r * self.re))
+        } else {
+            Dual2::cst(r)
+        }
+    }
+    fn powi(self, n: i32) -> Dual2 {
+        let nf = f64::from(n);
+        match n {
+            0 => Dual2::cst(1.0),
+            1 => self,
+            _ => self.chain(
+                self.re.powi(n),
+                nf * self.re.powi(n - 1),
+                nf * (nf - 1.0) * self.re.powi(n - 2),
+            ),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -137,6 +252,27 @@ mod tests {
             let h = 1e-6;
             let fd = (f(x + h) - f(x - h)) / (2.0 * h);
             assert!((d - fd).abs() < 1e-8 * fd.abs().max(1.0), "{d} vs {fd}");
+        }
+    }
+
+    fn g<T: Scalar>(x: T, y: T) -> T {
+        f(x * y) / (y + T::cst(2.0)) + (x - y).cos() * y.powi(2)
+    }
+
+    #[test]
+    fn hyper_dual_mixed_derivative_matches_differences_of_duals() {
+        for (x, y) in [(0.3, 1.2), (1.1, 0.4), (2.7, 2.0)] {
+            let v = g(Dual2::new(x, 1.0, 0.0), Dual2::new(y, 0.0, 1.0));
+            let h = 1e-6;
+            let dx = |y: f64| g(Dual::new(x, 1.0), Dual::new(y, 0.0)).eps;
+            let fd = (dx(y + h) - dx(y - h)) / (2.0 * h);
+            assert!(
+                (v.ab - fd).abs() < 1e-7 * fd.abs().max(1.0),
+                "{} vs {fd}",
+                v.ab
+            );
+            assert!((v.a - dx(y)).abs() < 1e-12 * v.a.abs().max(1.0));
+            assert_eq!(v.re, g(x, y));
         }
     }
 }

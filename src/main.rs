@@ -271,6 +271,52 @@ fn matrices(
             ));
         }
     }
+    for (si, ps) in model.planetaries.iter().enumerate() {
+        let mut rates = vec![
+            (
+                format!("K_dcarrier_{}", ps.name),
+                "K",
+                None,
+                &sys.dk_dcarrier[si],
+            ),
+            (
+                format!("M_dcarrier_{}", ps.name),
+                "M",
+                None,
+                &sys.dm_dcarrier[si],
+            ),
+        ];
+        for (d, dv) in model.designs.iter().enumerate() {
+            rates.push((
+                format!("K_dcarrier_{}_d{}", ps.name, dv.name),
+                "K",
+                Some(dv),
+                &sys.dk_dcarrier_db[si][d],
+            ));
+            rates.push((
+                format!("M_dcarrier_{}_d{}", ps.name, dv.name),
+                "M",
+                Some(dv),
+                &sys.dm_dcarrier_db[si][d],
+            ));
+        }
+        for (file, m, dv, e) in rates {
+            if e.0.iter().all(|(_, _, v)| *v == 0.0) {
+                continue;
+            }
+            let of = dv.map_or(String::new(), |dv| {
+                format!("d/d{} (per {}) of ", dv.name, dv.unit)
+            });
+            let comment = what(&format!(
+                "{of}d{m}/d(carrier angle of `{}`) (per rad)",
+                ps.name
+            ));
+            files.push((
+                format!("d{file}.mtx"),
+                Box::new(move |w: &mut dyn Write| mm::matrix_market(n, e, &comment, w)),
+            ));
+        }
+    }
     for (m, mx) in &motors {
         let c = |x: &str| {
             format!(

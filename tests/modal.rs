@@ -4,7 +4,7 @@
 mod common;
 use common::{dense, model};
 
-use drivec::assemble::{self};
+use drivec::assemble::{self, Entries};
 use drivec::modal;
 use drivec::model::*;
 use std::f64::consts::PI;
@@ -486,21 +486,8 @@ fn planetary_derivatives_match_central_differences() {
                 ("M", &sys.dm[d], &sp.m, &sm.m),
                 ("K", &sys.dk[d], &sp.k, &sm.k),
             ] {
-                let (ex, dp, dq) = (dense(n, exact), dense(n, p), dense(n, q));
-                let scale = dp.iter().flatten().fold(0.0f64, |a, v| a.max(v.abs()));
-                for i in 0..n {
-                    for j in 0..n {
-                        let fd = (dp[i][j] - dq[i][j]) / (2.0 * hsi);
-                        assert!(
-                            // Entries that cancel to round-off differ by eps * scale / step.
-                            (ex[i][j] - fd).abs()
-                                <= 1e-6 * (fd.abs() + ex[i][j].abs())
-                                    + 100.0 * f64::EPSILON * scale / hsi,
-                            "{set:?} d{name}/d(design {d}) [{i},{j}]: {} vs {fd}",
-                            ex[i][j]
-                        );
-                    }
-                }
+                let what = format!("{set:?} d{name}/d(design {d})");
+                matches_central_difference(&what, n, exact, p, q, hsi);
             }
         }
     }
@@ -556,24 +543,82 @@ fn carrier_angle_rates_match_central_differences() {
             ("K", &s0.dk_dcarrier[0], &sp.k, &sm.k),
             ("M", &s0.dm_dcarrier[0], &sp.m, &sm.m),
         ] {
-            let (ex, dp, dq) = (dense(n, exact), dense(n, p), dense(n, q));
-            let scale = dp.iter().flatten().fold(0.0f64, |a, v| a.max(v.abs()));
-            let mut moved = 0;
-            for i in 0..n {
-                for j in 0..n {
-                    let fd = (dp[i][j] - dq[i][j]) / (2.0 * h);
-                    moved += usize::from(fd.abs() > 1e-6 * scale);
-                    assert!(
-                        (ex[i][j] - fd).abs()
-                            <= 1e-6 * (fd.abs() + ex[i][j].abs())
-                                + 100.0 * f64::EPSILON * scale / h,
-                        "{set:?} d{name}/dphi [{i},{j}]: {} vs {fd}",
-                        ex[i][j]
-                    );
-                }
-            }
+            let moved =
+                matches_central_difference(&format!("{set:?} d{name}/dphi"), n, exact, p, q, h);
             assert!(moved > 0, "{set:?}: {name} depends on the carrier angle");
         }
+    }
+}
+
+/// `exact` against `(p - q) / (2 h)` entry by entry; returns how many entries are not zero.
+fn matches_central_difference(
+    what: &str,
+    n: usize,
+    exact: &Entries,
+    p: &Entries,
+    q: &Entries,
+    h: f64,
+) -> usize {
+    let (ex, dp, dq) = (dense(n, exact), dense(n, p), dense(n, q));
+    let scale = dp.iter().flatten().fold(0.0f64, |a, v| a.max(v.abs()));
+    let mut moved = 0;
+    for i in 0..n {
+        for j in 0..n {
+            let fd = (dp[i][j] - dq[i][j]) / (2.0 * h);
+            moved += usize::from(fd.abs() > 1e-6 * scale);
+            assert!(
+                // Entries that cancel to round-off differ by eps * scale / step.
+                (ex[i][j] - fd).abs()
+                    <= 1e-6 * (fd.abs() + ex[i][j].abs()) + 100.0 * f64::EPSILON * scale / h,
+                "{what} [{i},{j}]: {} vs {fd}",
+                ex[i][j]
+            );
+        }
+    }
+    moved
+}
+
+/// d/db of dK/dphi and dM/dphi (hyper-dual numbers) against central differences over each
+/// design variable of the exact rates.
+#[test]
+fn carrier_rates_design_derivatives_match_central_differences() {
+    let nominal = [6.0, 1e9, 1e9, 5.0, 20.0];
+    let phi = [0.3];
+    for set in [DofSet::Planar, DofSet::Spatial] {
+        let sys = assemble::assemble_at(&model(&planetary_set(3, &nominal)), set, &phi).unwrap();
+        let n = sys.len();
+        let mut moved = 0;
+        for d in 0..nominal.len() {
+            let h = nominal[d] * 1e-4;
+            let (mut bp, mut bm) = (nominal, nominal);
+            bp[d] += h;
+            bm[d] -= h;
+            let hsi = match d {
+                0 => h * 1e-3,
+                4 => h.to_radians(),
+                _ => h,
+            };
+            let sp = assemble::assemble_at(&model(&planetary_set(3, &bp)), set, &phi).unwrap();
+            let sm = assemble::assemble_at(&model(&planetary_set(3, &bm)), set, &phi).unwrap();
+            for (name, exact, p, q) in [
+                (
+                    "K",
+                    &sys.dk_dcarrier_db[0][d],
+                    &sp.dk_dcarrier[0],
+                    &sm.dk_dcarrier[0],
+                ),
+                (
+                    "M",
+                    &sys.dm_dcarrier_db[0][d],
+                    &sp.dm_dcarrier[0],
+                    &sm.dm_dcarrier[0],
+                ),
+            ] {
+                let what = format!("{set:?} d2{name}/dphi d(design {d})");
+                moved += matches_central_difference(&what, n, exact, p, q, hsi);
+            }
+        }
+        assert!(moved > 50, "{set:?}: {moved} mixed derivatives");
     }
 }
 

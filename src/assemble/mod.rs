@@ -4,12 +4,14 @@
 
 mod dofs;
 pub mod elements;
+pub mod loads;
 pub mod motor;
+pub mod pattern;
 pub mod planetary;
 
 pub use dofs::DofMap;
 
-use crate::ad::{Dual, Scalar};
+use crate::ad::{Dual, Dual2, Scalar};
 use crate::model::*;
 use elements::MeshSide;
 use faer::sparse::{SparseColMat, Triplet};
@@ -85,6 +87,10 @@ pub struct System {
     /// integrator's Jacobian (the planets' position angles turn with the carrier).
     pub dk_dcarrier: Vec<Entries>,
     pub dm_dcarrier: Vec<Entries>,
+    /// Per planetary set and design variable: d/db of dK/d(carrier angle) and of
+    /// dM/d(carrier angle), exact (hyper-dual numbers).
+    pub dk_dcarrier_db: Vec<Vec<Entries>>,
+    pub dm_dcarrier_db: Vec<Vec<Entries>>,
 }
 
 impl System {
@@ -134,6 +140,8 @@ pub fn assemble_at(model: &Model, set: DofSet, carrier: &[f64]) -> Result<System
             stiffness_parts: Vec::new(),
             dk_dcarrier: vec![Entries::default(); model.planetaries.len()],
             dm_dcarrier: vec![Entries::default(); model.planetaries.len()],
+            dk_dcarrier_db: vec![vec![Entries::default(); nd]; model.planetaries.len()],
+            dm_dcarrier_db: vec![vec![Entries::default(); nd]; model.planetaries.len()],
         },
         carrier,
     };
@@ -159,7 +167,7 @@ fn designs_of(params: &[&Param]) -> Vec<DesignId> {
 
 /// Adds an element matrix to `out` through `map` (the global index of each local row; `None`
 /// for coordinates the DOF set does not keep), taking the value or the derivative part.
-fn scatter(out: &mut Entries, mat: &[Vec<Dual>], map: &[Option<usize>], part: fn(&Dual) -> f64) {
+fn scatter<T>(out: &mut Entries, mat: &[Vec<T>], map: &[Option<usize>], part: fn(&T) -> f64) {
     for (a, row) in mat.iter().enumerate() {
         let Some(i) = map[a] else { continue };
         for (b, v) in row.iter().enumerate() {
@@ -235,6 +243,25 @@ impl Asm<'_> {
         f: &dyn Fn(&[Dual]) -> Vec<Vec<Dual>>,
     ) {
         scatter(out, &f(&seed_one(params, k)), map, |v| v.eps);
+    }
+
+    /// The mixed derivative d2/(d parameter k)(d design) of an element, per design variable
+    /// its parameters depend on, added to `out[design]`.
+    fn rate_db(
+        out: &mut [Entries],
+        params: &[&Param],
+        k: usize,
+        map: &[Option<usize>],
+        f: &dyn Fn(&[Dual2]) -> Vec<Vec<Dual2>>,
+    ) {
+        for d in designs_of(params) {
+            let seeded: Vec<Dual2> = params
+                .iter()
+                .enumerate()
+                .map(|(i, p)| Dual2::new(p.value, if i == k { 1.0 } else { 0.0 }, p.derivative(d)))
+                .collect();
+            scatter(&mut out[d.0], &f(&seeded), map, |v| v.ab);
+        }
     }
 
     fn two(&self, a: NodeId, b: Option<NodeId>) -> Vec<Option<usize>> {
@@ -467,6 +494,9 @@ impl Asm<'_> {
                         let out = &mut self.sys.dk_dcarrier[si];
                         Self::rate(out, &sp, 5, &scp, &planetary::sun_mesh);
                         Self::rate(out, &rp, 6, &cpr, &planetary::ring_mesh);
+                        let out = &mut self.sys.dk_dcarrier_db[si];
+                        Self::rate_db(out, &sp, 5, &scp, &planetary::sun_mesh);
+                        Self::rate_db(out, &rp, 6, &cpr, &planetary::ring_mesh);
                     }
                 }
                 self.add(
@@ -489,10 +519,12 @@ impl Asm<'_> {
                     &ps.planet_radius,
                     &psi,
                 ];
-                let mass =
-                    |p: &[Dual]| planetary::planet_mass(&[p[0], p[1], p[2], p[3] + p[4], p[5]]);
+                fn mass<T: Scalar>(p: &[T]) -> Vec<Vec<T>> {
+                    planetary::planet_mass(&[p[0], p[1], p[2], p[3] + p[4], p[5]])
+                }
                 self.add(Target::M, &tag("planet"), &mp, &cp, &mass);
                 Self::rate(&mut self.sys.dm_dcarrier[si], &mp, 5, &cp, &mass);
+                Self::rate_db(&mut self.sys.dm_dcarrier_db[si], &mp, 5, &cp, &mass);
             }
         }
     }

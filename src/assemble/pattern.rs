@@ -1,0 +1,158 @@
+//! A sparse pattern built once, with values refilled in place: the integrator forms its Newton
+//! matrix `B - c J` every time the step size or the Jacobian changes, and faer's symbolic LU
+//! factorization belongs to one pattern. Each contribution (a list of triplets) is mapped once
+//! onto value slots, so a refill is a scaled scatter, without sorting or allocation.
+
+use super::{AssembleError, Entries};
+use faer::sparse::{SparseColMat, SymbolicSparseColMat};
+
+/// The union of the nonzero positions of several contributions, in CSC order.
+#[derive(Clone, Debug)]
+pub struct Pattern {
+    n: usize,
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+}
+
+/// Where each triplet of one contribution lands in the value array of a [`Pattern`].
+#[derive(Clone, Debug, Default)]
+pub struct Slots(Vec<usize>);
+
+impl Pattern {
+    /// The pattern of `n x n` matrices holding every position of `parts` and the diagonal
+    /// (so a shifted matrix always has its diagonal slots).
+    pub fn new<'a>(n: usize, parts: impl IntoIterator<Item = &'a [(usize, usize)]>) -> Pattern {
+        let mut cols: Vec<Vec<usize>> = (0..n).map(|j| vec![j]).collect();
+        for part in parts {
+            for &(i, j) in part {
+                cols[j].push(i);
+            }
+        }
+        let mut col_ptr = Vec::with_capacity(n + 1);
+        let mut row_idx = Vec::new();
+        col_ptr.push(0);
+        for mut c in cols {
+            c.sort_unstable();
+            c.dedup();
+            row_idx.extend(c);
+            col_ptr.push(row_idx.len());
+        }
+        Pattern {
+            n,
+            col_ptr,
+            row_idx,
+        }
+    }
+
+    pub fn n(&self) -> usize {
+        self.n
+    }
+
+    pub fn nnz(&self) -> usize {
+        self.row_idx.len()
+    }
+
+    /// The slot of position `(i, j)`, if the pattern holds it.
+    pub fn slot(&self, i: usize, j: usize) -> Option<usize> {
+        let (a, b) = (self.col_ptr[j], self.col_ptr[j + 1]);
+        self.row_idx[a..b].binary_search(&i).ok().map(|k| a + k)
+    }
+
+    /// The slots of `entries`.
+    ///
+    /// # Panics
+    /// If an entry lies outside the pattern: the pattern must be built from the same
+    /// contributions, so that is a bug, not bad input.
+    pub fn slots(&self, entries: &Entries) -> Slots {
+        Slots(
+            entries
+                .0
+                .iter()
+                .map(|&(i, j, _)| {
+                    self.slot(i, j)
+                        .unwrap_or_else(|| panic!("({i}, {j}) is not in the pattern"))
+                })
+                .collect(),
+        )
+    }
+
+    /// A matrix on this pattern with `values` (one per slot).
+    pub fn matrix(&self, values: Vec<f64>) -> Result<SparseColMat<usize, f64>, AssembleError> {
+        let sym = SymbolicSparseColMat::new_checked(
+            self.n,
+            self.n,
+            self.col_ptr.clone(),
+            None,
+            self.row_idx.clone(),
+        );
+        if values.len() != self.nnz() {
+            return Err(AssembleError::Sparse(format!(
+                "{} values for {} slots",
+                values.len(),
+                self.nnz()
+            )));
+        }
+        Ok(SparseColMat::new(sym, values))
+    }
+
+    /// `y += A x` for values on this pattern.
+    pub fn mul_add(&self, values: &[f64], x: &[f64], y: &mut [f64]) {
+        for (j, &xj) in x.iter().enumerate() {
+            if xj == 0.0 {
+                continue;
+            }
+            for k in self.col_ptr[j]..self.col_ptr[j + 1] {
+                y[self.row_idx[k]] += values[k] * xj;
+            }
+        }
+    }
+}
+
+impl Slots {
+    /// `values[slot] += f * v` for every triplet of `entries` (the contribution these slots
+    /// were made for).
+    pub fn add(&self, values: &mut [f64], entries: &Entries, f: f64) {
+        for (&s, &(_, _, v)) in self.0.iter().zip(&entries.0) {
+            values[s] += f * v;
+        }
+    }
+}
+
+impl Entries {
+    /// The positions of the triplets, for [`Pattern::new`].
+    pub fn positions(&self) -> Vec<(usize, usize)> {
+        self.0.iter().map(|&(i, j, _)| (i, j)).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn refilled_values_equal_the_triplet_matrix() {
+        let a = Entries(vec![(0, 0, 2.0), (2, 1, -1.0), (2, 1, 0.5), (1, 2, 3.0)]);
+        let b = Entries(vec![(1, 1, 4.0), (0, 2, 1.5)]);
+        let p = Pattern::new(3, [a.positions().as_slice(), b.positions().as_slice()]);
+        assert_eq!(p.nnz(), 6);
+        let (sa, sb) = (p.slots(&a), p.slots(&b));
+        let mut v = vec![0.0; p.nnz()];
+        sa.add(&mut v, &a, 1.0);
+        sb.add(&mut v, &b, -2.0);
+        let m = p.matrix(v.clone()).unwrap();
+        let mut t = a.clone();
+        t.0.extend(b.0.iter().map(|&(i, j, x)| (i, j, -2.0 * x)));
+        let r = t.to_sparse(3).unwrap();
+        let x = [1.0, -2.0, 0.5];
+        let mut y = vec![0.0; 3];
+        p.mul_add(&v, &x, &mut y);
+        for i in 0..3 {
+            let want: f64 = t.0.iter().filter(|e| e.0 == i).map(|e| e.2 * x[e.1]).sum();
+            assert!((y[i] - want).abs() < 1e-15);
+            for j in 0..3 {
+                let (x, y) = (m.get(i, j).copied(), r.get(i, j).copied());
+                assert_eq!(x.unwrap_or(0.0), y.unwrap_or(0.0), "({i}, {j})");
+            }
+        }
+    }
+}
