@@ -11,6 +11,7 @@ pub mod generate;
 pub mod modal;
 pub mod model;
 pub mod report;
+pub mod simulate;
 pub mod source;
 pub mod stdlib;
 pub mod suggest;

@@ -368,62 +368,17 @@ impl Asm<'_> {
         for me in &model.meshes {
             let (ga, gb) = (&model.gears[me.a.0], &model.gears[me.b.0]);
             let map = self.two(ga.node, Some(gb.node));
-            let angle = mesh_angle(model, me);
-            let z = Param::constant(0.0);
-            let (oa, ob) = (
-                ga.offset.clone().unwrap_or(z.clone()),
-                gb.offset.clone().unwrap_or(z.clone()),
-            );
-            let right = me.turning == Turning::Right;
-            let side_b = if me.kind == MeshKind::External {
-                -1.0
-            } else {
-                1.0
-            };
+            let geometry = MeshGeometry::new(model, me);
             for (target, coef) in [
                 (Target::K, Some(me.stiffness.clone())),
                 (Target::C, me.damping.clone()),
             ] {
                 let Some(coef) = coef else { continue };
-                let params = [
-                    &coef,
-                    &me.pressure_angle,
-                    &me.helix,
-                    &angle,
-                    &ga.radius,
-                    &gb.radius,
-                    &oa,
-                    &ob,
-                ];
+                let mut params = vec![&coef];
+                params.extend(geometry.params());
                 self.add(target, &me.name, &params, &map, &|p| {
-                    let alpha = if right {
-                        Dual::cst(std::f64::consts::PI) - p[1]
-                    } else {
-                        p[1]
-                    };
-                    // gamma (the tangent's angle) is the line of centres' angle plus 90 deg.
-                    let gamma = p[3] + Dual::cst(std::f64::consts::FRAC_PI_2);
-                    let da = elements::mesh_delta(
-                        alpha,
-                        p[2],
-                        gamma,
-                        &MeshSide {
-                            radius: p[4],
-                            side: 1.0,
-                            offset: p[6],
-                        },
-                    );
-                    let db = elements::mesh_delta(
-                        alpha,
-                        p[2],
-                        gamma,
-                        &MeshSide {
-                            radius: p[5],
-                            side: side_b,
-                            offset: p[7],
-                        },
-                    );
-                    elements::mesh(p[0], &da, &db)
+                    let w = geometry.line(&p[1..]);
+                    elements::outer(p[0], &w)
                 });
             }
         }
@@ -557,6 +512,64 @@ impl Asm<'_> {
         }
         add(c, m, al);
         add(c, k, be);
+    }
+}
+
+/// The geometry of a gear mesh: its deflection `w . [q_a; q_b]` along the line of action, the
+/// contact-point displacement of gear a minus gear b's (5.5)-(5.7).
+pub struct MeshGeometry {
+    right: bool,
+    side_b: f64,
+    /// Pressure angle, helix, line-of-centres angle, radii a and b, axial offsets a and b.
+    params: [Param; 7],
+}
+
+impl MeshGeometry {
+    pub fn new(model: &Model, me: &Mesh) -> MeshGeometry {
+        let (ga, gb) = (&model.gears[me.a.0], &model.gears[me.b.0]);
+        let z = Param::constant(0.0);
+        MeshGeometry {
+            right: me.turning == Turning::Right,
+            side_b: if me.kind == MeshKind::External {
+                -1.0
+            } else {
+                1.0
+            },
+            params: [
+                me.pressure_angle.clone(),
+                me.helix.clone(),
+                mesh_angle(model, me),
+                ga.radius.clone(),
+                gb.radius.clone(),
+                ga.offset.clone().unwrap_or(z.clone()),
+                gb.offset.clone().unwrap_or(z),
+            ],
+        }
+    }
+
+    /// The parameters [`line`](Self::line) takes, in order.
+    pub fn params(&self) -> [&Param; 7] {
+        let p = &self.params;
+        [&p[0], &p[1], &p[2], &p[3], &p[4], &p[5], &p[6]]
+    }
+
+    /// `w` over the 12 coordinates of gear a's and gear b's nodes, from the parameters.
+    pub fn line<T: Scalar>(&self, p: &[T]) -> Vec<T> {
+        let alpha = if self.right {
+            T::cst(std::f64::consts::PI) - p[0]
+        } else {
+            p[0]
+        };
+        // gamma (the tangent's angle) is the line of centres' angle plus 90 deg.
+        let gamma = p[2] + T::cst(std::f64::consts::FRAC_PI_2);
+        let side = |radius: T, side: f64, offset: T| MeshSide {
+            radius,
+            side,
+            offset,
+        };
+        let da = elements::mesh_delta(alpha, p[1], gamma, &side(p[3], 1.0, p[5]));
+        let db = elements::mesh_delta(alpha, p[1], gamma, &side(p[4], self.side_b, p[6]));
+        da.iter().copied().chain(db.iter().map(|x| -*x)).collect()
     }
 }
 

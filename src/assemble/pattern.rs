@@ -95,6 +95,16 @@ impl Pattern {
         Ok(SparseColMat::new(sym, values))
     }
 
+    /// Calls `f(i, j, value)` for every slot.
+    pub fn for_each(&self, values: &[f64], mut f: impl FnMut(usize, usize, f64)) {
+        for j in 0..self.n {
+            let r = self.col_ptr[j]..self.col_ptr[j + 1];
+            for (&i, &v) in self.row_idx[r.clone()].iter().zip(&values[r]) {
+                f(i, j, v);
+            }
+        }
+    }
+
     /// `y += A x` for values on this pattern.
     pub fn mul_add(&self, values: &[f64], x: &[f64], y: &mut [f64]) {
         for (j, &xj) in x.iter().enumerate() {

@@ -1,0 +1,252 @@
+//! The Newton matrix's factorization. Small systems use a dense LU with partial pivoting
+//! (below about a hundred unknowns, sparse bookkeeping costs more than it saves); larger ones
+//! faer's sparse LU, with the symbolic analysis done once for the pattern and only the
+//! numeric factorization repeated. Never an inverse.
+
+use crate::assemble::pattern::Pattern;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::linalg::lu::{factorize_symbolic_lu, LuRef, NumericLu, SymbolicLu};
+use faer::sparse::SparseColMat;
+use faer::{Conj, MatMut, Par};
+
+/// Up to this many unknowns the dense LU is used.
+pub const DENSE_MAX: usize = 96;
+
+/// A zero pivot: the Newton matrix is singular in unknown `index` (after pivoting).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Singular {
+    pub index: usize,
+}
+
+enum Kind {
+    Dense { lu: Vec<f64>, perm: Vec<usize> },
+    Sparse(Box<SparseLu>),
+}
+
+struct SparseLu {
+    matrix: SparseColMat<usize, f64>,
+    symbolic: SymbolicLu<usize>,
+    numeric: NumericLu<usize, f64>,
+    factor_mem: MemBuffer,
+    solve_mem: MemBuffer,
+    ready: bool,
+}
+
+pub struct Newton {
+    pattern: Pattern,
+    kind: Kind,
+    pub factorizations: usize,
+    pub solves: usize,
+}
+
+impl Newton {
+    pub fn new(pattern: Pattern) -> Newton {
+        let n = pattern.n();
+        let kind = if n <= DENSE_MAX {
+            Kind::Dense {
+                lu: vec![0.0; n * n],
+                perm: (0..n).collect(),
+            }
+        } else {
+            let matrix = pattern
+                .matrix(vec![0.0; pattern.nnz()])
+                .expect("the pattern's own size");
+            let symbolic = factorize_symbolic_lu(matrix.symbolic(), Default::default())
+                .expect("a square pattern with its diagonal");
+            let factor_mem = MemBuffer::new(
+                symbolic.factorize_numeric_lu_scratch::<f64>(Par::Seq, Default::default()),
+            );
+            let solve_mem = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
+            Kind::Sparse(Box::new(SparseLu {
+                matrix,
+                symbolic,
+                numeric: NumericLu::new(),
+                factor_mem,
+                solve_mem,
+                ready: false,
+            }))
+        };
+        Newton {
+            pattern,
+            kind,
+            factorizations: 0,
+            solves: 0,
+        }
+    }
+
+    pub fn pattern(&self) -> &Pattern {
+        &self.pattern
+    }
+
+    /// Factors the matrix with `values` on the pattern.
+    pub fn factor(&mut self, values: &[f64]) -> Result<(), Singular> {
+        self.factorizations += 1;
+        let n = self.pattern.n();
+        match &mut self.kind {
+            Kind::Dense { lu, perm } => {
+                lu.fill(0.0);
+                self.pattern.for_each(values, |i, j, v| lu[i * n + j] += v);
+                dense_lu(n, lu, perm)
+            }
+            Kind::Sparse(lu) => {
+                let SparseLu {
+                    matrix,
+                    symbolic,
+                    numeric,
+                    factor_mem,
+                    ready,
+                    ..
+                } = &mut **lu;
+                *ready = false;
+                matrix.val_mut().copy_from_slice(values);
+                if values.iter().any(|v| !v.is_finite()) {
+                    return Err(Singular { index: 0 });
+                }
+                symbolic
+                    .factorize_numeric_lu(
+                        numeric,
+                        matrix.as_ref(),
+                        Par::Seq,
+                        MemStack::new(factor_mem),
+                        Default::default(),
+                    )
+                    .map_err(|e| match e {
+                        faer::sparse::linalg::LuError::SymbolicSingular { index } => {
+                            Singular { index }
+                        }
+                        faer::sparse::linalg::LuError::Generic(_) => Singular { index: 0 },
+                    })?;
+                *ready = true;
+                Ok(())
+            }
+        }
+    }
+
+    /// Solves in place with the last factorization.
+    pub fn solve(&mut self, rhs: &mut [f64]) {
+        self.solves += 1;
+        let n = self.pattern.n();
+        match &mut self.kind {
+            Kind::Dense { lu, perm } => dense_solve(n, lu, perm, rhs),
+            Kind::Sparse(lu) => {
+                let SparseLu {
+                    symbolic,
+                    numeric,
+                    solve_mem,
+                    ready,
+                    ..
+                } = &mut **lu;
+                debug_assert!(*ready);
+                // SAFETY: `numeric` comes from `symbolic.factorize_numeric_lu` on a matrix of
+                // this pattern (`factor`), as `new_unchecked` requires.
+                let lu = LuRef::new_unchecked(symbolic, numeric);
+                let m = MatMut::from_column_major_slice_mut(rhs, n, 1);
+                lu.solve_in_place_with_conj(Conj::No, m, Par::Seq, MemStack::new(solve_mem));
+            }
+        }
+    }
+}
+
+/// LU with partial pivoting of the row-major `a`, in place; `perm[k]` is the original row of
+/// row k.
+fn dense_lu(n: usize, a: &mut [f64], perm: &mut [usize]) -> Result<(), Singular> {
+    for (k, p) in perm.iter_mut().enumerate() {
+        *p = k;
+    }
+    let scale = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    for k in 0..n {
+        let (mut p, mut best) = (k, a[k * n + k].abs());
+        for i in k + 1..n {
+            if a[i * n + k].abs() > best {
+                (p, best) = (i, a[i * n + k].abs());
+            }
+        }
+        // Also catches a NaN pivot.
+        if best.is_nan() || best <= scale * f64::EPSILON * 1e-3 {
+            return Err(Singular { index: perm[p] });
+        }
+        if p != k {
+            for j in 0..n {
+                a.swap(k * n + j, p * n + j);
+            }
+            perm.swap(k, p);
+        }
+        let piv = a[k * n + k];
+        for i in k + 1..n {
+            let f = a[i * n + k] / piv;
+            if f == 0.0 {
+                continue;
+            }
+            a[i * n + k] = f;
+            for j in k + 1..n {
+                a[i * n + j] -= f * a[k * n + j];
+            }
+        }
+    }
+    Ok(())
+}
+
+fn dense_solve(n: usize, lu: &[f64], perm: &[usize], b: &mut [f64]) {
+    let mut x: Vec<f64> = perm.iter().map(|&p| b[p]).collect();
+    for i in 0..n {
+        let mut s = x[i];
+        for j in 0..i {
+            s -= lu[i * n + j] * x[j];
+        }
+        x[i] = s;
+    }
+    for i in (0..n).rev() {
+        let mut s = x[i];
+        for j in i + 1..n {
+            s -= lu[i * n + j] * x[j];
+        }
+        x[i] = s / lu[i * n + i];
+    }
+    b.copy_from_slice(&x);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::assemble::Entries;
+
+    /// A tridiagonal, non-symmetric system of size n: dense and sparse paths solve it.
+    fn check(n: usize) {
+        let mut e = Entries::default();
+        for i in 0..n {
+            e.0.push((i, i, 4.0 + i as f64 * 0.01));
+            if i + 1 < n {
+                e.0.push((i, i + 1, -1.0));
+                e.0.push((i + 1, i, -2.0));
+            }
+        }
+        let p = Pattern::new(n, [e.positions().as_slice()]);
+        let mut v = vec![0.0; p.nnz()];
+        p.slots(&e).add(&mut v, &e, 1.0);
+        let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).sin()).collect();
+        let mut b = vec![0.0; n];
+        p.mul_add(&v, &x, &mut b);
+        let mut s = Newton::new(p);
+        s.factor(&v).unwrap();
+        s.solve(&mut b);
+        for (a, b) in x.iter().zip(&b) {
+            assert!((a - b).abs() < 1e-12, "n = {n}: {a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn dense_and_sparse_solve() {
+        check(5);
+        check(DENSE_MAX + 50);
+    }
+
+    #[test]
+    fn singular_matrix_names_the_unknown() {
+        let e = Entries(vec![(0, 0, 1.0), (1, 1, 0.0), (2, 2, 3.0)]);
+        let p = Pattern::new(3, [e.positions().as_slice()]);
+        let mut v = vec![0.0; p.nnz()];
+        p.slots(&e).add(&mut v, &e, 1.0);
+        let mut s = Newton::new(p);
+        assert_eq!(s.factor(&v), Err(Singular { index: 1 }));
+    }
+}

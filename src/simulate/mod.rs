@@ -1,0 +1,282 @@
+//! `drivec simulate`: the coupled electromechanical transient with forward sensitivities.
+//!
+//! The run is cut at every event (switch-on, voltage steps and dips, frequency ramps, load
+//! steps): the integrator stops exactly there and restarts at order 1, so no step straddles
+//! a discontinuity. States and sensitivities are continuous across events whose times do not
+//! depend on a design variable (the only kind accepted with sensitivities).
+
+pub mod bdf;
+pub mod coupled;
+pub mod linear;
+pub mod probes;
+pub mod supply;
+
+use crate::assemble::{self, AssembleError};
+use crate::model::*;
+use bdf::{Bdf, Failure, FirstStep, Ode, Stats};
+use coupled::Coupled;
+use std::fmt;
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum SimError {
+    Assemble(AssembleError),
+    /// Something this version does not simulate, named.
+    NotYet(String),
+    /// The integrator stopped: when and why.
+    Integration {
+        failure: Failure,
+        cause: String,
+    },
+}
+
+impl fmt::Display for SimError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SimError::Assemble(e) => write!(f, "{e}"),
+            SimError::NotYet(what) => write!(f, "{what} cannot be simulated yet"),
+            SimError::Integration { failure, cause } => match failure {
+                Failure::StepTooSmall { t, h } => write!(
+                    f,
+                    "the step size collapsed to {h:.3e} s at t = {t:.6} s: {cause}"
+                ),
+                Failure::Singular { t, .. } => {
+                    write!(f, "the Newton matrix is singular at t = {t:.6} s: {cause}")
+                }
+                Failure::NotFinite { t } => {
+                    write!(f, "the state is not finite at t = {t:.6} s: {cause}")
+                }
+            },
+        }
+    }
+}
+
+impl std::error::Error for SimError {}
+
+impl From<AssembleError> for SimError {
+    fn from(e: AssembleError) -> SimError {
+        SimError::Assemble(e)
+    }
+}
+
+/// One output over time, with its sensitivities (`sens[k][j]` is dP/db_k at time j).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Series {
+    pub label: String,
+    pub unit: String,
+    pub values: Vec<f64>,
+    pub sens: Vec<Vec<f64>>,
+}
+
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Run {
+    pub analysis: String,
+    pub times: Vec<f64>,
+    pub outputs: Vec<Series>,
+    /// The design variables of the sensitivities, by name.
+    pub designs: Vec<String>,
+    pub stats: Stats,
+    /// The stacked final state `[y; s_1; ..]`, in the coupled system's order.
+    #[serde(skip)]
+    pub final_state: Vec<f64>,
+}
+
+/// Settings that the source does not give.
+#[derive(Clone, Debug, Default)]
+pub struct Settings {
+    /// Overrides the analysis' tolerances (for convergence studies).
+    pub rtol: Option<f64>,
+    pub atol: Option<f64>,
+    /// Overrides the analysis' sensitivities.
+    pub sensitivities: Option<Vec<DesignId>>,
+}
+
+/// The events in `(start, until)`, sorted.
+fn events(model: &Model, c: &Coupled, start: f64, until: f64) -> Vec<f64> {
+    let mut t: Vec<f64> = c.loads().events();
+    for m in &model.motors {
+        t.extend(supply::events(&m.supply));
+    }
+    t.retain(|&x| x > start && x < until);
+    t.sort_by(f64::total_cmp);
+    t.dedup();
+    t
+}
+
+/// Runs simulation `sim` of `model`.
+pub fn simulate(model: &Model, sim: &Simulate, settings: &Settings) -> Result<Run, SimError> {
+    if sim.initial == Start::Steady {
+        return Err(SimError::NotYet(
+            "a start from the steady operating point".into(),
+        ));
+    }
+    if !model.planetaries.is_empty() {
+        return Err(SimError::NotYet(
+            "a planetary set (carrier-angle dependent K)".into(),
+        ));
+    }
+    let rtol = settings.rtol.unwrap_or(sim.rtol);
+    let atol = settings.atol.unwrap_or(sim.atol);
+    let sens = settings
+        .sensitivities
+        .clone()
+        .unwrap_or_else(|| sim.sensitivities.clone());
+    let sys = assemble::assemble(model, sim.dofs)?;
+    let mut c = Coupled::new(model, &sys, sens.clone(), rtol, atol)?;
+    if !sens.is_empty() {
+        let designed = c.loads().designed_events();
+        if let Some(w) = designed.first() {
+            return Err(SimError::NotYet(format!("a sensitivity to {w}")));
+        }
+        if model
+            .motors
+            .iter()
+            .any(|m| supply::designed_times(&m.supply))
+        {
+            return Err(SimError::NotYet(
+                "a sensitivity to a supply event's time".into(),
+            ));
+        }
+    }
+    let probes = probes::probes(
+        model,
+        &sys.dofs,
+        &c.motors,
+        &sim.outputs,
+        (c.ne, c.ne + c.n),
+    )
+    .map_err(|e| SimError::NotYet(e.0))?;
+    let n = c.len();
+    let p = sens.len();
+    let span = sim.until - sim.start;
+    let mut stops = events(model, &c, sim.start, sim.until);
+    stops.push(sim.until);
+    let mut grid: Vec<f64> = match sim.grid {
+        Some(g) => {
+            let count = (span / g + 1e-9).floor() as usize;
+            (0..=count).map(|k| sim.start + k as f64 * g).collect()
+        }
+        None => vec![sim.start],
+    };
+    if sim.grid.is_some() && grid.last().is_some_and(|&t| sim.until - t > 1e-9 * span) {
+        grid.push(sim.until);
+    }
+    let mut run = Run {
+        analysis: sim.name.clone(),
+        times: Vec::new(),
+        outputs: probes
+            .iter()
+            .map(|pr| Series {
+                label: pr.label.clone(),
+                unit: pr.unit.to_string(),
+                values: Vec::new(),
+                sens: vec![Vec::new(); p],
+            })
+            .collect(),
+        designs: sens
+            .iter()
+            .map(|d| model.designs[d.0].name.clone())
+            .collect(),
+        stats: Stats::default(),
+        final_state: Vec::new(),
+    };
+    let record = |run: &mut Run, c: &Coupled, t: f64, y: &[f64]| {
+        run.times.push(t);
+        for (series, pr) in run.outputs.iter_mut().zip(&probes) {
+            series.values.push(pr.value(&c.motors, &y[..n]));
+            for (k, d) in sens.iter().enumerate() {
+                let s = &y[n * (1 + k)..n * (2 + k)];
+                series.sens[k].push(pr.derivative(&c.motors, &y[..n], s, *d));
+            }
+        }
+    };
+    let mut y = vec![0.0; n * (1 + p)];
+    let mut t = sim.start;
+    let mut next_grid = 0;
+    if grid.first() == Some(&sim.start) {
+        record(&mut run, &c, t, &y);
+        next_grid = 1;
+    }
+    let mut h = None;
+    let cause = |c: &Coupled, f: &Failure| -> String { describe(model, &sys, c, f) };
+    let mut buf = vec![0.0; y.len()];
+    for &stop in &stops {
+        let first = match h {
+            Some(h) => FirstStep::Given(h),
+            None => FirstStep::Auto { span },
+        };
+        let mut integ =
+            Bdf::new(&mut c, t, &y, first, rtol).map_err(|f| SimError::Integration {
+                cause: cause(&c, &f),
+                failure: f,
+            })?;
+        integ.stats = add_stats(integ.stats, run.stats);
+        while integ.t < stop {
+            integ
+                .step(&mut c, stop)
+                .map_err(|f| SimError::Integration {
+                    cause: cause(&c, &f),
+                    failure: f,
+                })?;
+            if sim.grid.is_none() {
+                record(&mut run, &c, integ.t, integ.current());
+            }
+            while next_grid < grid.len() && grid[next_grid] <= integ.t + 1e-12 * span {
+                let tg = grid[next_grid].min(integ.t);
+                integ.interpolate(tg, &mut buf);
+                record(&mut run, &c, grid[next_grid], &buf);
+                next_grid += 1;
+            }
+        }
+        run.stats = integ.stats;
+        h = Some(integ.step_size());
+        t = stop;
+        y.copy_from_slice(integ.current());
+    }
+    run.final_state = y;
+    Ok(run)
+}
+
+fn add_stats(a: Stats, b: Stats) -> Stats {
+    Stats {
+        steps: a.steps + b.steps,
+        rejected_steps: a.rejected_steps + b.rejected_steps,
+        newton_failures: a.newton_failures + b.newton_failures,
+        rhs_evaluations: a.rhs_evaluations + b.rhs_evaluations,
+        jacobians: a.jacobians + b.jacobians,
+        factorizations: a.factorizations + b.factorizations,
+        solves: a.solves + b.solves,
+    }
+}
+
+/// A cause in the drive's terms: the coordinate a singular matrix fails on.
+fn describe(model: &Model, sys: &assemble::System, c: &Coupled, f: &Failure) -> String {
+    match f {
+        Failure::Singular { index, .. } => {
+            let i = *index;
+            if i < c.ne {
+                let m = c
+                    .motors
+                    .iter()
+                    .find(|m| i >= m.offset && i < m.offset + m.mx.n);
+                format!(
+                    "in the currents of motor `{}` (check its inductances)",
+                    m.map_or("?", |m| m.name.as_str())
+                )
+            } else {
+                let d = (i - c.ne) % c.n;
+                let (node, axis) = sys.dofs.dofs[d];
+                format!(
+                    "at coordinate {} of node `{}` (a node without mass or inertia on it?)",
+                    axis.name(),
+                    model.nodes[node.0].name
+                )
+            }
+        }
+        Failure::StepTooSmall { .. } => {
+            "the tolerances may be too tight, or the model has a discontinuity or a \
+             finite-time blow-up there"
+                .into()
+        }
+        Failure::NotFinite { .. } => "the motion diverges (an unstable model?)".into(),
+    }
+}

@@ -1,0 +1,286 @@
+//! Output quantities from the state: `P(y, b)`, evaluated once with plain numbers for the
+//! value and once per design variable with dual numbers seeded by the state's sensitivity and
+//! the parameters' derivatives, which gives `dP/db = dP/dy s + dP/db` exactly.
+//!
+//! Element forces are the elastic forces `k Delta q` of the paper's (2.1): a spring's torque
+//! is `k (phi_a - phi_b)`, positive when it carries torque from `a` to `b` while motoring; a
+//! mesh's force is `k_z` times the deflection along the line of action. A current is the RMS
+//! line current, `|i| / sqrt(3)` of the power-invariant space vector.
+
+use super::coupled::MotorPart;
+use crate::ad::{Dual, Scalar};
+use crate::assemble::{DofMap, MeshGeometry};
+use crate::model::*;
+use std::f64::consts::PI;
+
+enum Kind {
+    /// `k (x_a - x_b)` over one axis of two nodes (b may be ground).
+    Spring {
+        k: Param,
+        a: Option<usize>,
+        b: Option<usize>,
+    },
+    /// `k w . q` over two nodes' coordinates.
+    Line {
+        k: Param,
+        geometry: MeshGeometry,
+        map: Vec<Option<usize>>,
+    },
+    /// The radial force of a bearing: `k |(x_a - x_b, y_a - y_b)|`.
+    Radial {
+        k: [Param; 2],
+        a: [Option<usize>; 2],
+        b: [Option<usize>; 2],
+    },
+    /// A coordinate's displacement or velocity (state index).
+    State(usize),
+    /// The air-gap torque of motor `i`.
+    Torque(usize),
+    /// The RMS line current of one circuit of motor `i`.
+    Current { motor: usize, circuit: usize },
+}
+
+pub struct Probe {
+    pub label: String,
+    pub unit: &'static str,
+    kind: Kind,
+}
+
+/// Why an output cannot be computed in this DOF set.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Unsupported(pub String);
+
+pub fn probes(
+    model: &Model,
+    dofs: &DofMap,
+    motors: &[MotorPart],
+    outputs: &[Output],
+    offsets: (usize, usize),
+) -> Result<Vec<Probe>, Unsupported> {
+    let (iq, iv) = offsets;
+    let dof = |n: NodeId, ax: Axis| dofs.get(n, ax).map(|d| iq + d);
+    let need = |d: Option<usize>, what: &str| {
+        d.ok_or_else(|| Unsupported(format!("{what}: the DOF set has no such coordinate")))
+    };
+    let mut out = Vec::new();
+    for o in outputs {
+        let (kind, unit) = match &o.quantity {
+            Quantity::SpringTorque(i) => {
+                let s = &model.springs[*i];
+                if s.orientation.is_some() || s.offset_a.is_some() || s.offset_b.is_some() {
+                    return Err(Unsupported(format!(
+                        "{}: the torque of a spring with offsets or an orientation",
+                        o.label
+                    )));
+                }
+                let k = s.stiffness[Axis::Torsion.index()]
+                    .clone()
+                    .unwrap_or(Param::constant(0.0));
+                let a = dof(s.a, Axis::Torsion);
+                let b = s.b.and_then(|b| dof(b, Axis::Torsion));
+                (Kind::Spring { k, a, b }, "N*m")
+            }
+            Quantity::ShaftTorque { shaft, element } => {
+                let s = &model.shafts[*shaft];
+                let (na, nb) = (s.nodes[element - 1], s.nodes[*element]);
+                // G J / (L / n) as a parameter expression is built at evaluation time.
+                let k = shaft_torsion(s);
+                let a = dof(na, Axis::Torsion);
+                let b = dof(nb, Axis::Torsion);
+                (Kind::Spring { k, a, b }, "N*m")
+            }
+            Quantity::MotorTorque(i) => (Kind::Torque(*i), "N*m"),
+            Quantity::MeshForce(i) => {
+                let me = &model.meshes[*i];
+                let (ga, gb) = (&model.gears[me.a.0], &model.gears[me.b.0]);
+                let map: Vec<Option<usize>> = dofs
+                    .node(ga.node)
+                    .iter()
+                    .chain(dofs.node(gb.node).iter())
+                    .map(|d| d.map(|d| iq + d))
+                    .collect();
+                let geometry = MeshGeometry::new(model, me);
+                (
+                    Kind::Line {
+                        k: me.stiffness.clone(),
+                        geometry,
+                        map,
+                    },
+                    "N",
+                )
+            }
+            Quantity::SpringForce { spring, axis } => {
+                let s = &model.springs[*spring];
+                if s.orientation.is_some() || s.offset_a.is_some() || s.offset_b.is_some() {
+                    return Err(Unsupported(format!(
+                        "{}: the force of a spring with offsets or an orientation",
+                        o.label
+                    )));
+                }
+                let kk = |ax: Axis| {
+                    s.stiffness[ax.index()]
+                        .clone()
+                        .unwrap_or(Param::constant(0.0))
+                };
+                match axis {
+                    Some(ax) => {
+                        let a = Some(need(dof(s.a, *ax), &o.label)?);
+                        let b = s.b.and_then(|b| dof(b, *ax));
+                        (Kind::Spring { k: kk(*ax), a, b }, "N")
+                    }
+                    None => {
+                        let axes = [Axis::LateralY, Axis::LateralZ];
+                        let a = [
+                            Some(need(dof(s.a, axes[0]), &o.label)?),
+                            Some(need(dof(s.a, axes[1]), &o.label)?),
+                        ];
+                        let b = [
+                            s.b.and_then(|b| dof(b, axes[0])),
+                            s.b.and_then(|b| dof(b, axes[1])),
+                        ];
+                        (
+                            Kind::Radial {
+                                k: [kk(axes[0]), kk(axes[1])],
+                                a,
+                                b,
+                            },
+                            "N",
+                        )
+                    }
+                }
+            }
+            Quantity::Displacement { spring, axis } => {
+                let s = &model.springs[*spring];
+                let a = Some(need(dof(s.a, *axis), &o.label)?);
+                let b = s.b.and_then(|b| dof(b, *axis));
+                let unit = if matches!(axis, Axis::Torsion | Axis::TiltY | Axis::TiltZ) {
+                    "rad"
+                } else {
+                    "m"
+                };
+                (
+                    Kind::Spring {
+                        k: Param::constant(1.0),
+                        a,
+                        b,
+                    },
+                    unit,
+                )
+            }
+            Quantity::Speed(n) => {
+                let d = need(dofs.get(*n, Axis::Torsion), &o.label)?;
+                (Kind::State(iv + d), "rad/s")
+            }
+            Quantity::Angle(n) => {
+                let d = need(dof(*n, Axis::Torsion), &o.label)?;
+                (Kind::State(d), "rad")
+            }
+            Quantity::Current { motor, circuit } => {
+                let c = match circuit {
+                    Circuit::Stator => 0,
+                    Circuit::Rotor => 1,
+                    Circuit::Operating => 2,
+                };
+                if 2 * c >= motors[*motor].mx.n {
+                    return Err(Unsupported(format!("{}: a single-cage motor", o.label)));
+                }
+                (
+                    Kind::Current {
+                        motor: *motor,
+                        circuit: c,
+                    },
+                    "A",
+                )
+            }
+        };
+        out.push(Probe {
+            label: o.label.clone(),
+            unit,
+            kind,
+        });
+    }
+    Ok(out)
+}
+
+/// `G J n / L` of one element of a shaft, as a parameter with its derivatives.
+fn shaft_torsion(s: &Shaft) -> Param {
+    let f = |p: &[Dual]| {
+        let (g, d, di, l) = (p[0], p[1], p[2], p[3]);
+        g * Dual::cst(PI / 32.0) * (d.powi(4) - di.powi(4)) * Dual::cst(s.elements as f64) / l
+    };
+    let ps = [
+        &s.material.g,
+        &s.outer_diameter,
+        &s.inner_diameter,
+        &s.length,
+    ];
+    let value = f(&ps.map(|p| Dual::cst(p.value))).re;
+    let mut ids: Vec<DesignId> = ps.iter().flat_map(|p| p.grad.iter().map(|g| g.0)).collect();
+    ids.sort();
+    ids.dedup();
+    let grad = ids
+        .into_iter()
+        .map(|d| (d, f(&ps.map(|p| Dual::new(p.value, p.derivative(d)))).eps))
+        .collect();
+    Param { value, grad }
+}
+
+impl Probe {
+    fn eval<T: Scalar>(
+        &self,
+        motors: &[MotorPart],
+        y: &dyn Fn(usize) -> T,
+        p: &dyn Fn(&Param) -> T,
+        lm: &dyn Fn(&MotorPart) -> T,
+    ) -> T {
+        let at = |i: Option<usize>| i.map_or(T::default(), y);
+        match &self.kind {
+            Kind::Spring { k, a, b } => p(k) * (at(*a) - at(*b)),
+            Kind::Line { k, geometry, map } => {
+                let gp: Vec<T> = geometry.params().iter().map(|x| p(x)).collect();
+                let w = geometry.line(&gp);
+                let mut d = T::default();
+                for (wi, m) in w.iter().zip(map) {
+                    d = d + *wi * at(*m);
+                }
+                p(k) * d
+            }
+            Kind::Radial { k, a, b } => {
+                let fy = p(&k[0]) * (at(a[0]) - at(b[0]));
+                let fz = p(&k[1]) * (at(a[1]) - at(b[1]));
+                (fy * fy + fz * fz).sqrt()
+            }
+            Kind::State(i) => y(*i),
+            Kind::Torque(m) => {
+                let mp = &motors[*m];
+                let (mut mx, mut my) = (T::default(), T::default());
+                for b in 0..mp.mx.n / 2 {
+                    mx = mx + y(mp.offset + 2 * b);
+                    my = my + y(mp.offset + 2 * b + 1);
+                }
+                let (isx, isy) = (y(mp.offset), y(mp.offset + 1));
+                T::cst(mp.mx.pole_pairs) * lm(mp) * (mx * isy - my * isx)
+            }
+            Kind::Current { motor, circuit } => {
+                let mp = &motors[*motor];
+                let (x, z) = (y(mp.offset + 2 * circuit), y(mp.offset + 2 * circuit + 1));
+                (x * x + z * z).sqrt() / T::cst(3f64.sqrt())
+            }
+        }
+    }
+
+    pub fn value(&self, motors: &[MotorPart], y: &[f64]) -> f64 {
+        self.eval(motors, &|i| y[i], &|p| p.value, &|m| m.mx.lm)
+    }
+
+    /// `dP/db` for design variable `d`, from the state `y` and its sensitivity `s`.
+    pub fn derivative(&self, motors: &[MotorPart], y: &[f64], s: &[f64], d: DesignId) -> f64 {
+        self.eval(
+            motors,
+            &|i| Dual::new(y[i], s[i]),
+            &|p| Dual::new(p.value, p.derivative(d)),
+            &|m| Dual::new(m.mx.lm, m.mx.dlm[d.0]),
+        )
+        .eps
+    }
+}
