@@ -507,16 +507,27 @@ impl Bdf {
                 let scaled_d: Vec<f64> = res.iter().map(|v| b * v).collect();
                 let nrm = ode.norm(&scaled_s, &scaled_d);
                 let rate = old.map_or(self.rate, |o| nrm / o);
-                if nrm == 0.0 || (rate < 1.0 && rate / (1.0 - rate) * nrm < self.newton_tol) {
+                // A second correction below the tolerance is done, whatever its rate (at
+                // round-off level the rate means nothing).
+                let small = old.is_some() && nrm < self.newton_tol;
+                if nrm == 0.0
+                    || small
+                    || (rate < 1.0 && rate / (1.0 - rate) * nrm < self.newton_tol)
+                {
                     done = true;
                     break;
                 }
                 if old.is_some() && rate >= 1.0 {
+                    // Stalled at round-off: done if that is well inside the error tolerance.
+                    done = nrm < 0.1;
                     break;
                 }
                 old = Some(nrm);
             }
             if !done {
+                if std::env::var_os("DRIVEC_DEBUG").is_some() {
+                    eprintln!("sens {k} failed at t = {t}: old {old:?}");
+                }
                 return Ok(false);
             }
             for (i, g) in r.enumerate() {

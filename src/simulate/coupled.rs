@@ -149,22 +149,30 @@ impl ElementForces {
         f
     }
 
-    /// Per element, the largest force component of `K_e x`.
-    fn largest(&self, x: &[f64], out: &mut Vec<f64>) {
+    /// Per element, the largest force component of `K_e x`, and of `|K_e| |x|` (the force
+    /// error that round-off in x alone causes, over eps).
+    fn largest(&self, x: &[f64], out: &mut Vec<f64>, bound: &mut Vec<f64>) {
         out.clear();
+        bound.clear();
         for e in &self.elements {
-            let mut m = 0.0f64;
+            let (mut m, mut b) = (0.0f64, 0.0f64);
             for r in self.rows[e.clone()].iter() {
-                let v: f64 = self.entries[r.clone()].iter().map(|&(j, k)| k * x[j]).sum();
+                let (mut v, mut a) = (0.0, 0.0);
+                for &(j, k) in &self.entries[r.clone()] {
+                    v += k * x[j];
+                    a += (k * x[j]).abs();
+                }
                 m = m.max(v.abs());
+                b = b.max(a);
             }
             out.push(m);
+            bound.push(b);
         }
     }
 }
 
 /// Scratch vectors, kept between calls so that the hot paths do not allocate.
-type Work = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
+type Work = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
 
 pub struct Coupled {
     /// Mechanical coordinates.
@@ -432,7 +440,7 @@ impl Ode for Coupled {
     fn rhs(&mut self, t: f64, y: &[f64], f: &mut [f64]) {
         let (iq, iv, n) = (self.iq(), self.iv(), self.n);
         let mut w = self.work.borrow_mut();
-        let (li, om, _, _) = &mut *w;
+        let (li, om, ..) = &mut *w;
         f[iv..].iter_mut().for_each(|v| *v = 0.0);
         for mp in &self.motors {
             let (o, nm) = (mp.offset, mp.mx.n);
@@ -555,11 +563,15 @@ impl Ode for Coupled {
             add(e[i], y[i], s.speed);
         }
         let mut w = self.work.borrow_mut();
-        let (_, _, fe, fy) = &mut *w;
-        self.forces.largest(&e[iq..iv], fe);
-        self.forces.largest(&y[iq..iv], fy);
-        for (a, b) in fe.iter().zip(fy.iter()) {
-            add(*a, *b, s.force);
+        let (_, _, fe, fy, _, round) = &mut *w;
+        let mut unused = Vec::new();
+        self.forces.largest(&e[iq..iv], fe, &mut unused);
+        self.forces.largest(&y[iq..iv], fy, round);
+        for ((a, b), r) in fe.iter().zip(fy.iter()).zip(round.iter()) {
+            // Forces from absolute coordinates cannot be more accurate than their round-off:
+            // the tolerance never goes below it.
+            let tol = s.rtol * b + s.atol * s.force + 100.0 * f64::EPSILON * r;
+            sum += (a / tol).powi(2);
         }
         let count = self.len() + fe.len();
         (sum / count as f64).sqrt()
