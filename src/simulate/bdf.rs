@@ -6,12 +6,15 @@
 //!
 //! The history is kept as backward differences `D` of the stacked vector `[y; s_1; ..; s_P]`,
 //! so a change of step size or order, the predictor and the dense output treat the states and
-//! their sensitivities alike. The Newton matrix `B + (dB/dy) z - c J` is refactored when the
-//! step size changed or the iteration failed to converge; the sensitivities then still solve
-//! exactly, iterating with the exact Jacobian's product (see [`Bdf::sensitivities`]).
+//! their sensitivities alike. Error weights are fixed at the start of each step from the last
+//! accepted state, as in CVODES.
+//!
+//! Linear algebra belongs to the problem ([`Ode::factor`], [`Ode::solve`]), which may reduce
+//! the Newton system before factoring it. The Newton matrix is refactored when the step size
+//! changed or the iteration failed; with sensitivities, once more at the accepted state, so
+//! that each sensitivity is one exact solve.
 
-use super::linear::{Newton, Singular};
-use crate::assemble::pattern::Pattern;
+use super::linear::Singular;
 
 pub const MAX_ORDER: usize = 5;
 const NEWTON_MAXITER: usize = 4;
@@ -29,19 +32,29 @@ pub trait Ode {
     }
     /// The number of sensitivity parameters.
     fn params(&self) -> usize;
-    /// The Newton matrix's pattern (fixed for the whole run).
-    fn pattern(&self) -> Pattern;
     fn rhs(&mut self, t: f64, y: &[f64], f: &mut [f64]);
     /// `out = B(y) z`.
     fn mass(&self, y: &[f64], z: &[f64], out: &mut [f64]);
-    /// The values of `B(y) + (dB/dy . ) z - c df/dy` on the pattern.
-    fn newton(&mut self, t: f64, y: &[f64], z: &[f64], c: f64, values: &mut [f64]);
+    /// Forms and factors the Newton matrix `N = B(y) + (dB/dy .) z - c df/dy`.
+    fn factor(&mut self, t: f64, y: &[f64], z: &[f64], c: f64) -> Result<(), Singular>;
+    /// Solves `N x = r` in place with the last factorization.
+    fn solve(&mut self, r: &mut [f64]);
+    /// Makes [`Ode::exact_mul`] use the Newton matrix at `(t, y, z, c)`.
+    fn linearize(&mut self, t: f64, y: &[f64], z: &[f64], c: f64);
+    /// `out = N x` with the matrix of the last [`Ode::linearize`].
+    fn exact_mul(&self, x: &[f64], out: &mut [f64]);
     /// `out = c df/db_k - (dB/db_k) z`.
     fn sens_rhs(&mut self, k: usize, t: f64, y: &[f64], z: &[f64], c: f64, out: &mut [f64]);
     /// The typical magnitude of parameter k: sensitivities are error-tested as `b_k s_k`.
     fn param_scale(&self, k: usize) -> f64;
-    /// The weighted RMS norm of the error `e` of a state near `y` (1 is the tolerance).
-    fn norm(&self, y: &[f64], e: &[f64]) -> f64;
+    /// The weight (inverse tolerance) of each error component for a state near `y`.
+    fn weights(&self, y: &[f64], w: &mut Vec<f64>);
+    /// The weights of a sensitivity (scaled by its parameter) near `s`.
+    fn sens_weights(&self, s: &[f64], w: &mut Vec<f64>) {
+        self.weights(s, w)
+    }
+    /// The RMS of `scale e` with the weights `w` (1 is the tolerance).
+    fn norm(&self, w: &[f64], e: &[f64], scale: f64) -> f64;
 }
 
 /// How the first step size is chosen.
@@ -71,9 +84,57 @@ pub struct Stats {
     pub rejected_steps: usize,
     pub newton_failures: usize,
     pub rhs_evaluations: usize,
-    pub jacobians: usize,
     pub factorizations: usize,
     pub solves: usize,
+}
+
+impl Stats {
+    pub fn add(&mut self, o: &Stats) {
+        self.steps += o.steps;
+        self.rejected_steps += o.rejected_steps;
+        self.newton_failures += o.newton_failures;
+        self.rhs_evaluations += o.rhs_evaluations;
+        self.factorizations += o.factorizations;
+        self.solves += o.solves;
+    }
+}
+
+/// The BDF coefficients of one order.
+struct Coefficients {
+    gamma: [f64; MAX_ORDER + 2],
+    alpha: [f64; MAX_ORDER + 2],
+    error_const: [f64; MAX_ORDER + 2],
+}
+
+impl Coefficients {
+    fn new() -> Coefficients {
+        let mut c = Coefficients {
+            gamma: [0.0; MAX_ORDER + 2],
+            alpha: [0.0; MAX_ORDER + 2],
+            error_const: [0.0; MAX_ORDER + 2],
+        };
+        for k in 1..=MAX_ORDER {
+            c.gamma[k] = c.gamma[k - 1] + 1.0 / k as f64;
+        }
+        for (k, kappa) in KAPPA.iter().enumerate() {
+            c.alpha[k] = (1.0 - kappa) * c.gamma[k];
+            c.error_const[k] = kappa * c.gamma[k] + 1.0 / (k + 1) as f64;
+        }
+        c.error_const[MAX_ORDER + 1] = 1.0 / (MAX_ORDER + 2) as f64;
+        c
+    }
+}
+
+/// Work vectors of state length.
+#[derive(Default)]
+struct Work {
+    y: Vec<f64>,
+    f: Vec<f64>,
+    r: Vec<f64>,
+    w: Vec<f64>,
+    z: Vec<f64>,
+    s: Vec<f64>,
+    rhs: Vec<f64>,
 }
 
 pub struct Bdf {
@@ -85,29 +146,22 @@ pub struct Bdf {
     h: f64,
     pub t: f64,
     n_equal_steps: usize,
-    newton: Newton,
-    /// The Newton matrix factored, valid for `lu_c` (None: refactor before use).
+    /// The `c` the factorization was made for (None: refactor before use).
     lu_c: Option<f64>,
-    values: Vec<f64>,
-    exact: Vec<f64>,
-    gamma: [f64; MAX_ORDER + 2],
-    alpha: [f64; MAX_ORDER + 2],
-    error_const: [f64; MAX_ORDER + 2],
+    k: Coefficients,
     newton_tol: f64,
     /// The last convergence rate of the state's Newton iteration.
     rate: f64,
     /// The order and step-size factor chosen after the last step, applied before the next
     /// (so the last step's interpolant stays valid in between).
     pending: Option<(usize, f64)>,
+    /// Tolerances of the state and of each sensitivity, fixed for a step.
+    tol: Vec<Vec<f64>>,
     pub stats: Stats,
-    // Work vectors.
     pred: Vec<f64>,
     psi: Vec<f64>,
     dvec: Vec<f64>,
-    y: Vec<f64>,
-    f: Vec<f64>,
-    r: Vec<f64>,
-    w: Vec<f64>,
+    work: Work,
 }
 
 fn axpy(a: f64, x: &[f64], y: &mut [f64]) {
@@ -146,19 +200,6 @@ impl Bdf {
         let n = ode.len();
         let p = ode.params();
         let len = n * (1 + p);
-        let mut gamma = [0.0; MAX_ORDER + 2];
-        let mut alpha = [0.0; MAX_ORDER + 2];
-        let mut error_const = [0.0; MAX_ORDER + 2];
-        for k in 1..=MAX_ORDER {
-            gamma[k] = gamma[k - 1] + 1.0 / k as f64;
-        }
-        for k in 0..=MAX_ORDER {
-            alpha[k] = (1.0 - KAPPA[k]) * gamma[k];
-            error_const[k] = KAPPA[k] * gamma[k] + 1.0 / (k + 1) as f64;
-        }
-        error_const[MAX_ORDER + 1] = 1.0 / (MAX_ORDER + 2) as f64;
-        let pattern = ode.pattern();
-        let nnz = pattern.nnz();
         let mut b = Bdf {
             n,
             p,
@@ -167,32 +208,34 @@ impl Bdf {
             h: 0.0,
             t: t0,
             n_equal_steps: 0,
-            newton: Newton::new(pattern),
             lu_c: None,
-            values: vec![0.0; nnz],
-            exact: vec![0.0; nnz],
-            gamma,
-            alpha,
-            error_const,
+            k: Coefficients::new(),
             newton_tol: (10.0 * f64::EPSILON / rtol).max(0.03f64.min(rtol.sqrt())),
             rate: 1.0,
             pending: None,
+            tol: vec![Vec::new(); 1 + p],
             stats: Stats::default(),
             pred: vec![0.0; len],
             psi: vec![0.0; len],
             dvec: vec![0.0; len],
-            y: vec![0.0; n],
-            f: vec![0.0; n],
-            r: vec![0.0; n],
-            w: vec![0.0; n],
+            work: Work {
+                y: vec![0.0; n],
+                f: vec![0.0; n],
+                r: vec![0.0; n],
+                w: vec![0.0; n],
+                z: vec![0.0; n],
+                s: vec![0.0; n],
+                rhs: vec![0.0; n],
+            },
         };
         b.d[0].copy_from_slice(y0);
         let slope = b.derivative(ode, t0, y0)?;
+        b.set_tolerances(ode);
         let h0 = match first {
             FirstStep::Given(h) => h,
             FirstStep::Auto { span } => {
                 // The slope's size against the tolerance: a first order step of error 0.01.
-                let d1 = ode.norm(&y0[..n], &slope[..n]);
+                let d1 = ode.norm(&b.tol[0], &slope[..n], 1.0);
                 let h = if d1 < 1e-10 { 1e-6 * span } else { 0.01 / d1 };
                 h.clamp(1e-12 * span, 1e-3 * span)
             }
@@ -205,50 +248,62 @@ impl Bdf {
     }
 
     /// The stacked derivative `[y'; s_1'; ..]` at `t` from `B y' = f` and the sensitivity
-    /// equations, solved with B.
-    pub fn derivative<O: Ode>(
-        &mut self,
-        ode: &mut O,
-        t: f64,
-        y0: &[f64],
-    ) -> Result<Vec<f64>, Failure> {
+    /// equations `B s' = f_k - B_k y' + (B - N(1, y')) s`, solved with B.
+    fn derivative<O: Ode>(&mut self, ode: &mut O, t: f64, y0: &[f64]) -> Result<Vec<f64>, Failure> {
         let n = self.n;
         let mut out = vec![0.0; y0.len()];
-        let zero = vec![0.0; n];
-        ode.newton(t, &y0[..n], &zero, 0.0, &mut self.values);
-        self.factor(t)?;
-        self.lu_c = None;
         let y = &y0[..n];
+        let zero = vec![0.0; n];
+        self.factor(ode, t, y, &zero, 0.0)?;
+        self.lu_c = None;
         ode.rhs(t, y, &mut out[..n]);
         self.stats.rhs_evaluations += 1;
         if out[..n].iter().any(|v| !v.is_finite()) {
             return Err(Failure::NotFinite { t });
         }
-        self.newton.solve(&mut out[..n]);
+        ode.solve(&mut out[..n]);
         let yp = out[..n].to_vec();
-        // B s' = J s + f_k - B_k y' - (dB/dy s) y' = f_k - B_k y' + (B - N(1, y')) s
-        ode.newton(t, y, &yp, 1.0, &mut self.exact);
+        ode.linearize(t, y, &yp, 1.0);
+        let (mut r, mut bs, mut ns) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         for k in 0..self.p {
             let s = &y0[n * (1 + k)..n * (2 + k)];
-            let mut r = vec![0.0; n];
             ode.sens_rhs(k, t, y, &yp, 1.0, &mut r);
-            let mut bs = vec![0.0; n];
             ode.mass(y, s, &mut bs);
-            axpy(1.0, &bs, &mut r);
-            let mut ns = vec![0.0; n];
-            self.newton.pattern().mul_add(&self.exact, s, &mut ns);
-            axpy(-1.0, &ns, &mut r);
-            self.newton.solve(&mut r);
+            ode.exact_mul(s, &mut ns);
+            for i in 0..n {
+                r[i] += bs[i] - ns[i];
+            }
+            ode.solve(&mut r);
             out[n * (1 + k)..n * (2 + k)].copy_from_slice(&r);
         }
         Ok(out)
     }
 
-    fn factor(&mut self, t: f64) -> Result<(), Failure> {
+    fn factor<O: Ode>(
+        &mut self,
+        ode: &mut O,
+        t: f64,
+        y: &[f64],
+        z: &[f64],
+        c: f64,
+    ) -> Result<(), Failure> {
         self.stats.factorizations += 1;
-        self.newton
-            .factor(&self.values)
+        ode.factor(t, y, z, c)
             .map_err(|Singular { index }| Failure::Singular { t, index })
+    }
+
+    fn set_tolerances<O: Ode>(&mut self, ode: &O) {
+        let n = self.n;
+        let cur = &self.d[0];
+        ode.weights(&cur[..n], &mut self.tol[0]);
+        let mut s = vec![0.0; n];
+        for k in 0..self.p {
+            let b = ode.param_scale(k);
+            for (x, v) in s.iter_mut().zip(&cur[n * (1 + k)..n * (2 + k)]) {
+                *x = b * v;
+            }
+            ode.sens_weights(&s, &mut self.tol[1 + k]);
+        }
     }
 
     pub fn order(&self) -> usize {
@@ -265,21 +320,18 @@ impl Bdf {
         let u = compute_r(order, 1.0);
         // RU = R U; D[:order+1] = RU^T D[:order+1]
         let mut ru = vec![vec![0.0; order + 1]; order + 1];
-        for i in 0..=order {
-            for j in 0..=order {
-                ru[i][j] = (0..=order).map(|k| r[i][k] * u[k][j]).sum();
+        for (i, row) in ru.iter_mut().enumerate() {
+            for (j, v) in row.iter_mut().enumerate() {
+                *v = (0..=order).map(|k| r[i][k] * u[k][j]).sum();
             }
         }
-        let len = self.d[0].len();
         let old: Vec<Vec<f64>> = self.d[..=order].to_vec();
         for (j, row) in self.d[..=order].iter_mut().enumerate() {
             row.iter_mut().for_each(|v| *v = 0.0);
             for (k, o) in old.iter().enumerate() {
                 let c = ru[k][j];
                 if c != 0.0 {
-                    for i in 0..len {
-                        row[i] += c * o[i];
-                    }
+                    axpy(c, o, row);
                 }
             }
         }
@@ -310,6 +362,7 @@ impl Bdf {
             self.change_d(factor);
             self.lu_c = None;
         }
+        self.set_tolerances(ode);
         let n = self.n;
         let t = self.t;
         let min_step = 10.0 * (t.abs() * f64::EPSILON).max(f64::MIN_POSITIVE);
@@ -335,68 +388,60 @@ impl Bdf {
             }
             self.psi.iter_mut().for_each(|v| *v = 0.0);
             for (j, row) in self.d.iter().enumerate().take(order + 1).skip(1) {
-                axpy(self.gamma[j] / self.alpha[order], row, &mut self.psi);
+                axpy(self.k.gamma[j] / self.k.alpha[order], row, &mut self.psi);
             }
-            let c = h / self.alpha[order];
-            let mut converged = false;
-            let mut iterations;
+            let c = h / self.k.alpha[order];
             let mut fresh = false;
-            loop {
+            let iterations = loop {
                 if self.lu_c != Some(c) {
-                    ode.newton(t_new, &self.pred[..n], &self.psi[..n], c, &mut self.values);
-                    self.stats.jacobians += 1;
-                    self.factor(t_new)?;
+                    let (pred, psi) = (&self.pred[..n], &self.psi[..n]);
+                    self.stats.factorizations += 1;
+                    ode.factor(t_new, pred, psi, c)
+                        .map_err(|Singular { index }| Failure::Singular { t: t_new, index })?;
                     self.lu_c = Some(c);
                     fresh = true;
                 }
-                let (ok, k) = self.solve_state(ode, t_new, c)?;
-                iterations = k;
-                if ok {
-                    converged = true;
-                    break;
+                match self.solve_state(ode, t_new, c) {
+                    Some(k) => break Some(k),
+                    None if fresh => break None,
+                    None => self.lu_c = None,
                 }
-                if fresh {
-                    break;
-                }
-                self.lu_c = None;
-            }
-            if !converged {
+            };
+            let Some(iterations) = iterations else {
                 self.stats.newton_failures += 1;
                 self.change_d(0.5);
                 self.lu_c = None;
                 continue;
-            }
+            };
             let safety =
                 0.9 * (2 * NEWTON_MAXITER + 1) as f64 / (2 * NEWTON_MAXITER + iterations) as f64;
             // The state's error, then the sensitivities' (solved on the same matrix).
-            let ec = self.error_const[order];
-            let e: Vec<f64> = self.dvec[..n].iter().map(|v| ec * v).collect();
-            let mut error_norm = ode.norm(&self.y, &e);
+            let ec = self.k.error_const[order];
+            let mut error_norm = ode.norm(&self.tol[0], &self.dvec[..n], ec);
             if self.p > 0 {
-                let z: Vec<f64> = (0..n).map(|i| self.psi[i] + self.dvec[i]).collect();
-                ode.newton(t_new, &self.y, &z, c, &mut self.exact);
-                self.stats.jacobians += 1;
-                if !self.sensitivities(ode, t_new, c, &z)? {
-                    // The old matrix is too far from the exact one: refactor and redo.
-                    self.values.copy_from_slice(&self.exact);
-                    self.factor(t_new)?;
-                    self.lu_c = Some(c);
-                    if !self.sensitivities(ode, t_new, c, &z)? {
-                        self.stats.newton_failures += 1;
-                        self.change_d(0.5);
-                        self.lu_c = None;
-                        continue;
-                    }
+                for i in 0..n {
+                    self.work.z[i] = self.psi[i] + self.dvec[i];
+                }
+                let z = std::mem::take(&mut self.work.z);
+                let y = std::mem::take(&mut self.work.y);
+                ode.linearize(t_new, &y, &z, c);
+                // One factorization at the new state makes each sensitivity one exact solve.
+                let refactored = self.factor(ode, t_new, &y, &z, c);
+                let ok =
+                    refactored.and_then(|()| self.sensitivities(ode, t_new, c, (&y, &z), true));
+                self.work.z = z;
+                self.work.y = y;
+                self.lu_c = Some(c);
+                if !ok? {
+                    self.stats.newton_failures += 1;
+                    self.change_d(0.5);
+                    self.lu_c = None;
+                    continue;
                 }
                 for k in 0..self.p {
                     let b = ode.param_scale(k);
-                    let r = n * (1 + k)..n * (2 + k);
-                    let s: Vec<f64> = r
-                        .clone()
-                        .map(|i| b * (self.pred[i] + self.dvec[i]))
-                        .collect();
-                    let e: Vec<f64> = r.map(|i| b * ec * self.dvec[i]).collect();
-                    error_norm = error_norm.max(ode.norm(&s, &e));
+                    let e = &self.dvec[n * (1 + k)..n * (2 + k)];
+                    error_norm = error_norm.max(ode.norm(&self.tol[1 + k], e, b * ec));
                 }
             }
             if error_norm > 1.0 {
@@ -409,10 +454,16 @@ impl Bdf {
             self.stats.steps += 1;
             self.n_equal_steps += 1;
             self.t = t_new;
-            let len = self.d[0].len();
-            for i in 0..len {
-                self.d[order + 2][i] = self.dvec[i] - self.d[order + 1][i];
-                self.d[order + 1][i] = self.dvec[i];
+            {
+                let (lo, hi) = self.d.split_at_mut(order + 2);
+                for ((a, b), d) in hi[0]
+                    .iter_mut()
+                    .zip(lo[order + 1].iter_mut())
+                    .zip(&self.dvec)
+                {
+                    *a = d - *b;
+                    *b = *d;
+                }
             }
             for j in (0..=order).rev() {
                 let (lo, hi) = self.d.split_at_mut(j + 1);
@@ -424,130 +475,118 @@ impl Bdf {
     }
 
     /// The state's Newton iteration (scipy's `solve_bdf_system` with a mass matrix): fills
-    /// `y` and the state part of `dvec`; returns whether it converged, and the iterations.
-    fn solve_state<O: Ode>(
-        &mut self,
-        ode: &mut O,
-        t: f64,
-        c: f64,
-    ) -> Result<(bool, usize), Failure> {
+    /// `work.y` and the state part of `dvec`; the iterations it took, if it converged.
+    fn solve_state<O: Ode>(&mut self, ode: &mut O, t: f64, c: f64) -> Option<usize> {
         let n = self.n;
-        self.y.copy_from_slice(&self.pred[..n]);
-        self.dvec.iter_mut().for_each(|v| *v = 0.0);
+        let w = &mut self.work;
+        w.y.copy_from_slice(&self.pred[..n]);
+        self.dvec[..n].iter_mut().for_each(|v| *v = 0.0);
         let mut old: Option<f64> = None;
         for k in 0..NEWTON_MAXITER {
-            ode.rhs(t, &self.y, &mut self.f);
+            ode.rhs(t, &w.y, &mut w.f);
             self.stats.rhs_evaluations += 1;
-            if self.f.iter().any(|v| !v.is_finite()) {
-                return Ok((false, k + 1));
+            if w.f.iter().any(|v| !v.is_finite()) {
+                return None;
             }
             for i in 0..n {
-                self.w[i] = self.psi[i] + self.dvec[i];
+                w.w[i] = self.psi[i] + self.dvec[i];
             }
-            ode.mass(&self.y, &self.w, &mut self.r);
+            ode.mass(&w.y, &w.w, &mut w.r);
             for i in 0..n {
-                self.r[i] = c * self.f[i] - self.r[i];
+                w.r[i] = c * w.f[i] - w.r[i];
             }
-            self.newton.solve(&mut self.r);
+            ode.solve(&mut w.r);
             self.stats.solves += 1;
-            let dy_norm = ode.norm(&self.pred[..n], &self.r);
+            let dy_norm = ode.norm(&self.tol[0], &w.r, 1.0);
             let rate = old.map(|o| dy_norm / o);
             if let Some(rate) = rate {
                 let left = (NEWTON_MAXITER - k) as i32;
                 if rate >= 1.0 || rate.powi(left) / (1.0 - rate) * dy_norm > self.newton_tol {
-                    return Ok((false, k + 1));
+                    return None;
                 }
             }
-            axpy(1.0, &self.r, &mut self.y);
-            axpy(1.0, &self.r, &mut self.dvec[..n]);
+            axpy(1.0, &w.r, &mut w.y);
+            axpy(1.0, &w.r, &mut self.dvec[..n]);
             if dy_norm == 0.0 || rate.is_some_and(|r| r / (1.0 - r) * dy_norm < self.newton_tol) {
                 self.rate = rate.unwrap_or(0.0);
-                return Ok((true, k + 1));
+                return Some(k + 1);
             }
             old = Some(dy_norm);
         }
-        Ok((false, NEWTON_MAXITER))
+        None
     }
 
     /// Solves each sensitivity on the factored Newton matrix, iterating with the exact
-    /// matrix `exact` at the new state (one iteration when the factored one is close):
-    /// fills the sensitivity parts of `dvec`. `false` if an iteration does not converge.
+    /// product unless the factorization is of the exact matrix (`exact`, one solve): fills the
+    /// sensitivity parts of `dvec`. `false` if an iteration does not converge.
     fn sensitivities<O: Ode>(
         &mut self,
         ode: &mut O,
         t: f64,
         c: f64,
-        z: &[f64],
+        (y, z): (&[f64], &[f64]),
+        exact: bool,
     ) -> Result<bool, Failure> {
         let n = self.n;
-        let mut rhs = vec![0.0; n];
-        let mut s = vec![0.0; n];
-        let mut res = vec![0.0; n];
-        let mut diff = vec![0.0; n];
+        let w = &mut self.work;
         for k in 0..self.p {
             let r = n * (1 + k)..n * (2 + k);
             let b = ode.param_scale(k);
             for (i, g) in r.clone().enumerate() {
-                diff[i] = self.pred[g] - self.psi[g];
+                w.w[i] = self.pred[g] - self.psi[g];
             }
-            ode.mass(&self.y, &diff, &mut rhs);
-            ode.sens_rhs(k, t, &self.y, z, c, &mut res);
-            axpy(1.0, &res, &mut rhs);
-            s.copy_from_slice(&self.pred[r.clone()]);
+            ode.mass(y, &w.w, &mut w.rhs);
+            ode.sens_rhs(k, t, y, z, c, &mut w.r);
+            axpy(1.0, &w.r, &mut w.rhs);
+            if exact {
+                // N s = rhs, directly.
+                ode.solve(&mut w.rhs);
+                self.stats.solves += 1;
+                for (i, g) in r.enumerate() {
+                    self.dvec[g] = w.rhs[i] - self.pred[g];
+                }
+                continue;
+            }
+            w.s.copy_from_slice(&self.pred[r.clone()]);
             let mut old: Option<f64> = None;
             let mut done = false;
             for _ in 0..SENS_MAXITER {
-                res.copy_from_slice(&rhs);
-                let neg: Vec<f64> = s.iter().map(|v| -v).collect();
-                self.newton.pattern().mul_add(&self.exact, &neg, &mut res);
-                self.newton.solve(&mut res);
+                ode.exact_mul(&w.s, &mut w.f);
+                for i in 0..n {
+                    w.r[i] = w.rhs[i] - w.f[i];
+                }
+                ode.solve(&mut w.r);
                 self.stats.solves += 1;
-                axpy(1.0, &res, &mut s);
-                let scaled_s: Vec<f64> = s.iter().map(|v| b * v).collect();
-                let scaled_d: Vec<f64> = res.iter().map(|v| b * v).collect();
-                let nrm = ode.norm(&scaled_s, &scaled_d);
+                axpy(1.0, &w.r, &mut w.s);
+                let nrm = ode.norm(&self.tol[1 + k], &w.r, b);
                 let rate = old.map_or(self.rate, |o| nrm / o);
-                // A second correction below the tolerance is done, whatever its rate (at
-                // round-off level the rate means nothing).
-                let small = old.is_some() && nrm < self.newton_tol;
-                if nrm == 0.0
-                    || small
+                // Converged, or stalled at round-off well inside the error tolerance.
+                if nrm < self.newton_tol
                     || (rate < 1.0 && rate / (1.0 - rate) * nrm < self.newton_tol)
+                    || (old.is_some() && rate >= 1.0 && nrm < 0.1)
                 {
                     done = true;
-                    break;
-                }
-                if old.is_some() && rate >= 1.0 {
-                    // Stalled at round-off: done if that is well inside the error tolerance.
-                    done = nrm < 0.1;
                     break;
                 }
                 old = Some(nrm);
             }
             if !done {
-                if std::env::var_os("DRIVEC_DEBUG").is_some() {
-                    eprintln!("sens {k} failed at t = {t}: old {old:?}");
-                }
                 return Ok(false);
             }
             for (i, g) in r.enumerate() {
-                self.dvec[g] = s[i] - self.pred[g];
+                self.dvec[g] = w.s[i] - self.pred[g];
             }
         }
         Ok(true)
     }
 
     /// The stacked norm: the state's, and each sensitivity's scaled by its parameter.
-    fn stacked_norm<O: Ode>(&self, ode: &O, e: &[f64]) -> f64 {
+    fn stacked_norm<O: Ode>(&self, ode: &O, row: &[f64], f: f64) -> f64 {
         let n = self.n;
-        let cur = &self.d[0];
-        let mut m = ode.norm(&cur[..n], &e[..n]);
+        let mut m = ode.norm(&self.tol[0], &row[..n], f);
         for k in 0..self.p {
             let b = ode.param_scale(k);
-            let r = n * (1 + k)..n * (2 + k);
-            let s: Vec<f64> = cur[r.clone()].iter().map(|v| b * v).collect();
-            let ek: Vec<f64> = e[r].iter().map(|v| b * v).collect();
-            m = m.max(ode.norm(&s, &ek));
+            m = m.max(ode.norm(&self.tol[1 + k], &row[n * (1 + k)..n * (2 + k)], b * f));
         }
         m
     }
@@ -560,16 +599,13 @@ impl Bdf {
         if self.n_equal_steps < order + 1 {
             return;
         }
-        let scaled = |k: usize, row: &[f64]| -> Vec<f64> {
-            row.iter().map(|v| self.error_const[k] * v).collect()
-        };
         let em = if order > 1 {
-            self.stacked_norm(ode, &scaled(order - 1, &self.d[order]))
+            self.stacked_norm(ode, &self.d[order], self.k.error_const[order - 1])
         } else {
             f64::INFINITY
         };
         let ep = if order < MAX_ORDER {
-            self.stacked_norm(ode, &scaled(order + 1, &self.d[order + 2]))
+            self.stacked_norm(ode, &self.d[order + 2], self.k.error_const[order + 1])
         } else {
             f64::INFINITY
         };

@@ -11,11 +11,13 @@
 //! d(Omega L* i)/d(omega_1) in the electrical ones.
 
 use super::bdf::Ode;
+use super::linear::Singular;
+use super::newton::{Linearization, Reduced};
 use super::supply;
+use super::tolerance::{self, ElementForces, Layout, Scales};
 use crate::ad::Dual;
 use crate::assemble::loads::Loads;
 use crate::assemble::motor::{motor_matrices, MotorMatrices};
-use crate::assemble::pattern::Pattern;
 use crate::assemble::{Entries, System};
 use crate::model::*;
 
@@ -68,6 +70,11 @@ impl MotorPart {
         }
     }
 
+    /// The speed of the motor's frame at `t`.
+    pub fn frame_speed(&self, t: f64) -> f64 {
+        self.voltage(t).1
+    }
+
     /// d/db of the voltage vector and of the frame speed.
     fn voltage_derivative(&self, t: f64, d: DesignId) -> ([f64; 2], f64) {
         let s = supply::at(&self.supply, t, &|p| Dual::new(p.value, p.derivative(d)));
@@ -87,7 +94,7 @@ impl MotorPart {
 }
 
 /// `Omega x` with `omega_x` on the stator block and `omega_x - omega_1` on the rotor blocks.
-fn omega_mul(nm: usize, wx: f64, w1: f64, x: &[f64], out: &mut [f64]) {
+pub(super) fn omega_mul(nm: usize, wx: f64, w1: f64, x: &[f64], out: &mut [f64]) {
     for b in 0..nm / 2 {
         let w = if b == 0 { wx } else { wx - w1 };
         out[2 * b] = -w * x[2 * b + 1];
@@ -95,84 +102,19 @@ fn omega_mul(nm: usize, wx: f64, w1: f64, x: &[f64], out: &mut [f64]) {
     }
 }
 
-fn mat_mul(m: &[Vec<f64>], x: &[f64], out: &mut [f64]) {
+pub(super) fn mat_mul(m: &[Vec<f64>], x: &[f64], out: &mut [f64]) {
     for (o, row) in out.iter_mut().zip(m) {
         *o = row.iter().zip(x).map(|(a, b)| a * b).sum();
     }
 }
 
-/// What the error test weighs: the tolerances and the reference magnitudes of currents,
-/// speeds and element forces (`atol` is relative to them).
-#[derive(Clone, Debug)]
-pub struct Scales {
-    pub rtol: f64,
-    pub atol: f64,
-    pub current: f64,
-    pub speed: f64,
-    pub force: f64,
-}
-
-/// The stiffness of each element, as rows of (column, value): the error test measures the
-/// coordinates' error by the elastic forces it causes, element by element, so that a drive
-/// turning through hundreds of radians keeps its twists of micro-radians accurate.
-#[derive(Clone, Debug, Default)]
-struct ElementForces {
-    /// Per element, a range of `rows`.
-    elements: Vec<std::ops::Range<usize>>,
-    /// Per row, a range of `entries`.
-    rows: Vec<std::ops::Range<usize>>,
-    entries: Vec<(usize, f64)>,
-}
-
-impl ElementForces {
-    fn new(sys: &System) -> ElementForces {
-        let mut f = ElementForces::default();
-        for part in &sys.stiffness_parts {
-            let t = Triplets::new(&part.entries);
-            let mut by_row: Vec<(usize, usize, f64)> = t.0.clone();
-            by_row.sort_by_key(|&(i, j, _)| (i, j));
-            let start = f.rows.len();
-            let mut k = 0;
-            while k < by_row.len() {
-                let row = by_row[k].0;
-                let e0 = f.entries.len();
-                while k < by_row.len() && by_row[k].0 == row {
-                    f.entries.push((by_row[k].1, by_row[k].2));
-                    k += 1;
-                }
-                f.rows.push(e0..f.entries.len());
-            }
-            if f.rows.len() > start {
-                f.elements.push(start..f.rows.len());
-            }
-        }
-        f
-    }
-
-    /// Per element, the largest force component of `K_e x`, and of `|K_e| |x|` (the force
-    /// error that round-off in x alone causes, over eps).
-    fn largest(&self, x: &[f64], out: &mut Vec<f64>, bound: &mut Vec<f64>) {
-        out.clear();
-        bound.clear();
-        for e in &self.elements {
-            let (mut m, mut b) = (0.0f64, 0.0f64);
-            for r in self.rows[e.clone()].iter() {
-                let (mut v, mut a) = (0.0, 0.0);
-                for &(j, k) in &self.entries[r.clone()] {
-                    v += k * x[j];
-                    a += (k * x[j]).abs();
-                }
-                m = m.max(v.abs());
-                b = b.max(a);
-            }
-            out.push(m);
-            bound.push(b);
-        }
-    }
-}
-
 /// Scratch vectors, kept between calls so that the hot paths do not allocate.
-type Work = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
+#[derive(Default)]
+struct Work {
+    li: Vec<f64>,
+    om: Vec<f64>,
+    dq: Vec<f64>,
+}
 
 pub struct Coupled {
     /// Mechanical coordinates.
@@ -180,21 +122,20 @@ pub struct Coupled {
     /// Currents, all motors.
     pub ne: usize,
     pub motors: Vec<MotorPart>,
-    m: Triplets,
-    k: Triplets,
-    c: Triplets,
+    pub(super) m: Triplets,
+    pub(super) k: Triplets,
+    pub(super) c: Triplets,
     dm: Vec<Triplets>,
     dk: Vec<Triplets>,
     dc: Vec<Triplets>,
-    loads: Loads,
+    pub(super) loads: Loads,
     /// The design variables of the sensitivities, and their nominal magnitudes.
     pub sens: Vec<DesignId>,
     scale_b: Vec<f64>,
     pub scales: Scales,
     forces: ElementForces,
-    /// Slots of the Newton matrix's entries in the order `emit` produces them.
-    slots: Vec<usize>,
-    pattern: Pattern,
+    pub(super) newton: Reduced,
+    pub(super) linear: Linearization,
     work: std::cell::RefCell<Work>,
 }
 
@@ -259,85 +200,19 @@ impl Coupled {
             scale_b,
             scales,
             forces: ElementForces::new(sys),
-            slots: Vec::new(),
-            pattern: Pattern::new(0, std::iter::empty()),
+            newton: Reduced::default(),
+            linear: Linearization::default(),
             work: Default::default(),
         };
-        let len = c.len();
-        let mut pos = Vec::new();
-        let y = vec![0.0; len];
-        c.emit(0.0, &y, 1.0, &mut |i, j, _| pos.push((i, j)));
-        c.pattern = Pattern::new(len, [pos.as_slice()]);
-        c.slots = pos
-            .iter()
-            .map(|&(i, j)| c.pattern.slot(i, j).expect("built from these positions"))
-            .collect();
+        c.newton = Reduced::new(&c);
         Ok(c)
     }
 
-    fn iq(&self) -> usize {
-        self.ne
-    }
-
-    fn iv(&self) -> usize {
-        self.ne + self.n
-    }
-
-    /// Every structural entry of `B - c J` at `(t, y)`, in a fixed order (zeros included).
-    fn emit(&self, t: f64, y: &[f64], c: f64, out: &mut dyn FnMut(usize, usize, f64)) {
-        let (iq, iv, n) = (self.iq(), self.iv(), self.n);
-        for mp in &self.motors {
-            let (o, nm) = (mp.offset, mp.mx.n);
-            let (_, wx) = mp.voltage(t);
-            let p = mp.mx.pole_pairs;
-            let w1 = p * y[iv + mp.rotor];
-            let rs = mp.mx.r_star(wx, w1);
-            for (a, (lrow, rrow)) in mp.mx.l.iter().zip(&rs).enumerate() {
-                for (b, (l, r)) in lrow.iter().zip(rrow).enumerate() {
-                    out(o + a, o + b, l + c * r);
-                }
-            }
-            // d f_e / d v_rotor = p Jrot L* i, with Jrot = J on the rotor blocks.
-            let i = &y[o..o + nm];
-            let mut li = vec![0.0; nm];
-            mat_mul(&mp.mx.l, i, &mut li);
-            let mut g = vec![0.0; nm];
-            omega_mul(nm, 0.0, -1.0, &li, &mut g);
-            for (a, ga) in g.iter().enumerate() {
-                out(o + a, iv + mp.rotor, -c * p * ga);
-            }
-            let dt = torque_gradient(&mp.mx, i);
-            for (a, da) in dt.iter().enumerate() {
-                out(iv + mp.rotor, o + a, -c * da);
-            }
+    fn layout(&self) -> Layout {
+        Layout {
+            ne: self.ne,
+            n: self.n,
         }
-        for d in 0..n {
-            out(iq + d, iq + d, 1.0);
-            out(iq + d, iv + d, -c);
-        }
-        for &(i, j, v) in &self.k.0 {
-            out(iv + i, iq + j, c * v);
-        }
-        for &(i, j, v) in &self.m.0 {
-            out(iv + i, iv + j, v);
-        }
-        for &(i, j, v) in &self.c.0 {
-            out(iv + i, iv + j, c * v);
-        }
-        if !self.loads.is_empty() {
-            let v = &y[iv..iv + n];
-            let mut q = vec![0.0; n];
-            let mut dq = vec![0.0; n];
-            self.loads.add(t, v, &mut q, &mut dq);
-            for d in self.loads.dofs() {
-                out(iv + d, iv + d, -c * dq[d]);
-            }
-        }
-    }
-
-    /// The reference scales of the error test.
-    pub fn scales(&self) -> &Scales {
-        &self.scales
     }
 
     /// The air-gap torque of each motor.
@@ -350,6 +225,11 @@ impl Coupled {
 
     pub fn loads(&self) -> &Loads {
         &self.loads
+    }
+
+    /// The reference scales of the error test.
+    pub fn scales(&self) -> &Scales {
+        &self.scales
     }
 }
 
@@ -433,14 +313,11 @@ impl Ode for Coupled {
         self.sens.len()
     }
 
-    fn pattern(&self) -> Pattern {
-        self.pattern.clone()
-    }
-
     fn rhs(&mut self, t: f64, y: &[f64], f: &mut [f64]) {
-        let (iq, iv, n) = (self.iq(), self.iv(), self.n);
+        let (ne, n) = (self.ne, self.n);
+        let (iq, iv) = (ne, ne + n);
         let mut w = self.work.borrow_mut();
-        let (li, om, ..) = &mut *w;
+        let Work { li, om, dq } = &mut *w;
         f[iv..].iter_mut().for_each(|v| *v = 0.0);
         for mp in &self.motors {
             let (o, nm) = (mp.offset, mp.mx.n);
@@ -465,13 +342,13 @@ impl Ode for Coupled {
         self.k.mul_add(-1.0, q, fv);
         self.c.mul_add(-1.0, v, fv);
         if !self.loads.is_empty() {
-            let mut dq = vec![0.0; n];
-            self.loads.add(t, v, fv, &mut dq);
+            dq.resize(n, 0.0);
+            self.loads.add(t, v, fv, dq);
         }
     }
 
     fn mass(&self, _y: &[f64], z: &[f64], out: &mut [f64]) {
-        let (iq, iv, n) = (self.iq(), self.iv(), self.n);
+        let (iq, iv, n) = (self.ne, self.ne + self.n, self.n);
         for mp in &self.motors {
             let (o, nm) = (mp.offset, mp.mx.n);
             mat_mul(&mp.mx.l, &z[o..o + nm], &mut out[o..o + nm]);
@@ -481,43 +358,56 @@ impl Ode for Coupled {
         self.m.mul_add(1.0, &z[iv..iv + n], &mut out[iv..iv + n]);
     }
 
-    fn newton(&mut self, t: f64, y: &[f64], _z: &[f64], c: f64, values: &mut [f64]) {
-        values.iter_mut().for_each(|v| *v = 0.0);
-        let slots = std::mem::take(&mut self.slots);
-        let mut k = 0;
-        self.emit(t, y, c, &mut |_, _, v| {
-            values[slots[k]] += v;
-            k += 1;
-        });
-        self.slots = slots;
+    fn factor(&mut self, t: f64, y: &[f64], _z: &[f64], c: f64) -> Result<(), Singular> {
+        let mut newton = std::mem::take(&mut self.newton);
+        let r = newton.factor(self, t, y, c);
+        self.newton = newton;
+        r
+    }
+
+    fn solve(&mut self, r: &mut [f64]) {
+        let mut newton = std::mem::take(&mut self.newton);
+        newton.solve(self, r);
+        self.newton = newton;
+    }
+
+    fn linearize(&mut self, t: f64, y: &[f64], _z: &[f64], c: f64) {
+        self.linear = Linearization::at(self, t, y, c);
+    }
+
+    fn exact_mul(&self, x: &[f64], out: &mut [f64]) {
+        self.linear.mul(self, x, out);
     }
 
     fn sens_rhs(&mut self, k: usize, t: f64, y: &[f64], z: &[f64], c: f64, out: &mut [f64]) {
-        let (iq, iv, n) = (self.iq(), self.iv(), self.n);
+        let (iq, iv, n) = (self.ne, self.ne + self.n, self.n);
         let d = self.sens[k];
         out.iter_mut().for_each(|v| *v = 0.0);
+        let mut w = self.work.borrow_mut();
+        let Work { li, om, dq } = &mut *w;
         for mp in &self.motors {
             let (o, nm) = (mp.offset, mp.mx.n);
-            let (u, wx) = mp.voltage(t);
-            let _ = u;
+            let (_, wx) = mp.voltage(t);
             let (du, dwx) = mp.voltage_derivative(t, d);
             let w1 = mp.mx.pole_pairs * y[iv + mp.rotor];
             let i = &y[o..o + nm];
             let (dl, dr) = (&mp.mx.dl[d.0], &mp.mx.dr[d.0]);
-            // c (dU - dR i - Omega dL i - dOmega/d(omega_x) L i dwx) - dL z
-            let mut dli = vec![0.0; nm];
-            mat_mul(dl, i, &mut dli);
-            let mut om = vec![0.0; nm];
-            omega_mul(nm, wx, w1, &dli, &mut om);
-            let mut li = vec![0.0; nm];
-            mat_mul(&mp.mx.l, i, &mut li);
-            let mut jli = vec![0.0; nm];
-            omega_mul(nm, dwx, 0.0, &li, &mut jli);
-            let mut dlz = vec![0.0; nm];
-            mat_mul(dl, &z[o..o + nm], &mut dlz);
+            li.resize(nm, 0.0);
+            om.resize(nm, 0.0);
+            // c (dU - dR i - Omega dL i - dOmega/d(omega_x) dwx L i) - dL z
+            mat_mul(dl, i, li);
+            omega_mul(nm, wx, w1, li, om);
             for a in 0..nm {
                 let dri: f64 = dr[a].iter().zip(i).map(|(r, x)| r * x).sum();
-                out[o + a] = c * (-dri - om[a] - jli[a]) - dlz[a];
+                let dlz: f64 = dl[a].iter().zip(&z[o..o + nm]).map(|(l, x)| l * x).sum();
+                out[o + a] = c * (-dri - om[a]) - dlz;
+            }
+            if dwx != 0.0 {
+                mat_mul(&mp.mx.l, i, li);
+                omega_mul(nm, dwx, 0.0, li, om);
+                for a in 0..nm {
+                    out[o + a] -= c * om[a];
+                }
             }
             out[o] += c * du[0];
             out[o + 1] += c * du[1];
@@ -533,9 +423,10 @@ impl Ode for Coupled {
         self.dc[k].mul_add(-c, v, ov);
         self.dm[k].mul_add(-1.0, &z[iv..iv + n], ov);
         if !self.loads.is_empty() {
-            let mut dq = vec![0.0; n];
-            self.loads.add_design(t, v, d, &mut dq);
-            for (o, x) in ov.iter_mut().zip(&dq) {
+            dq.clear();
+            dq.resize(n, 0.0);
+            self.loads.add_design(t, v, d, dq);
+            for (o, x) in ov.iter_mut().zip(dq.iter()) {
                 *o += c * x;
             }
         }
@@ -545,35 +436,15 @@ impl Ode for Coupled {
         self.scale_b[k]
     }
 
-    fn norm(&self, y: &[f64], e: &[f64]) -> f64 {
-        let (iq, iv, n) = (self.iq(), self.iv(), self.n);
-        let s = &self.scales;
-        let mut sum = 0.0;
-        let mut add = |err: f64, val: f64, reference: f64| {
-            let tol = s.rtol * val.abs() + s.atol * reference;
-            sum += (err / tol).powi(2);
-        };
-        for i in 0..iq {
-            add(e[i], y[i], s.current);
-        }
-        for i in iq..iv {
-            add(e[i], y[i], 1.0);
-        }
-        for i in iv..iv + n {
-            add(e[i], y[i], s.speed);
-        }
-        let mut w = self.work.borrow_mut();
-        let (_, _, fe, fy, _, round) = &mut *w;
-        let mut unused = Vec::new();
-        self.forces.largest(&e[iq..iv], fe, &mut unused);
-        self.forces.largest(&y[iq..iv], fy, round);
-        for ((a, b), r) in fe.iter().zip(fy.iter()).zip(round.iter()) {
-            // Forces from absolute coordinates cannot be more accurate than their round-off:
-            // the tolerance never goes below it.
-            let tol = s.rtol * b + s.atol * s.force + 100.0 * f64::EPSILON * r;
-            sum += (a / tol).powi(2);
-        }
-        let count = self.len() + fe.len();
-        (sum / count as f64).sqrt()
+    fn weights(&self, y: &[f64], w: &mut Vec<f64>) {
+        tolerance::weights(&self.scales, self.layout(), &self.forces, y, true, w);
+    }
+
+    fn sens_weights(&self, s: &[f64], w: &mut Vec<f64>) {
+        tolerance::weights(&self.scales, self.layout(), &self.forces, s, false, w);
+    }
+
+    fn norm(&self, w: &[f64], e: &[f64], scale: f64) -> f64 {
+        tolerance::norm(self.layout(), &self.forces, w, e, scale)
     }
 }

@@ -19,7 +19,11 @@ pub struct Singular {
 }
 
 enum Kind {
-    Dense { lu: Vec<f64>, perm: Vec<usize> },
+    Dense {
+        lu: Vec<f64>,
+        perm: Vec<usize>,
+        x: Vec<f64>,
+    },
     Sparse(Box<SparseLu>),
 }
 
@@ -46,6 +50,7 @@ impl Newton {
             Kind::Dense {
                 lu: vec![0.0; n * n],
                 perm: (0..n).collect(),
+                x: vec![0.0; n],
             }
         } else {
             let matrix = pattern
@@ -83,7 +88,7 @@ impl Newton {
         self.factorizations += 1;
         let n = self.pattern.n();
         match &mut self.kind {
-            Kind::Dense { lu, perm } => {
+            Kind::Dense { lu, perm, .. } => {
                 lu.fill(0.0);
                 self.pattern.for_each(values, |i, j, v| lu[i * n + j] += v);
                 dense_lu(n, lu, perm)
@@ -127,7 +132,7 @@ impl Newton {
         self.solves += 1;
         let n = self.pattern.n();
         match &mut self.kind {
-            Kind::Dense { lu, perm } => dense_solve(n, lu, perm, rhs),
+            Kind::Dense { lu, perm, x } => dense_solve(n, lu, perm, rhs, x),
             Kind::Sparse(lu) => {
                 let SparseLu {
                     symbolic,
@@ -186,23 +191,21 @@ fn dense_lu(n: usize, a: &mut [f64], perm: &mut [usize]) -> Result<(), Singular>
     Ok(())
 }
 
-fn dense_solve(n: usize, lu: &[f64], perm: &[usize], b: &mut [f64]) {
-    let mut x: Vec<f64> = perm.iter().map(|&p| b[p]).collect();
+fn dense_solve(n: usize, lu: &[f64], perm: &[usize], b: &mut [f64], x: &mut [f64]) {
+    for (x, &p) in x.iter_mut().zip(perm) {
+        *x = b[p];
+    }
     for i in 0..n {
-        let mut s = x[i];
-        for j in 0..i {
-            s -= lu[i * n + j] * x[j];
-        }
-        x[i] = s;
+        let row = &lu[i * n..i * n + i];
+        let s: f64 = row.iter().zip(&x[..i]).map(|(a, b)| a * b).sum();
+        x[i] -= s;
     }
     for i in (0..n).rev() {
-        let mut s = x[i];
-        for j in i + 1..n {
-            s -= lu[i * n + j] * x[j];
-        }
-        x[i] = s / lu[i * n + i];
+        let row = &lu[i * n + i + 1..(i + 1) * n];
+        let s: f64 = row.iter().zip(&x[i + 1..]).map(|(a, b)| a * b).sum();
+        x[i] = (x[i] - s) / lu[i * n + i];
     }
-    b.copy_from_slice(&x);
+    b.copy_from_slice(x);
 }
 
 #[cfg(test)]

@@ -8,8 +8,10 @@
 pub mod bdf;
 pub mod coupled;
 pub mod linear;
+pub mod newton;
 pub mod probes;
 pub mod supply;
+pub mod tolerance;
 
 use crate::assemble::{self, AssembleError};
 use crate::model::*;
@@ -209,7 +211,7 @@ pub fn simulate(model: &Model, sim: &Simulate, settings: &Settings) -> Result<Ru
                 cause: cause(&c, &f),
                 failure: f,
             })?;
-        integ.stats = add_stats(integ.stats, run.stats);
+        integ.stats.add(&run.stats);
         while integ.t < stop {
             integ
                 .step(&mut c, stop)
@@ -234,18 +236,6 @@ pub fn simulate(model: &Model, sim: &Simulate, settings: &Settings) -> Result<Ru
     }
     run.final_state = y;
     Ok(run)
-}
-
-fn add_stats(a: Stats, b: Stats) -> Stats {
-    Stats {
-        steps: a.steps + b.steps,
-        rejected_steps: a.rejected_steps + b.rejected_steps,
-        newton_failures: a.newton_failures + b.newton_failures,
-        rhs_evaluations: a.rhs_evaluations + b.rhs_evaluations,
-        jacobians: a.jacobians + b.jacobians,
-        factorizations: a.factorizations + b.factorizations,
-        solves: a.solves + b.solves,
-    }
 }
 
 /// A cause in the drive's terms: the coordinate a singular matrix fails on.

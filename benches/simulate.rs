@@ -1,0 +1,49 @@
+//! The DOL start of the peers' chain (issue 4): simulation alone and with P forward
+//! sensitivities, N = 8, 64, 512, over 0 .. 2 s at rtol 1e-6, output every 1 ms. The
+//! parameters are the peers' first P of Lm, Rr, k_s, Ls, Rs, J0, k_z, beta, Rp, Lp. Run with
+//! `cargo bench --bench simulate`; compare with `python3 cvodes_peer.py` in the peers' folder.
+
+use drivec::model::{Analysis, DesignId, Model, Simulate};
+use drivec::simulate::{simulate, Settings};
+
+fn main() {
+    divan::main();
+}
+
+const ORDER: [&str; 10] = [
+    "Lm", "Rr", "k_s", "Ls", "Rs", "J0", "k_z", "beta", "Rp", "Lp",
+];
+
+fn setup(n: usize, p: usize) -> (Model, Simulate, Settings) {
+    let mut db = drivec::source::SourceDb::new();
+    let id = db.add("chain.drive", drivec::generate::chain(n));
+    let m = drivec::elab::check(&mut db, id, &Default::default())
+        .model
+        .expect("the generated chain checks clean");
+    let sim = m
+        .analyses
+        .iter()
+        .find_map(|a| match a {
+            Analysis::Simulate(s) => Some(s.clone()),
+            _ => None,
+        })
+        .expect("a simulate block");
+    let ids = ORDER[..p]
+        .iter()
+        .map(|name| DesignId(m.designs.iter().position(|d| d.name == *name).unwrap()))
+        .collect();
+    let settings = Settings {
+        sensitivities: Some(ids),
+        ..Settings::default()
+    };
+    (m, sim, settings)
+}
+
+#[divan::bench(args = [(8, 0), (8, 3), (8, 10), (64, 0), (64, 3), (64, 10), (512, 0), (512, 3), (512, 10)], sample_count = 3, sample_size = 1)]
+fn dol_start(bencher: divan::Bencher, (n, p): (usize, usize)) {
+    let (m, sim, settings) = setup(n, p);
+    bencher.bench(|| {
+        let run = simulate(&m, &sim, &settings).expect("simulates");
+        divan::black_box(run.stats.steps)
+    });
+}

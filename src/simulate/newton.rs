@@ -1,0 +1,199 @@
+//! The Newton matrix of the coupled system, `N = B - c J` over `[i; q; v]`, reduced onto the
+//! currents and velocities before factoring. Its coordinate rows say `x_q - c x_v = r_q`, so
+//! `x_q = r_q + c x_v`, and the velocity rows become
+//!
+//!     (M + c C + c^2 K - c dQ/dv) x_v + (dM_el/di terms) x_i = r_v - c K r_q
+//!
+//! the classical effective matrix of second-order systems: half the unknowns, the same
+//! sparsity as K, and an exact solve of the full system.
+
+use super::coupled::{mat_mul, omega_mul, torque_gradient, Coupled};
+use super::linear::{Newton, Singular};
+use crate::assemble::pattern::Pattern;
+
+/// The factored reduced matrix.
+#[derive(Default)]
+pub struct Reduced {
+    /// The value slot of each entry, in the order [`emit`] produces them.
+    slots: Vec<usize>,
+    values: Vec<f64>,
+    lu: Option<Newton>,
+    c: f64,
+    rhs: Vec<f64>,
+}
+
+/// Every structural entry of the reduced matrix at `(t, y)` and `c`, in a fixed order, zeros
+/// included.
+fn emit(cp: &Coupled, t: f64, y: &[f64], c: f64, out: &mut dyn FnMut(usize, usize, f64)) {
+    let (ne, n) = (cp.ne, cp.n);
+    let iv = ne + n;
+    for mp in &cp.motors {
+        let (o, nm) = (mp.offset, mp.mx.n);
+        let (wx, p) = (mp.frame_speed(t), mp.mx.pole_pairs);
+        let w1 = p * y[iv + mp.rotor];
+        let rs = mp.mx.r_star(wx, w1);
+        for (a, (lrow, rrow)) in mp.mx.l.iter().zip(&rs).enumerate() {
+            for (b, (l, r)) in lrow.iter().zip(rrow).enumerate() {
+                out(o + a, o + b, l + c * r);
+            }
+        }
+        // d f_e / d v_rotor = p Jrot L* i, with Jrot = J on the rotor blocks.
+        let i = &y[o..o + nm];
+        let mut li = vec![0.0; nm];
+        mat_mul(&mp.mx.l, i, &mut li);
+        let mut g = vec![0.0; nm];
+        omega_mul(nm, 0.0, -1.0, &li, &mut g);
+        for (a, ga) in g.iter().enumerate() {
+            out(o + a, ne + mp.rotor, -c * p * ga);
+        }
+        for (a, da) in torque_gradient(&mp.mx, i).iter().enumerate() {
+            out(ne + mp.rotor, o + a, -c * da);
+        }
+    }
+    for &(i, j, v) in &cp.m.0 {
+        out(ne + i, ne + j, v);
+    }
+    for &(i, j, v) in &cp.c.0 {
+        out(ne + i, ne + j, c * v);
+    }
+    for &(i, j, v) in &cp.k.0 {
+        out(ne + i, ne + j, c * c * v);
+    }
+    if !cp.loads.is_empty() {
+        let v = &y[iv..iv + n];
+        let (mut q, mut dq) = (vec![0.0; n], vec![0.0; n]);
+        cp.loads.add(t, v, &mut q, &mut dq);
+        for d in cp.loads.dofs() {
+            out(ne + d, ne + d, -c * dq[d]);
+        }
+    }
+}
+
+impl Reduced {
+    pub fn new(cp: &Coupled) -> Reduced {
+        let size = cp.ne + cp.n;
+        let y = vec![0.0; cp.ne + 2 * cp.n];
+        let mut pos = Vec::new();
+        emit(cp, 0.0, &y, 1.0, &mut |i, j, _| pos.push((i, j)));
+        let pattern = Pattern::new(size, [pos.as_slice()]);
+        let slots = pos
+            .iter()
+            .map(|&(i, j)| pattern.slot(i, j).expect("built from these positions"))
+            .collect();
+        Reduced {
+            slots,
+            values: vec![0.0; pattern.nnz()],
+            lu: Some(Newton::new(pattern)),
+            c: 0.0,
+            rhs: vec![0.0; size],
+        }
+    }
+
+    pub fn factor(&mut self, cp: &Coupled, t: f64, y: &[f64], c: f64) -> Result<(), Singular> {
+        self.values.iter_mut().for_each(|v| *v = 0.0);
+        let (slots, values) = (&self.slots, &mut self.values);
+        let mut k = 0;
+        emit(cp, t, y, c, &mut |_, _, v| {
+            values[slots[k]] += v;
+            k += 1;
+        });
+        self.c = c;
+        let lu = self.lu.as_mut().expect("built by new");
+        lu.factor(&self.values)
+            .map_err(|Singular { index }| Singular {
+                // Reduced index -> full state index (velocities follow the coordinates).
+                index: if index < cp.ne { index } else { index + cp.n },
+            })
+    }
+
+    /// Solves the full system `N x = r` in place.
+    pub fn solve(&mut self, cp: &Coupled, r: &mut [f64]) {
+        let (ne, n, c) = (cp.ne, cp.n, self.c);
+        let (iq, iv) = (ne, ne + n);
+        self.rhs[..ne].copy_from_slice(&r[..ne]);
+        self.rhs[ne..].copy_from_slice(&r[iv..]);
+        cp.k.mul_add(-c, &r[iq..iv], &mut self.rhs[ne..]);
+        self.lu.as_mut().expect("built by new").solve(&mut self.rhs);
+        r[..ne].copy_from_slice(&self.rhs[..ne]);
+        for i in 0..n {
+            let xv = self.rhs[ne + i];
+            r[iq + i] += c * xv;
+            r[iv + i] = xv;
+        }
+    }
+}
+
+struct MotorLinear {
+    r_star: Vec<Vec<f64>>,
+    /// `p Jrot L* i`: the electrical rows' derivative with respect to the rotor speed.
+    speed: Vec<f64>,
+    /// dM_el/di.
+    torque: Vec<f64>,
+}
+
+/// The exact Newton matrix at one state, for products (the sensitivities' residuals).
+#[derive(Default)]
+pub struct Linearization {
+    c: f64,
+    motors: Vec<MotorLinear>,
+    dq: Vec<f64>,
+}
+
+impl Linearization {
+    pub fn at(cp: &Coupled, t: f64, y: &[f64], c: f64) -> Linearization {
+        let (ne, n) = (cp.ne, cp.n);
+        let iv = ne + n;
+        let motors = cp
+            .motors
+            .iter()
+            .map(|mp| {
+                let (o, nm) = (mp.offset, mp.mx.n);
+                let p = mp.mx.pole_pairs;
+                let i = &y[o..o + nm];
+                let mut li = vec![0.0; nm];
+                mat_mul(&mp.mx.l, i, &mut li);
+                let mut g = vec![0.0; nm];
+                omega_mul(nm, 0.0, -1.0, &li, &mut g);
+                g.iter_mut().for_each(|v| *v *= p);
+                MotorLinear {
+                    r_star: mp.mx.r_star(mp.frame_speed(t), p * y[iv + mp.rotor]),
+                    speed: g,
+                    torque: torque_gradient(&mp.mx, i),
+                }
+            })
+            .collect();
+        let (mut q, mut dq) = (vec![0.0; n], vec![0.0; n]);
+        cp.loads.add(t, &y[iv..iv + n], &mut q, &mut dq);
+        Linearization { c, motors, dq }
+    }
+
+    /// `out = N x`.
+    pub fn mul(&self, cp: &Coupled, x: &[f64], out: &mut [f64]) {
+        let (ne, n, c) = (cp.ne, cp.n, self.c);
+        let (iq, iv) = (ne, ne + n);
+        out.iter_mut().for_each(|v| *v = 0.0);
+        for (mp, ml) in cp.motors.iter().zip(&self.motors) {
+            let (o, nm) = (mp.offset, mp.mx.n);
+            let xe = &x[o..o + nm];
+            let xr = x[iv + mp.rotor];
+            for a in 0..nm {
+                let l: f64 = mp.mx.l[a].iter().zip(xe).map(|(l, x)| l * x).sum();
+                let r: f64 = ml.r_star[a].iter().zip(xe).map(|(r, x)| r * x).sum();
+                out[o + a] = l + c * r - c * ml.speed[a] * xr;
+            }
+            let dt: f64 = ml.torque.iter().zip(xe).map(|(d, x)| d * x).sum();
+            out[iv + mp.rotor] -= c * dt;
+        }
+        for i in 0..n {
+            out[iq + i] = x[iq + i] - c * x[iv + i];
+        }
+        let (xq, xv) = (&x[iq..iv], &x[iv..iv + n]);
+        let ov = &mut out[iv..iv + n];
+        cp.m.mul_add(1.0, xv, ov);
+        cp.c.mul_add(c, xv, ov);
+        cp.k.mul_add(c, xq, ov);
+        for ((o, d), x) in ov.iter_mut().zip(&self.dq).zip(xv) {
+            *o -= c * d * x;
+        }
+    }
+}
