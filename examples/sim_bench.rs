@@ -17,7 +17,7 @@ fn main() {
     let m = drivec::elab::check(&mut db, id, &Default::default())
         .model
         .expect("checks");
-    let sim = m
+    let mut sim = m
         .analyses
         .iter()
         .find_map(|a| match a {
@@ -25,6 +25,9 @@ fn main() {
             _ => None,
         })
         .expect("a simulate block");
+    if let Ok(u) = std::env::var("UNTIL") {
+        sim.until = u.parse().expect("UNTIL in seconds");
+    }
     let only = std::env::var("ONLY").ok();
     let names: Vec<&str> = match &only {
         Some(o) => vec![o.as_str()],

@@ -18,7 +18,6 @@ use super::linear::Singular;
 
 pub const MAX_ORDER: usize = 5;
 const NEWTON_MAXITER: usize = 4;
-const SENS_MAXITER: usize = 8;
 const MIN_FACTOR: f64 = 0.2;
 const MAX_FACTOR: f64 = 10.0;
 const KAPPA: [f64; MAX_ORDER + 1] = [0.0, -0.1850, -1.0 / 9.0, -0.0823, -0.0415, 0.0];
@@ -37,7 +36,8 @@ pub trait Ode {
     fn mass(&self, y: &[f64], z: &[f64], out: &mut [f64]);
     /// Forms and factors the Newton matrix `N = B(y) + (dB/dy .) z - c df/dy`.
     fn factor(&mut self, t: f64, y: &[f64], z: &[f64], c: f64) -> Result<(), Singular>;
-    /// Solves `N x = r` in place with the last factorization.
+    /// Solves `N x = r` in place with the last factorization; `r` may hold several
+    /// right-hand sides one after the other.
     fn solve(&mut self, r: &mut [f64]);
     /// Makes [`Ode::exact_mul`] use the Newton matrix at `(t, y, z, c)`.
     fn linearize(&mut self, t: f64, y: &[f64], z: &[f64], c: f64);
@@ -133,8 +133,9 @@ struct Work {
     r: Vec<f64>,
     w: Vec<f64>,
     z: Vec<f64>,
-    s: Vec<f64>,
-    rhs: Vec<f64>,
+
+    /// The right-hand sides of all sensitivities.
+    many: Vec<f64>,
 }
 
 pub struct Bdf {
@@ -150,8 +151,6 @@ pub struct Bdf {
     lu_c: Option<f64>,
     k: Coefficients,
     newton_tol: f64,
-    /// The last convergence rate of the state's Newton iteration.
-    rate: f64,
     /// The order and step-size factor chosen after the last step, applied before the next
     /// (so the last step's interpolant stays valid in between).
     pending: Option<(usize, f64)>,
@@ -211,7 +210,6 @@ impl Bdf {
             lu_c: None,
             k: Coefficients::new(),
             newton_tol: (10.0 * f64::EPSILON / rtol).max(0.03f64.min(rtol.sqrt())),
-            rate: 1.0,
             pending: None,
             tol: vec![Vec::new(); 1 + p],
             stats: Stats::default(),
@@ -224,8 +222,8 @@ impl Bdf {
                 r: vec![0.0; n],
                 w: vec![0.0; n],
                 z: vec![0.0; n],
-                s: vec![0.0; n],
-                rhs: vec![0.0; n],
+
+                many: Vec::new(),
             },
         };
         b.d[0].copy_from_slice(y0);
@@ -424,20 +422,16 @@ impl Bdf {
                 }
                 let z = std::mem::take(&mut self.work.z);
                 let y = std::mem::take(&mut self.work.y);
-                ode.linearize(t_new, &y, &z, c);
-                // One factorization at the new state makes each sensitivity one exact solve.
-                let refactored = self.factor(ode, t_new, &y, &z, c);
-                let ok =
-                    refactored.and_then(|()| self.sensitivities(ode, t_new, c, (&y, &z), true));
+                // One factorization at the new state makes each sensitivity one exact solve
+                // (measured on the peers' chain: cheaper than iterating on the state's matrix
+                // with the exact product, from one parameter on).
+                let ok = self
+                    .factor(ode, t_new, &y, &z, c)
+                    .and_then(|()| self.sensitivities(ode, t_new, c, (&y, &z)));
                 self.work.z = z;
                 self.work.y = y;
                 self.lu_c = Some(c);
-                if !ok? {
-                    self.stats.newton_failures += 1;
-                    self.change_d(0.5);
-                    self.lu_c = None;
-                    continue;
-                }
+                ok?;
                 for k in 0..self.p {
                     let b = ode.param_scale(k);
                     let e = &self.dvec[n * (1 + k)..n * (2 + k)];
@@ -508,7 +502,6 @@ impl Bdf {
             axpy(1.0, &w.r, &mut w.y);
             axpy(1.0, &w.r, &mut self.dvec[..n]);
             if dy_norm == 0.0 || rate.is_some_and(|r| r / (1.0 - r) * dy_norm < self.newton_tol) {
-                self.rate = rate.unwrap_or(0.0);
                 return Some(k + 1);
             }
             old = Some(dy_norm);
@@ -516,68 +509,41 @@ impl Bdf {
         None
     }
 
-    /// Solves each sensitivity on the factored Newton matrix, iterating with the exact
-    /// product unless the factorization is of the exact matrix (`exact`, one solve): fills the
-    /// sensitivity parts of `dvec`. `false` if an iteration does not converge.
+    /// Solves every sensitivity on the Newton matrix factored at the new state (one solve
+    /// with all right-hand sides): `N s_k = B (s_pred - psi_s) + c f_k - B_k z`. Fills the
+    /// sensitivity parts of `dvec`.
     fn sensitivities<O: Ode>(
         &mut self,
         ode: &mut O,
         t: f64,
         c: f64,
         (y, z): (&[f64], &[f64]),
-        exact: bool,
-    ) -> Result<bool, Failure> {
+    ) -> Result<(), Failure> {
         let n = self.n;
+        let mut all = std::mem::take(&mut self.work.many);
+        all.resize(n * self.p, 0.0);
         let w = &mut self.work;
-        for k in 0..self.p {
+        for (k, rhs) in all.chunks_exact_mut(n).enumerate() {
             let r = n * (1 + k)..n * (2 + k);
-            let b = ode.param_scale(k);
-            for (i, g) in r.clone().enumerate() {
+            for (i, g) in r.enumerate() {
                 w.w[i] = self.pred[g] - self.psi[g];
             }
-            ode.mass(y, &w.w, &mut w.rhs);
+            ode.mass(y, &w.w, rhs);
             ode.sens_rhs(k, t, y, z, c, &mut w.r);
-            axpy(1.0, &w.r, &mut w.rhs);
-            if exact {
-                // N s = rhs, directly.
-                ode.solve(&mut w.rhs);
-                self.stats.solves += 1;
-                for (i, g) in r.enumerate() {
-                    self.dvec[g] = w.rhs[i] - self.pred[g];
-                }
-                continue;
-            }
-            w.s.copy_from_slice(&self.pred[r.clone()]);
-            let mut old: Option<f64> = None;
-            let mut done = false;
-            for _ in 0..SENS_MAXITER {
-                ode.exact_mul(&w.s, &mut w.f);
-                for i in 0..n {
-                    w.r[i] = w.rhs[i] - w.f[i];
-                }
-                ode.solve(&mut w.r);
-                self.stats.solves += 1;
-                axpy(1.0, &w.r, &mut w.s);
-                let nrm = ode.norm(&self.tol[1 + k], &w.r, b);
-                let rate = old.map_or(self.rate, |o| nrm / o);
-                // Converged, or stalled at round-off well inside the error tolerance.
-                if nrm < self.newton_tol
-                    || (rate < 1.0 && rate / (1.0 - rate) * nrm < self.newton_tol)
-                    || (old.is_some() && rate >= 1.0 && nrm < 0.1)
-                {
-                    done = true;
-                    break;
-                }
-                old = Some(nrm);
-            }
-            if !done {
-                return Ok(false);
-            }
-            for (i, g) in r.enumerate() {
-                self.dvec[g] = w.s[i] - self.pred[g];
+            axpy(1.0, &w.r, rhs);
+        }
+        ode.solve(&mut all);
+        self.stats.solves += self.p;
+        if all.iter().any(|v| !v.is_finite()) {
+            return Err(Failure::NotFinite { t });
+        }
+        for (k, s) in all.chunks_exact(n).enumerate() {
+            for (i, g) in (n * (1 + k)..n * (2 + k)).enumerate() {
+                self.dvec[g] = s[i] - self.pred[g];
             }
         }
-        Ok(true)
+        self.work.many = all;
+        Ok(())
     }
 
     /// The stacked norm: the state's, and each sensitivity's scaled by its parameter.

@@ -10,7 +10,7 @@ use faer::sparse::SparseColMat;
 use faer::{Conj, MatMut, Par};
 
 /// Up to this many unknowns the dense LU is used.
-pub const DENSE_MAX: usize = 96;
+pub const DENSE_MAX: usize = 24;
 
 /// A zero pivot: the Newton matrix is singular in unknown `index` (after pivoting).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -33,6 +33,8 @@ struct SparseLu {
     numeric: NumericLu<usize, f64>,
     factor_mem: MemBuffer,
     solve_mem: MemBuffer,
+    /// The number of right-hand sides `solve_mem` is sized for.
+    solve_cols: usize,
     ready: bool,
 }
 
@@ -68,6 +70,7 @@ impl Newton {
                 numeric: NumericLu::new(),
                 factor_mem,
                 solve_mem,
+                solve_cols: 1,
                 ready: false,
             }))
         };
@@ -129,23 +132,38 @@ impl Newton {
 
     /// Solves in place with the last factorization.
     pub fn solve(&mut self, rhs: &mut [f64]) {
-        self.solves += 1;
+        self.solve_many(rhs, 1);
+    }
+
+    /// Solves `count` right-hand sides stored one after the other, in place.
+    pub fn solve_many(&mut self, rhs: &mut [f64], count: usize) {
+        self.solves += count;
         let n = self.pattern.n();
         match &mut self.kind {
-            Kind::Dense { lu, perm, x } => dense_solve(n, lu, perm, rhs, x),
+            Kind::Dense { lu, perm, x } => {
+                for r in rhs.chunks_exact_mut(n) {
+                    dense_solve(n, lu, perm, r, x);
+                }
+            }
             Kind::Sparse(lu) => {
                 let SparseLu {
                     symbolic,
                     numeric,
                     solve_mem,
+                    solve_cols,
                     ready,
                     ..
                 } = &mut **lu;
                 debug_assert!(*ready);
+                if *solve_cols < count {
+                    *solve_mem =
+                        MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(count, Par::Seq));
+                    *solve_cols = count;
+                }
                 // SAFETY: `numeric` comes from `symbolic.factorize_numeric_lu` on a matrix of
                 // this pattern (`factor`), as `new_unchecked` requires.
                 let lu = LuRef::new_unchecked(symbolic, numeric);
-                let m = MatMut::from_column_major_slice_mut(rhs, n, 1);
+                let m = MatMut::from_column_major_slice_mut(rhs, n, count);
                 lu.solve_in_place_with_conj(Conj::No, m, Par::Seq, MemStack::new(solve_mem));
             }
         }

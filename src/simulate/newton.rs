@@ -106,19 +106,30 @@ impl Reduced {
             })
     }
 
-    /// Solves the full system `N x = r` in place.
+    /// Solves the full system `N x = r` in place, for right-hand sides stored one after the
+    /// other.
     pub fn solve(&mut self, cp: &Coupled, r: &mut [f64]) {
         let (ne, n, c) = (cp.ne, cp.n, self.c);
         let (iq, iv) = (ne, ne + n);
-        self.rhs[..ne].copy_from_slice(&r[..ne]);
-        self.rhs[ne..].copy_from_slice(&r[iv..]);
-        cp.k.mul_add(-c, &r[iq..iv], &mut self.rhs[ne..]);
-        self.lu.as_mut().expect("built by new").solve(&mut self.rhs);
-        r[..ne].copy_from_slice(&self.rhs[..ne]);
-        for i in 0..n {
-            let xv = self.rhs[ne + i];
-            r[iq + i] += c * xv;
-            r[iv + i] = xv;
+        let (full, red) = (ne + 2 * n, ne + n);
+        let count = r.len() / full;
+        self.rhs.resize(red * count, 0.0);
+        for (x, b) in r.chunks_exact(full).zip(self.rhs.chunks_exact_mut(red)) {
+            b[..ne].copy_from_slice(&x[..ne]);
+            b[ne..].copy_from_slice(&x[iv..]);
+            cp.k.mul_add(-c, &x[iq..iv], &mut b[ne..]);
+        }
+        self.lu
+            .as_mut()
+            .expect("built by new")
+            .solve_many(&mut self.rhs, count);
+        for (x, b) in r.chunks_exact_mut(full).zip(self.rhs.chunks_exact(red)) {
+            x[..ne].copy_from_slice(&b[..ne]);
+            let xv = &b[ne..];
+            for (q, v) in x[iq..iv].iter_mut().zip(xv) {
+                *q += c * v;
+            }
+            x[iv..].copy_from_slice(xv);
         }
     }
 }

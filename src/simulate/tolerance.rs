@@ -21,21 +21,35 @@ pub struct Scales {
     pub force: f64,
 }
 
-/// The stiffness of each element as rows of (column, value), flattened: row `r` holds
-/// `entries[row_ptr[r]..row_ptr[r + 1]]` and belongs to element `element[r]` (rows of one
-/// element are consecutive).
+/// The stiffness rows of each element, flattened: row `r` holds
+/// `cols, vals[row_ptr[r]..row_ptr[r + 1]]`, and element `e` owns rows
+/// `elem_ptr[e]..elem_ptr[e + 1]`. A row that is a multiple (at most 1 in size) of another row
+/// of its element is dropped: it never holds the largest component, so a spring or a mesh
+/// (rank one) keeps one row.
 #[derive(Clone, Debug, Default)]
 pub struct ElementForces {
+    elem_ptr: Vec<usize>,
     row_ptr: Vec<usize>,
-    element: Vec<usize>,
     cols: Vec<usize>,
     vals: Vec<f64>,
-    count: usize,
+}
+
+/// Whether `a` is `f b` with `|f| <= 1` (same columns, sorted).
+fn dominated(a: &[(usize, f64)], b: &[(usize, f64)]) -> bool {
+    if a.len() != b.len() || a.is_empty() {
+        return false;
+    }
+    let f = a[0].1 / b[0].1;
+    f.abs() <= 1.0
+        && a.iter()
+            .zip(b)
+            .all(|(x, y)| x.0 == y.0 && (x.1 - f * y.1).abs() <= 1e-12 * x.1.abs().max(y.1.abs()))
 }
 
 impl ElementForces {
     pub fn new(sys: &System) -> ElementForces {
         let mut f = ElementForces {
+            elem_ptr: vec![0],
             row_ptr: vec![0],
             ..ElementForces::default()
         };
@@ -45,49 +59,63 @@ impl ElementForces {
                 continue;
             }
             t.sort_by_key(|&(i, j, _)| (i, j));
+            let mut rows: Vec<Vec<(usize, f64)>> = Vec::new();
             for (k, &(i, j, v)) in t.iter().enumerate() {
-                if k > 0 && t[k - 1].0 != i {
-                    f.row_ptr.push(f.cols.len());
-                    f.element.push(f.count);
+                if k == 0 || t[k - 1].0 != i {
+                    rows.push(Vec::new());
                 }
-                f.cols.push(j);
-                f.vals.push(v);
+                rows.last_mut().expect("pushed").push((j, v));
             }
-            f.row_ptr.push(f.cols.len());
-            f.element.push(f.count);
-            f.count += 1;
+            let keep: Vec<&Vec<(usize, f64)>> =
+                rows.iter()
+                    .enumerate()
+                    .filter(|(k, r)| {
+                        !rows.iter().enumerate().any(|(m, o)| {
+                            m != *k && dominated(r, o) && (!dominated(o, r) || m < *k)
+                        })
+                    })
+                    .map(|(_, r)| r)
+                    .collect();
+            for r in keep {
+                for &(j, v) in r {
+                    f.cols.push(j);
+                    f.vals.push(v);
+                }
+                f.row_ptr.push(f.cols.len());
+            }
+            f.elem_ptr.push(f.row_ptr.len() - 1);
         }
         f
     }
 
     pub fn len(&self) -> usize {
-        self.count
+        self.elem_ptr.len() - 1
     }
 
     pub fn is_empty(&self) -> bool {
-        self.count == 0
+        self.len() == 0
     }
 
     /// Calls `f(element, largest |K_e x| component, largest |K_e| |x| component)` for each
     /// element in order; `bound` false skips the second (passed as 0).
     fn each(&self, x: &[f64], bound: bool, mut f: impl FnMut(usize, f64, f64)) {
-        let (mut m, mut b) = (0.0f64, 0.0f64);
-        for r in 0..self.element.len() {
-            let (mut v, mut a) = (0.0, 0.0);
-            for k in self.row_ptr[r]..self.row_ptr[r + 1] {
-                let p = self.vals[k] * x[self.cols[k]];
-                v += p;
-                if bound {
+        for (e, w) in self.elem_ptr.windows(2).enumerate() {
+            let (mut m, mut b) = (0.0f64, 0.0f64);
+            for r in w[0]..w[1] {
+                let span = self.row_ptr[r]..self.row_ptr[r + 1];
+                let (cols, vals) = (&self.cols[span.clone()], &self.vals[span]);
+                let (mut v, mut a) = (0.0, 0.0);
+                for (&j, &k) in cols.iter().zip(vals) {
+                    let p = k * x[j];
+                    v += p;
                     a += p.abs();
                 }
+                m = m.max(v.abs());
+                if bound {
+                    b = b.max(a);
+                }
             }
-            m = m.max(v.abs());
-            b = b.max(a);
-            let e = self.element[r];
-            if self.element.get(r + 1) != Some(&e) {
-                f(e, m, b);
-                (m, b) = (0.0, 0.0);
-            }
+            f(e, m, b);
         }
     }
 }
@@ -114,15 +142,13 @@ pub fn weights(
 ) {
     let (iq, iv) = (l.ne, l.ne + l.n);
     tol.clear();
-    for (i, v) in y.iter().enumerate() {
-        let reference = if i < iq {
-            s.current
-        } else if i < iv {
-            1.0
-        } else {
-            s.speed
-        };
-        tol.push(1.0 / (s.rtol * v.abs() + s.atol * reference));
+    tol.resize(y.len(), 0.0);
+    // Straight loops over each kind, so that they vectorize.
+    for (range, reference) in [(0..iq, s.current), (iq..iv, 1.0), (iv..y.len(), s.speed)] {
+        let floor = s.atol * reference;
+        for (w, v) in tol[range.clone()].iter_mut().zip(&y[range]) {
+            *w = 1.0 / (s.rtol * v.abs() + floor);
+        }
     }
     forces.each(&y[iq..iv], round_off, |_, f, bound| {
         tol.push(1.0 / (s.rtol * f + s.atol * s.force + 100.0 * f64::EPSILON * bound));
@@ -132,11 +158,26 @@ pub fn weights(
 /// The RMS of `scale e` weighted by `w`, element forces included.
 pub fn norm(l: Layout, forces: &ElementForces, w: &[f64], e: &[f64], scale: f64) -> f64 {
     let len = e.len();
-    let mut sum: f64 = e.iter().zip(w).map(|(e, w)| (e * w).powi(2)).sum();
+    let mut sum = sum_of_squares(e, &w[..len]);
     let mut fsum = 0.0;
     forces.each(&e[l.ne..l.ne + l.n], false, |k, f, _| {
         fsum += (f * w[len + k]).powi(2)
     });
     sum += fsum;
     scale.abs() * (sum / (len + forces.len()) as f64).sqrt()
+}
+
+/// `sum (e_i w_i)^2` with four partial sums, which lets the loop vectorize.
+fn sum_of_squares(e: &[f64], w: &[f64]) -> f64 {
+    let mut acc = [0.0f64; 4];
+    let (ec, wc) = (e.chunks_exact(4), w.chunks_exact(4));
+    let (er, wr) = (ec.remainder(), wc.remainder());
+    for (a, b) in ec.zip(wc) {
+        for k in 0..4 {
+            let x = a[k] * b[k];
+            acc[k] += x * x;
+        }
+    }
+    let tail: f64 = er.iter().zip(wr).map(|(a, b)| (a * b) * (a * b)).sum();
+    acc.iter().sum::<f64>() + tail
 }
