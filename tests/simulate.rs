@@ -151,3 +151,86 @@ fn trajectory_sensitivities_match_central_differences() {
     eprintln!("largest deviation {worst:.2e} of the outputs' scales, {compared} compared");
     assert!(compared > 100, "{compared} significant comparisons");
 }
+
+/// The three largest peaks of the safety torque (the largest local maxima of T_s^2), located
+/// on the interpolant, and their sensitivities: against the reference's peaks and its central
+/// differences (h = 1e-3 of each parameter), and against extrapolated central differences of
+/// drivec's own runs to 1e-4 relative.
+#[test]
+fn peak_sensitivities_match_the_reference_and_differences() {
+    let text = std::fs::read_to_string("examples/chain_8.drive").unwrap();
+    let fd: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string("tests/data/peers_reference_fd_N8.json").unwrap(),
+    )
+    .unwrap();
+    let m = model(&text);
+    let mut sim = first_simulation(&m).clone();
+    sim.until = 0.3;
+    sim.grid = None;
+    sim.outputs.retain(|o| o.label == "torque(safety)");
+    let names: Vec<String> = m.designs.iter().map(|d| d.name.clone()).collect();
+    let all: Vec<DesignId> = (0..names.len()).map(DesignId).collect();
+    let settings = |sens: Vec<DesignId>| Settings {
+        rtol: Some(1e-10),
+        atol: Some(1e-12),
+        sensitivities: Some(sens),
+    };
+    let top = |run: &simulate::Run| simulate::peaks::largest(&run.peaks[0], 3, (0.0, 0.3));
+    let run = simulate::simulate(&m, &sim, &settings(all.clone())).unwrap();
+    let peaks = top(&run);
+    let ref_t = fd["peaks_t"].as_array().unwrap();
+    let ref_v = fd["peaks_T"].as_array().unwrap();
+    for (p, (t, v)) in peaks.iter().zip(ref_t.iter().zip(ref_v)) {
+        let (t, v) = (t.as_f64().unwrap(), v.as_f64().unwrap());
+        assert!((p.t - t).abs() < 1e-6, "peak time {} vs {t}", p.t);
+        assert!((p.value - v).abs() < 1e-6 * v, "peak {} vs {v}", p.value);
+    }
+    let h = 1e-3;
+    let (mut worst_ref, mut worst_own) = (0.0f64, 0.0f64);
+    for (k, name) in names.iter().enumerate() {
+        let b = m.designs[k].nominal;
+        // Every local maximum of the perturbed runs: the ranking of nearly equal peaks may
+        // change, so each is matched by time.
+        let at = |f: f64| {
+            let mm = model(&with_design(&text, name, f));
+            simulate::simulate(&mm, &sim, &settings(vec![]))
+                .unwrap()
+                .peaks[0]
+                .clone()
+        };
+        let runs: Vec<Vec<simulate::Peak>> = [1.0 + h, 1.0 - h, 1.0 + 2.0 * h, 1.0 - 2.0 * h]
+            .iter()
+            .map(|f| at(*f))
+            .collect();
+        let reference = fd["sens"][name]["rel_sens"].as_array().unwrap();
+        for (j, p) in peaks.iter().enumerate() {
+            // Relative sensitivity (b / T) dT/db, with dpsi/db = 2 T dT/db.
+            let exact = p.gradient[k] / (2.0 * p.value) * b / p.value;
+            let v = |r: usize| {
+                let near = runs[r]
+                    .iter()
+                    .min_by(|a, b| (a.t - p.t).abs().total_cmp(&(b.t - p.t).abs()))
+                    .unwrap();
+                near.value
+            };
+            let d1 = (v(0) - v(1)) / (2.0 * h);
+            let d2 = (v(2) - v(3)) / (4.0 * h);
+            let own = (4.0 * d1 - d2) / 3.0 / p.value;
+            let theirs = reference[j].as_f64().unwrap();
+            let e_own = (exact - own).abs() / own.abs().max(1e-2);
+            assert!(
+                e_own < 1e-4,
+                "peak {j} d/d{name}: {exact} vs own differences {own} ({e_own:.1e})"
+            );
+            worst_own = worst_own.max(e_own);
+            // The reference's differences carry an h^2 error of about 1e-4 of the value.
+            let e_ref = (exact - theirs).abs();
+            assert!(
+                e_ref < 2e-3,
+                "peak {j} d/d{name}: {exact} vs the reference's differences {theirs}"
+            );
+            worst_ref = worst_ref.max(e_ref);
+        }
+    }
+    eprintln!("peak sensitivities: {worst_own:.1e} relative from own differences, {worst_ref:.1e} absolute from the reference's");
+}

@@ -157,6 +157,8 @@ pub struct Bdf {
     /// Tolerances of the state and of each sensitivity, fixed for a step.
     tol: Vec<Vec<f64>>,
     pub stats: Stats,
+    /// The state's derivative at the current point (the BDF's own, `(psi + d) / c`).
+    slope: Vec<f64>,
     pred: Vec<f64>,
     psi: Vec<f64>,
     dvec: Vec<f64>,
@@ -213,6 +215,7 @@ impl Bdf {
             pending: None,
             tol: vec![Vec::new(); 1 + p],
             stats: Stats::default(),
+            slope: vec![0.0; n],
             pred: vec![0.0; len],
             psi: vec![0.0; len],
             dvec: vec![0.0; len],
@@ -239,6 +242,7 @@ impl Bdf {
             }
         };
         b.h = h0;
+        b.slope.copy_from_slice(&slope[..n]);
         for (d, s) in b.d[1].iter_mut().zip(&slope) {
             *d = h0 * s;
         }
@@ -346,6 +350,23 @@ impl Bdf {
             p *= (t - shift) / (self.h * (j + 1) as f64);
             axpy(p, &self.d[j + 1], out);
         }
+    }
+
+    /// The state part of the solution at `t` in the last step.
+    pub fn interpolate_state(&self, t: f64, out: &mut [f64]) {
+        let n = self.n;
+        out.copy_from_slice(&self.d[0][..n]);
+        let mut p = 1.0;
+        for j in 0..self.order {
+            let shift = self.t - self.h * j as f64;
+            p *= (t - shift) / (self.h * (j + 1) as f64);
+            axpy(p, &self.d[j + 1][..n], out);
+        }
+    }
+
+    /// The state's derivative at the current time.
+    pub fn slope(&self) -> &[f64] {
+        &self.slope
     }
 
     /// The stacked solution at the current time.
@@ -462,6 +483,9 @@ impl Bdf {
             for j in (0..=order).rev() {
                 let (lo, hi) = self.d.split_at_mut(j + 1);
                 axpy(1.0, &hi[0], &mut lo[j]);
+            }
+            for i in 0..n {
+                self.slope[i] = (self.psi[i] + self.dvec[i]) / c;
             }
             self.choose_next(ode, safety, error_norm);
             return Ok(());

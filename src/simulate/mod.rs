@@ -9,6 +9,7 @@ pub mod bdf;
 pub mod coupled;
 pub mod linear;
 pub mod newton;
+pub mod peaks;
 pub mod probes;
 pub mod supply;
 pub mod tolerance;
@@ -17,6 +18,7 @@ use crate::assemble::{self, AssembleError};
 use crate::model::*;
 use bdf::{Bdf, Failure, FirstStep, Ode, Stats};
 use coupled::Coupled;
+pub use peaks::Peak;
 use std::fmt;
 
 #[derive(Clone, Debug, PartialEq)]
@@ -77,6 +79,8 @@ pub struct Run {
     /// The design variables of the sensitivities, by name.
     pub designs: Vec<String>,
     pub stats: Stats,
+    /// Per output, every local maximum of P^2 in the run, in time order.
+    pub peaks: Vec<Vec<Peak>>,
     /// The stacked final state `[y; s_1; ..]`, in the coupled system's order.
     #[serde(skip)]
     pub final_state: Vec<f64>,
@@ -106,6 +110,16 @@ fn events(model: &Model, c: &Coupled, start: f64, until: f64) -> Vec<f64> {
 
 /// Runs simulation `sim` of `model`.
 pub fn simulate(model: &Model, sim: &Simulate, settings: &Settings) -> Result<Run, SimError> {
+    simulate_with(model, sim, settings, &mut |_| {})
+}
+
+/// As [`simulate`], calling `progress(t)` after every step.
+pub fn simulate_with(
+    model: &Model,
+    sim: &Simulate,
+    settings: &Settings,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Run, SimError> {
     if sim.initial == Start::Steady {
         return Err(SimError::NotYet(
             "a start from the steady operating point".into(),
@@ -179,8 +193,10 @@ pub fn simulate(model: &Model, sim: &Simulate, settings: &Settings) -> Result<Ru
             .map(|d| model.designs[d.0].name.clone())
             .collect(),
         stats: Stats::default(),
+        peaks: vec![Vec::new(); probes.len()],
         final_state: Vec::new(),
     };
+    let mut tracker = peaks::Tracker::new(probes.len());
     let record = |run: &mut Run, c: &Coupled, t: f64, y: &[f64]| {
         run.times.push(t);
         for (series, pr) in run.outputs.iter_mut().zip(&probes) {
@@ -212,13 +228,34 @@ pub fn simulate(model: &Model, sim: &Simulate, settings: &Settings) -> Result<Ru
                 failure: f,
             })?;
         integ.stats.add(&run.stats);
+        tracker.restart();
+        watch_peaks(
+            &c,
+            &probes,
+            &integ,
+            &mut tracker,
+            None,
+            &sens,
+            &mut run.peaks,
+        );
         while integ.t < stop {
+            let before = integ.t;
             integ
                 .step(&mut c, stop)
                 .map_err(|f| SimError::Integration {
                     cause: cause(&c, &f),
                     failure: f,
                 })?;
+            watch_peaks(
+                &c,
+                &probes,
+                &integ,
+                &mut tracker,
+                Some(before),
+                &sens,
+                &mut run.peaks,
+            );
+            progress(integ.t);
             if sim.grid.is_none() {
                 record(&mut run, &c, integ.t, integ.current());
             }
@@ -236,6 +273,45 @@ pub fn simulate(model: &Model, sim: &Simulate, settings: &Settings) -> Result<Ru
     }
     run.final_state = y;
     Ok(run)
+}
+
+/// Checks every output for a maximum of P^2 in the step from `before` to the integrator's
+/// time, and locates it on the step's interpolant (the step alone holds it).
+fn watch_peaks(
+    c: &Coupled,
+    probes: &[probes::Probe],
+    integ: &Bdf,
+    tracker: &mut peaks::Tracker,
+    before: Option<f64>,
+    sens: &[DesignId],
+    out: &mut [Vec<Peak>],
+) {
+    let n = c.len();
+    let y = &integ.current()[..n];
+    let mut state = vec![0.0; n];
+    for (o, pr) in probes.iter().enumerate() {
+        let g = pr.value(&c.motors, y) * pr.rate(&c.motors, y, integ.slope());
+        if !tracker.rises_then_falls(o, g) {
+            continue;
+        }
+        let Some(a) = before else { continue };
+        let t = peaks::argmax(a, integ.t, &mut |t| {
+            integ.interpolate_state(t, &mut state);
+            pr.value(&c.motors, &state).powi(2)
+        });
+        let mut all = vec![0.0; integ.current().len()];
+        integ.interpolate(t, &mut all);
+        let value = pr.value(&c.motors, &all[..n]);
+        let gradient = sens
+            .iter()
+            .enumerate()
+            .map(|(k, d)| {
+                2.0 * value
+                    * pr.derivative(&c.motors, &all[..n], &all[n * (1 + k)..n * (2 + k)], *d)
+            })
+            .collect();
+        out[o].push(Peak { t, value, gradient });
+    }
 }
 
 /// A cause in the drive's terms: the coordinate a singular matrix fails on.

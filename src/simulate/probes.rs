@@ -273,6 +273,17 @@ impl Probe {
         self.eval(motors, &|i| y[i], &|p| p.value, &|m| m.mx.lm)
     }
 
+    /// `dP/dt` from the state `y` and its derivative `yp`.
+    pub fn rate(&self, motors: &[MotorPart], y: &[f64], yp: &[f64]) -> f64 {
+        self.eval(
+            motors,
+            &|i| Dual::new(y[i], yp[i]),
+            &|p| Dual::cst(p.value),
+            &|m| Dual::cst(m.mx.lm),
+        )
+        .eps
+    }
+
     /// `dP/db` for design variable `d`, from the state `y` and its sensitivity `s`.
     pub fn derivative(&self, motors: &[MotorPart], y: &[f64], s: &[f64], d: DesignId) -> f64 {
         self.eval(
