@@ -61,6 +61,34 @@ enum Command {
         #[arg(long)]
         svg: Option<std::path::PathBuf>,
     },
+    /// The coupled electromechanical transient, with forward sensitivities (exit 0, 1 on a
+    /// numerical failure or bad input, 2 usage or IO).
+    Simulate {
+        file: std::path::PathBuf,
+        /// The `simulate` block to run (default: the file's first).
+        #[arg(long)]
+        analysis: Option<String>,
+        /// Write NAME.csv, NAME.json (and NAME_sens.csv with --sens) into this directory.
+        #[arg(long)]
+        out: Option<std::path::PathBuf>,
+        /// Report the sensitivities to the block's `vary` variables (to every design variable
+        /// when the block names none).
+        #[arg(long)]
+        sens: bool,
+        /// Override the block's tolerances.
+        #[arg(long)]
+        rtol: Option<f64>,
+        #[arg(long)]
+        atol: Option<f64>,
+        /// The summary as a table or the whole run as JSON on stdout.
+        #[arg(long, value_enum, default_value_t = Format::Human)]
+        format: Format,
+        /// Also plot the outputs into this SVG file.
+        #[arg(long)]
+        svg: Option<std::path::PathBuf>,
+        #[arg(long, value_enum, default_value_t = Color::Auto)]
+        color: Color,
+    },
     /// Write M, C, K, the motors' L* and R, and every derivative as Matrix Market files, with
     /// the DOF map as CSV.
     Matrices {
@@ -130,6 +158,29 @@ fn main() -> ExitCode {
             dofs,
             color,
         } => matrices(&file, &out, dofs.map(dof_set), color),
+        Command::Simulate {
+            file,
+            analysis,
+            out,
+            sens,
+            rtol,
+            atol,
+            format,
+            svg,
+            color,
+        } => simulate(
+            &file,
+            &SimulateArgs {
+                analysis,
+                out,
+                sens,
+                rtol,
+                atol,
+                format,
+                svg,
+            },
+            color,
+        ),
         Command::Modes {
             file,
             analysis,
@@ -459,6 +510,189 @@ fn modes(
     let written = match format {
         Format::Human => drivec::report::modes::table(&model, &result, &mut out),
         Format::Json => drivec::report::modes::json(&model, &result, &mut out),
+    };
+    match written {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: cannot write the report: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+struct SimulateArgs {
+    analysis: Option<String>,
+    out: Option<std::path::PathBuf>,
+    sens: bool,
+    rtol: Option<f64>,
+    atol: Option<f64>,
+    format: Format,
+    svg: Option<std::path::PathBuf>,
+}
+
+/// Draws `simulating NAME: t = ... s of ... s` on a terminal, at most ten times a second.
+struct Progress {
+    name: String,
+    until: f64,
+    shown: Option<std::time::Instant>,
+    on: bool,
+}
+
+impl Progress {
+    fn tick(&mut self, t: f64) {
+        if !self.on || self.shown.is_some_and(|s| s.elapsed().as_millis() < 100) {
+            return;
+        }
+        self.shown = Some(std::time::Instant::now());
+        eprint!(
+            "\rsimulating `{}`: t = {t:.4} s of {} s ({:.0} %)   ",
+            self.name,
+            self.until,
+            100.0 * t / self.until
+        );
+    }
+
+    fn done(&self) {
+        if self.on && self.shown.is_some() {
+            eprint!("\r{}\r", " ".repeat(60 + self.name.len()));
+        }
+    }
+}
+
+fn simulate(path: &std::path::Path, args: &SimulateArgs, color: Color) -> ExitCode {
+    use drivec::model::Analysis;
+    let model = match checked_model(path, &Options::default(), use_color(color)) {
+        Ok(m) => m,
+        Err(code) => return code,
+    };
+    let blocks: Vec<&drivec::model::Simulate> = model
+        .analyses
+        .iter()
+        .filter_map(|a| match a {
+            Analysis::Simulate(s) => Some(s),
+            _ => None,
+        })
+        .collect();
+    let names: Vec<&str> = blocks.iter().map(|b| b.name.as_str()).collect();
+    let block = match &args.analysis {
+        Some(name) => blocks.iter().find(|b| &b.name == name).copied(),
+        None => blocks.first().copied(),
+    };
+    let Some(block) = block else {
+        eprintln!(
+            "error: no {} in {}; it has: {}",
+            args.analysis
+                .as_ref()
+                .map_or("`simulate` block".to_string(), |n| format!(
+                    "`simulate {n}` block"
+                )),
+            path.display(),
+            if names.is_empty() {
+                "none".to_string()
+            } else {
+                names.join(", ")
+            }
+        );
+        return ExitCode::from(2);
+    };
+    let mut settings = drivec::simulate::Settings {
+        rtol: args.rtol,
+        atol: args.atol,
+        sensitivities: None,
+    };
+    if !args.sens {
+        settings.sensitivities = Some(vec![]);
+    } else if block.sensitivities.is_empty() {
+        settings.sensitivities = Some(
+            (0..model.designs.len())
+                .map(drivec::model::DesignId)
+                .collect(),
+        );
+    }
+    for (name, v, ok) in [
+        (
+            "--rtol",
+            args.rtol,
+            args.rtol.is_none_or(|r| r > 0.0 && r < 0.1),
+        ),
+        ("--atol", args.atol, args.atol.is_none_or(|a| a > 0.0)),
+    ] {
+        if !ok {
+            eprintln!(
+                "error: {name} {} is out of range (rtol in (0, 0.1), atol > 0)",
+                v.unwrap_or(0.0)
+            );
+            return ExitCode::from(2);
+        }
+    }
+    let mut progress = Progress {
+        name: block.name.clone(),
+        until: block.until,
+        shown: None,
+        on: std::io::stderr().is_terminal(),
+    };
+    let result =
+        drivec::simulate::simulate_with(&model, block, &settings, &mut |t| progress.tick(t));
+    progress.done();
+    let run = match result {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: simulation `{}` failed: {e}", block.name);
+            eprintln!("{}", drivec::simulate::hint(&e));
+            return ExitCode::from(1);
+        }
+    };
+    use drivec::report::simulation as rs;
+    if let Some(dir) = &args.out {
+        if let Err(e) = std::fs::create_dir_all(dir) {
+            eprintln!("error: cannot create {}: {e}", dir.display());
+            return ExitCode::from(2);
+        }
+        let mut files: Vec<(String, Writer<'_>)> = vec![
+            (
+                format!("{}.csv", run.analysis),
+                Box::new(|w: &mut dyn Write| rs::csv(&run, w)),
+            ),
+            (
+                format!("{}.json", run.analysis),
+                Box::new(|w: &mut dyn Write| rs::json(&run, w)),
+            ),
+        ];
+        if args.sens {
+            files.push((
+                format!("{}_sens.csv", run.analysis),
+                Box::new(|w: &mut dyn Write| rs::sensitivity_csv(&model, &run, w)),
+            ));
+        }
+        for (name, f) in &files {
+            if let Err(e) = write_atomically(dir, name, |w| f(w)) {
+                eprintln!("error: cannot write {}: {e}", dir.join(name).display());
+                return ExitCode::from(2);
+            }
+        }
+    }
+    if let Some(path) = &args.svg {
+        let dir = path
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(std::path::Path::new("."));
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "simulation.svg".into());
+        let which: Vec<usize> = (0..run.outputs.len()).collect();
+        if let Err(e) = write_atomically(dir, &name, |w| {
+            drivec::report::svg::time_series(&model, &run, &which, w)
+        }) {
+            eprintln!("error: cannot write {}: {e}", path.display());
+            return ExitCode::from(2);
+        }
+    }
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    let written = match args.format {
+        Format::Human => rs::summary(&model, &run, &mut out),
+        Format::Json => rs::json(&run, &mut out),
     };
     match written {
         Ok(()) => ExitCode::SUCCESS,

@@ -268,3 +268,83 @@ fn modes_svg_plot() {
     );
     let _ = std::fs::remove_file(&path);
 }
+
+#[test]
+fn simulate_command_writes_outputs_and_sensitivities() {
+    let dir = std::env::temp_dir().join(format!("drivec-sim-{}", std::process::id()));
+    let svg = dir.join("plot.svg");
+    let args = [
+        "simulate",
+        "examples/chain_8.drive",
+        "--sens",
+        "--out",
+        dir.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+    ];
+    let out = drivec(&args);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let table = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        table.contains("simulation `startup` of drive `chain_8`"),
+        "{table}"
+    );
+    assert!(
+        table.contains("relative sensitivities (b/P) dP/db"),
+        "{table}"
+    );
+    let csv = std::fs::read_to_string(dir.join("startup.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert_eq!(
+        header,
+        "t [s],torque(safety) [N*m],speed(rotor) [rad/s],torque(m1) [N*m],current(m1) [A]"
+    );
+    assert_eq!(csv.lines().count(), 1 + 2001, "a 1 ms grid over 2 s");
+    let sens = std::fs::read_to_string(dir.join("startup_sens.csv")).unwrap();
+    let cols = sens.lines().next().unwrap().split(',').count();
+    assert_eq!(cols, 1 + 4 * 3, "4 outputs x 3 design variables");
+    assert!(sens.contains("d(torque(safety))/dk_s [N*m/(N*m/rad)]"));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("startup.json")).unwrap()).unwrap();
+    assert_eq!(json["designs"], serde_json::json!(["Lm", "Rr", "k_s"]));
+    assert!(json["peaks"][0].as_array().unwrap().len() > 10);
+    let plot = std::fs::read_to_string(&svg).unwrap();
+    assert_eq!(plot.matches("<polyline").count(), 4);
+    // The same input gives the same bytes.
+    let again = drivec(&args);
+    assert_eq!(String::from_utf8(again.stdout).unwrap(), table);
+    assert_eq!(
+        std::fs::read_to_string(dir.join("startup.csv")).unwrap(),
+        csv
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn simulate_command_failures() {
+    let none = drivec(&["simulate", "examples/chain_8.drive", "--analysis", "nope"]);
+    assert_eq!(none.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&none.stderr).contains("it has: startup"));
+    let bad = drivec(&["simulate", "examples/chain_8.drive", "--rtol", "0.5"]);
+    assert_eq!(bad.status.code(), Some(2));
+    // What cannot be simulated yet is a typed error with a hint, exit code 1.
+    let dir = std::env::temp_dir().join(format!("drivec-simfail-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("p.drive");
+    let text = std::fs::read_to_string("examples/planetary.drive").unwrap()
+        + "\nsimulate s { until = 0.1 s, outputs = [] }\n";
+    std::fs::write(&file, text).unwrap();
+    let out = drivec(&["simulate", file.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("cannot be simulated yet") && err.contains("help:"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

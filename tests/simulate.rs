@@ -4,7 +4,10 @@
 mod common;
 
 use common::model;
+use drivec::assemble;
 use drivec::model::*;
+use drivec::simulate::bdf::{Bdf, FirstStep};
+use drivec::simulate::coupled::Coupled;
 use drivec::simulate::{self, Settings};
 
 fn first_simulation(m: &Model) -> &Simulate {
@@ -233,4 +236,216 @@ fn peak_sensitivities_match_the_reference_and_differences() {
         }
     }
     eprintln!("peak sensitivities: {worst_own:.1e} relative from own differences, {worst_ref:.1e} absolute from the reference's");
+}
+
+/// Integrates the coupled system of `m` from the stacked state `y0` to `until`, returning the
+/// final state and the run's statistics.
+fn integrate(
+    m: &Model,
+    y0: impl Fn(&Coupled) -> Vec<f64>,
+    until: f64,
+    rtol: f64,
+) -> (Coupled, Vec<f64>) {
+    let sys = assemble::assemble(m, m.dofs).unwrap();
+    let mut c = Coupled::new(m, &sys, vec![], rtol, rtol * 1e-2).unwrap();
+    let y = y0(&c);
+    let mut b = Bdf::new(&mut c, 0.0, &y, FirstStep::Auto { span: until }, rtol).unwrap();
+    while b.t < until {
+        b.step(&mut c, until).unwrap();
+    }
+    let y = b.current().to_vec();
+    (c, y)
+}
+
+/// A rotor held at constant slip (an inertia of 1e12 kg m^2 started at its speed): the
+/// simulated torque and stator current settle to the steady-state equivalent circuit's,
+/// single and double cage, star and delta, to 1e-6.
+#[test]
+fn locked_slip_reproduces_the_equivalent_circuit() {
+    let single = |connection: &str, k: f64| {
+        format!(
+            "drive d {{ rigid r {{ inertia = 1e12 kg*m^2 }}
+             motor m: single_cage {{ pole_pairs = 2, Rs = {} ohm, Ls = {} mH, Lm = {} mH, Rr = {} ohm, Lr = {} mH, rotor = r
+               supply {{ voltage = 400 V, frequency = 50 Hz, connection = {connection} }} }} }}",
+            0.171 * k, 1.46 * k, 54.6 * k, 0.164 * k, 1.46 * k
+        )
+    };
+    // The peers' double-cage motor (examples/chain_8.drive), per winding.
+    let double = |connection: &str, k: f64| {
+        format!(
+            "drive d {{ rigid r {{ inertia = 1e12 kg*m^2 }}
+             motor m: double_cage {{ pole_pairs = 2, Rs = {} ohm, Ls = {} H, Lm = {} H, Rr = {} ohm, Lr = {} H,
+               Rp = {} ohm, Lp = {} H, Lw = {} H, Rw = 0 ohm, rotor = r
+               supply {{ voltage = 690 V, frequency = 50 Hz, connection = {connection} }} }} }}",
+            0.01286756756756757 * k,
+            0.00036862865711052015 * k,
+            0.014335558887631342 * k,
+            0.10294054054054055 * k,
+            8.191747935789338e-05 * k,
+            0.015441081081081082 * k,
+            0.0004915048761473602 * k,
+            8.191747935789338e-05 * k
+        )
+    };
+    for text in [
+        single("star", 1.0),
+        single("delta", 3.0),
+        double("star", 1.0),
+        double("delta", 3.0),
+    ] {
+        let m = model(&text);
+        let motor = &m.motors[0];
+        let w0 = 2.0 * std::f64::consts::PI * motor.supply.frequency.value;
+        for s in [1.0, 0.2, 0.03] {
+            let speed = (1.0 - s) * w0 / f64::from(motor.pole_pairs);
+            // In the synchronous frame the electrical transient is a 50 Hz oscillation that
+            // decays with the slowest circuit time constant (0.66 s for the small motor at
+            // standstill, about 2 s for the peers'); the
+            // integration error it accumulates over its decay is about 1e4 rtol in torque.
+            let (c, y) = integrate(
+                &m,
+                |c| {
+                    let mut y = vec![0.0; c.ne + 2 * c.n];
+                    y[c.ne + c.n] = speed;
+                    y
+                },
+                40.0,
+                1e-11,
+            );
+            let torque = c.torques(&y)[0];
+            let current = (y[0] * y[0] + y[1] * y[1]).sqrt();
+            let mx = drivec::assemble::motor::motor_matrices(motor, 0);
+            let mut a = mx.r_star(w0, f64::from(motor.pole_pairs) * speed);
+            let mut b = vec![0.0; mx.n];
+            b[0] = motor.supply.voltage.value;
+            let i = drivec::simulate::coupled::solve_dense(&mut a, &mut b).unwrap();
+            let (tc, ic) = (mx.torque(&i), (i[0] * i[0] + i[1] * i[1]).sqrt());
+            assert!(
+                (torque - tc).abs() < 1e-6 * tc.abs(),
+                "slip {s}: torque {torque} vs {tc}"
+            );
+            assert!(
+                (current - ic).abs() < 1e-6 * ic,
+                "slip {s}: current {current} vs {ic}"
+            );
+        }
+    }
+}
+
+/// The motor's equations in a stationary frame (sinusoidal voltages) and in the synchronous
+/// frame (constant voltages) give the same torques and speeds.
+#[test]
+fn stationary_and_synchronous_frames_agree() {
+    let text = std::fs::read_to_string("examples/chain_8.drive").unwrap();
+    let stationary = text.replace("pole_pairs = 2", "pole_pairs = 2, frame = stationary");
+    assert_ne!(text, stationary);
+    let run = |t: &str| {
+        let m = model(t);
+        let mut sim = first_simulation(&m).clone();
+        sim.until = 0.5;
+        let tight = Settings {
+            rtol: Some(1e-10),
+            atol: Some(1e-12),
+            sensitivities: Some(vec![]),
+        };
+        simulate::simulate(&m, &sim, &tight).unwrap()
+    };
+    let (a, b) = (run(&text), run(&stationary));
+    for (sa, sb) in a.outputs.iter().zip(&b.outputs) {
+        let scale = sa.values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let worst = sa
+            .values
+            .iter()
+            .zip(&sb.values)
+            .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+        eprintln!(
+            "{}: frames differ by {:.1e} of the peak",
+            sa.label,
+            worst / scale
+        );
+        assert!(worst < 1e-6 * scale, "{}: {worst} of {scale}", sa.label);
+    }
+}
+
+/// Without damping, load or supply, a spinning two-inertia drive keeps its energy
+/// (kinetic plus elastic) while it oscillates, up to the integrator's own dissipation, which
+/// falls with the tolerance.
+#[test]
+fn undamped_two_inertia_drive_conserves_energy() {
+    let text = "drive d {
+        rigid a { inertia = 2 kg*m^2 }
+        rigid b { inertia = 5 kg*m^2 }
+        spring s: a -- b { torsion = 1e5 N*m/rad }
+        motor m: single_cage { pole_pairs = 2, Rs = 0.171 ohm, Ls = 1.46 mH, Lm = 54.6 mH,
+            Rr = 0.164 ohm, Lr = 1.46 mH, rotor = a
+            supply { voltage = 400 V, frequency = 50 Hz, connection = star, switch_on = 100 s } }
+    }";
+    let m = model(text);
+    let sys = assemble::assemble(&m, m.dofs).unwrap();
+    let energy = |c: &Coupled, y: &[f64]| {
+        let (q, v) = (&y[c.ne..c.ne + c.n], &y[c.ne + c.n..]);
+        0.5 * sys.m.quadratic(v) + 0.5 * sys.k.quadratic(q)
+    };
+    for rtol in [1e-6, 1e-9] {
+        // Rotor a at 100 rad/s, b at rest: they exchange energy at sqrt(k (1/2 + 1/5)) rad/s.
+        let (c, y) = integrate(
+            &m,
+            |c| {
+                let mut y = vec![0.0; c.ne + 2 * c.n];
+                y[c.ne + c.n] = 100.0;
+                y
+            },
+            2.0,
+            rtol,
+        );
+        let e0 = 0.5 * 2.0 * 100.0f64.powi(2);
+        let e = energy(&c, &y);
+        eprintln!(
+            "rtol {rtol}: energy drift {:.1e} over 2 s (70 periods)",
+            (e - e0).abs() / e0
+        );
+        // BDF damps oscillations a little each step: the drift is dissipation (energy only
+        // falls) and shrinks with the tolerance.
+        assert!(
+            e <= e0 * (1.0 + 1e-12),
+            "rtol {rtol}: energy grew: {e} vs {e0}"
+        );
+        assert!((e - e0).abs() < 1e4 * rtol * e0, "rtol {rtol}: {e} vs {e0}");
+        // The momentum is exact for any integrator of this linear system.
+        let momentum = 2.0 * y[c.ne + c.n] + 5.0 * y[c.ne + c.n + 1];
+        assert!((momentum - 200.0).abs() < 1e-9 * 200.0);
+    }
+}
+
+/// The solver's statistics on the peers' N = 8 start, without and with three sensitivities,
+/// pinned: a change in the integrator's behaviour shows here first. `BLESS=1` rewrites the
+/// snapshot after a deliberate change.
+#[test]
+fn solver_statistics_are_pinned() {
+    let m = model(&std::fs::read_to_string("examples/chain_8.drive").unwrap());
+    let sim = first_simulation(&m).clone();
+    let mut text = String::new();
+    for sens in [vec![], sim.sensitivities.clone()] {
+        let settings = Settings {
+            sensitivities: Some(sens.clone()),
+            ..Settings::default()
+        };
+        let st = simulate::simulate(&m, &sim, &settings).unwrap().stats;
+        text.push_str(&format!(
+            "{} sensitivities: {} steps, {} rejected, {} Newton failures, {} right-hand sides, {} factorizations, {} solves\n",
+            sens.len(),
+            st.steps,
+            st.rejected_steps,
+            st.newton_failures,
+            st.rhs_evaluations,
+            st.factorizations,
+            st.solves
+        ));
+    }
+    let path = "tests/snapshots/chain_8_stats.txt";
+    if std::env::var_os("BLESS").is_some() {
+        std::fs::write(path, &text).unwrap();
+    }
+    let want = std::fs::read_to_string(path).unwrap_or_default();
+    assert_eq!(text, want, "solver statistics changed (BLESS=1 to accept)");
 }

@@ -2,4 +2,5 @@
 
 pub mod matrices;
 pub mod modes;
+pub mod simulation;
 pub mod svg;

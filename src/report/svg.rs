@@ -115,3 +115,118 @@ fn esc(t: &str) -> String {
         .replace('<', "&lt;")
         .replace('>', "&gt;")
 }
+
+/// Outputs of a simulation over time, one panel each (their units differ), with the largest
+/// peaks of P^2 marked. Plain SVG text, deterministic to the byte.
+pub fn time_series(
+    model: &Model,
+    run: &crate::simulate::Run,
+    which: &[usize],
+    out: &mut dyn Write,
+) -> io::Result<()> {
+    let (w, panel, left, right, top) = (900.0, 170.0, 80.0, 30.0, 34.0);
+    let h = top + panel * which.len() as f64 + 30.0;
+    let pw = w - left - right;
+    let (t0, t1) = (
+        run.times.first().copied().unwrap_or(0.0),
+        run.times.last().copied().unwrap_or(1.0),
+    );
+    let span = if t1 > t0 { t1 - t0 } else { 1.0 };
+    let x = |t: f64| left + pw * (t - t0) / span;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="11">"#
+    );
+    let _ = writeln!(
+        s,
+        r#"<text x="{left}" y="18" font-size="13">simulation `{}` of drive `{}`</text>"#,
+        esc(&run.analysis),
+        esc(&model.name)
+    );
+    for (k, &o) in which.iter().enumerate() {
+        let Some(series) = run.outputs.get(o) else {
+            continue;
+        };
+        let py = top + panel * k as f64;
+        let ph = panel - 40.0;
+        let (lo, hi) = series
+            .values
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(*v), b.max(*v))
+            });
+        let peaks = run
+            .peaks
+            .get(o)
+            .map(|p| crate::simulate::peaks::largest(p, 3, (t0, t1)))
+            .unwrap_or_default();
+        // Peaks between output times may stand out of the sampled range.
+        let (lo, hi) = peaks
+            .iter()
+            .fold((lo, hi), |(a, b), p| (a.min(p.value), b.max(p.value)));
+        let (lo, hi) = if hi > lo {
+            (lo, hi)
+        } else {
+            (lo - 1.0, lo + 1.0)
+        };
+        let y = |v: f64| py + ph * (hi - v) / (hi - lo);
+        let color = COLORS[k % COLORS.len()];
+        let _ = writeln!(
+            s,
+            r##"<rect x="{left}" y="{py:.1}" width="{pw}" height="{ph:.1}" fill="none" stroke="#888"/>"##
+        );
+        let _ = writeln!(
+            s,
+            r#"<text x="{:.1}" y="{:.1}" fill="{color}">{} [{}]</text>"#,
+            left + 6.0,
+            py + 13.0,
+            esc(&series.label),
+            esc(&series.unit)
+        );
+        for v in [lo, hi] {
+            let _ = writeln!(
+                s,
+                r#"<text x="{:.1}" y="{:.1}" text-anchor="end">{v:.4e}</text>"#,
+                left - 4.0,
+                y(v) + 4.0
+            );
+        }
+        if lo < 0.0 && hi > 0.0 {
+            let _ = writeln!(
+                s,
+                r##"<line x1="{left}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="#ccc"/>"##,
+                y(0.0),
+                left + pw,
+                y(0.0)
+            );
+        }
+        let pts: Vec<String> = run
+            .times
+            .iter()
+            .zip(&series.values)
+            .map(|(t, v)| format!("{:.2},{:.2}", x(*t), y(*v)))
+            .collect();
+        let _ = writeln!(
+            s,
+            r#"<polyline fill="none" stroke="{color}" stroke-width="1.2" points="{}"/>"#,
+            pts.join(" ")
+        );
+        for p in peaks {
+            let _ = writeln!(
+                s,
+                r#"<circle cx="{:.2}" cy="{:.2}" r="3" fill="none" stroke="black"/>"#,
+                x(p.t),
+                y(p.value)
+            );
+        }
+        let _ = writeln!(
+            s,
+            r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{t0} s .. {t1} s</text>"#,
+            left + pw / 2.0,
+            py + ph + 14.0
+        );
+    }
+    let _ = writeln!(s, "</svg>");
+    out.write_all(s.as_bytes())
+}

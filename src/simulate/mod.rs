@@ -275,6 +275,27 @@ pub fn simulate_with(
     Ok(run)
 }
 
+/// What the user can do about a failure.
+pub fn hint(e: &SimError) -> String {
+    let h = match e {
+        SimError::Assemble(_) | SimError::NotYet(_) => {
+            "help: this part of the model cannot be simulated by this version; simulate a model without it, or use `drivec modes` for its modal view"
+        }
+        SimError::Integration { failure, .. } => match failure {
+            Failure::StepTooSmall { .. } => {
+                "help: loosen `rtol`/`atol`, or look for a discontinuity or a runaway at that time (an unbraked load, a motor without supply)"
+            }
+            Failure::Singular { .. } => {
+                "help: every coordinate needs mass or inertia and every motor positive inductances; check the node named"
+            }
+            Failure::NotFinite { .. } => {
+                "help: the model diverges: check signs of stiffness and damping, and that loads brake"
+            }
+        },
+    };
+    h.to_string()
+}
+
 /// Checks every output for a maximum of P^2 in the step from `before` to the integrator's
 /// time, and locates it on the step's interpolant (the step alone holds it).
 fn watch_peaks(

@@ -1,0 +1,142 @@
+//! The simulation report: outputs over time as CSV (and their sensitivities), everything as
+//! JSON, and a summary table with each output's range, final value, largest peaks and their
+//! relative sensitivities. Numbers are written in Rust's shortest round-trip form, so the
+//! same run gives the same bytes.
+
+use crate::model::Model;
+use crate::simulate::{peaks, Run};
+use std::io::{self, Write};
+
+/// How many peaks the summary lists per output.
+pub const SUMMARY_PEAKS: usize = 3;
+
+/// `t [s],label [unit],...` and one row per output time.
+pub fn csv(run: &Run, out: &mut dyn Write) -> io::Result<()> {
+    write!(out, "t [s]")?;
+    for s in &run.outputs {
+        write!(out, ",{} [{}]", s.label, s.unit)?;
+    }
+    writeln!(out)?;
+    for (j, t) in run.times.iter().enumerate() {
+        write!(out, "{t}")?;
+        for s in &run.outputs {
+            write!(out, ",{}", s.values[j])?;
+        }
+        writeln!(out)?;
+    }
+    Ok(())
+}
+
+/// `t [s],d(label)/d(design) [unit/design unit],...`.
+pub fn sensitivity_csv(model: &Model, run: &Run, out: &mut dyn Write) -> io::Result<()> {
+    write!(out, "t [s]")?;
+    for s in &run.outputs {
+        for name in &run.designs {
+            let unit = model
+                .designs
+                .iter()
+                .find(|d| &d.name == name)
+                .map_or("1", |d| d.unit.as_str());
+            write!(out, ",d({})/d{name} [{}/({unit})]", s.label, s.unit)?;
+        }
+    }
+    writeln!(out)?;
+    for (j, t) in run.times.iter().enumerate() {
+        write!(out, "{t}")?;
+        for s in &run.outputs {
+            for k in 0..run.designs.len() {
+                write!(out, ",{}", s.sens[k][j])?;
+            }
+        }
+        writeln!(out)?;
+    }
+    Ok(())
+}
+
+pub fn json(run: &Run, out: &mut dyn Write) -> io::Result<()> {
+    serde_json::to_writer_pretty(&mut *out, run)?;
+    writeln!(out)
+}
+
+fn range(v: &[f64]) -> (f64, f64) {
+    v.iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(*x), b.max(*x))
+        })
+}
+
+pub fn summary(model: &Model, run: &Run, out: &mut dyn Write) -> io::Result<()> {
+    let (t0, t1) = (
+        run.times.first().copied().unwrap_or(0.0),
+        run.times.last().copied().unwrap_or(0.0),
+    );
+    writeln!(
+        out,
+        "simulation `{}` of drive `{}`: {t0} s .. {t1} s, {} output times",
+        run.analysis,
+        model.name,
+        run.times.len()
+    )?;
+    writeln!(out)?;
+    writeln!(
+        out,
+        "{:<24} {:>7}  {:>13} {:>13} {:>13}   largest peaks of P^2: P at t",
+        "output", "unit", "min", "max", "final"
+    )?;
+    for (o, s) in run.outputs.iter().enumerate() {
+        let (lo, hi) = range(&s.values);
+        let last = s.values.last().copied().unwrap_or(f64::NAN);
+        let top = peaks::largest(&run.peaks[o], SUMMARY_PEAKS, (t0, t1));
+        let list: Vec<String> = top
+            .iter()
+            .map(|p| format!("{:.6e} at {:.6} s", p.value, p.t))
+            .collect();
+        writeln!(
+            out,
+            "{:<24} {:>7}  {lo:>13.6e} {hi:>13.6e} {last:>13.6e}   {}",
+            s.label,
+            s.unit,
+            if list.is_empty() {
+                "-".to_string()
+            } else {
+                list.join(", ")
+            }
+        )?;
+    }
+    if !run.designs.is_empty() {
+        writeln!(out)?;
+        writeln!(
+            out,
+            "relative sensitivities (b/P) dP/db of each output's largest peak:"
+        )?;
+        write!(out, "{:<24}", "output")?;
+        for d in &run.designs {
+            write!(out, " {d:>10}")?;
+        }
+        writeln!(out)?;
+        for (o, s) in run.outputs.iter().enumerate() {
+            let Some(p) = peaks::largest(&run.peaks[o], 1, (t0, t1)).pop() else {
+                continue;
+            };
+            write!(out, "{:<24}", s.label)?;
+            for (k, name) in run.designs.iter().enumerate() {
+                let b = model
+                    .designs
+                    .iter()
+                    .find(|d| &d.name == name)
+                    .map_or(1.0, |d| d.nominal);
+                // dpsi/db = 2 P dP/db
+                let rel = p.gradient[k] / (2.0 * p.value) * b / p.value;
+                write!(out, " {rel:>10.4}")?;
+            }
+            writeln!(out)?;
+        }
+    }
+    let st = &run.stats;
+    writeln!(out)?;
+    writeln!(
+        out,
+        "{} steps ({} rejected), {} right-hand sides, {} factorizations, {} solves",
+        st.steps, st.rejected_steps, st.rhs_evaluations, st.factorizations, st.solves
+    )
+}
