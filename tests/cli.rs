@@ -336,8 +336,9 @@ fn simulate_command_failures() {
     let dir = std::env::temp_dir().join(format!("drivec-simfail-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("p.drive");
-    let text = std::fs::read_to_string("examples/planetary.drive").unwrap()
-        + "\nsimulate s { until = 0.1 s, outputs = [] }\n";
+    let text = std::fs::read_to_string("examples/chain_8.drive")
+        .unwrap()
+        .replace("until = 2 s,", "until = 2 s, initial = steady,");
     std::fs::write(&file, text).unwrap();
     let out = drivec(&["simulate", file.to_str().unwrap()]);
     let err = String::from_utf8_lossy(&out.stderr);

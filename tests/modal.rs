@@ -531,7 +531,18 @@ fn stiff_mesh_converges_to_the_rigid_gear_constraint() {
 /// differences of the assembly at turned carrier angles.
 #[test]
 fn carrier_angle_rates_match_central_differences() {
-    let m = model(&planetary_set(3, &[6.0, 1e9, 1e9, 5.0, 20.0]));
+    // With mesh damping and Rayleigh damping, so that C turns with the carrier too.
+    let text = planetary_set(3, &[6.0, 1e9, 1e9, 5.0, 20.0])
+        .replace(
+            "mesh_stiffness = ks\n",
+            "mesh_stiffness = ks, mesh_damping = 2e4 N*s/m\n",
+        )
+        .replace(
+            "\n}",
+            "\n    damping rayleigh { alpha = 0.5 1/s, beta = 1e-5 s }\n}",
+        );
+    let m = model(&text);
+    assert!(m.damping.is_some() && m.planetaries[0].mesh_damping.is_some());
     for set in [DofSet::Planar, DofSet::Spatial] {
         let phi = 0.3;
         let h = 1e-5;
@@ -542,6 +553,7 @@ fn carrier_angle_rates_match_central_differences() {
         for (name, exact, p, q) in [
             ("K", &s0.dk_dcarrier[0], &sp.k, &sm.k),
             ("M", &s0.dm_dcarrier[0], &sp.m, &sm.m),
+            ("C", &s0.dc_dcarrier[0], &sp.c, &sm.c),
         ] {
             let moved =
                 matches_central_difference(&format!("{set:?} d{name}/dphi"), n, exact, p, q, h);

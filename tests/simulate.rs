@@ -449,3 +449,183 @@ fn solver_statistics_are_pinned() {
     let want = std::fs::read_to_string(path).unwrap_or_default();
     assert_eq!(text, want, "solver statistics changed (BLESS=1 to accept)");
 }
+
+/// A planetary stage driven by a motor on the sun, in the planar DOF set, where the planets'
+/// positions turn with the carrier (K, C and M depend on the carrier angle). One planet, so
+/// that the sun and carrier bearings carry the rotating mesh forces (a balanced set would
+/// cancel them): sensitivities to a mesh stiffness, the planet mass, a bearing stiffness and
+/// the motor's Lm against extrapolated central differences of whole runs.
+#[test]
+fn planetary_sensitivities_match_central_differences() {
+    let drive = |b: &[f64]| {
+        format!(
+            "design ks = {} N/m in 1e8 N/m .. 1e10 N/m
+design mp = {} kg in 1 kg .. 20 kg
+design kb = {} N/m in 1e8 N/m .. 1e10 N/m
+design Lm = {} mH in 20 mH .. 100 mH
+drive d {{
+    dofs = planar
+    rigid s {{ inertia = 0.05 kg*m^2, mass = 8 kg }}
+    rigid c {{ inertia = 0.9 kg*m^2, mass = 30 kg }}
+    bearing bs on s {{ radial = 5e8 N/m }}
+    bearing bc on c {{ radial = 8e8 N/m }}
+    planetary p {{
+        sun on s {{ teeth = 24 }}
+        ring fixed {{ teeth = 84 }}
+        planets 1 {{ teeth = 30, mass = mp, inertia = 0.08 kg*m^2, bearing = kb }}
+        carrier on c
+        module = 6 mm, pressure_angle = 20 deg, mesh_stiffness = ks, mesh_damping = 1e3 N*s/m
+    }}
+    load l on c {{ fan = 800 N*m at 30 rad/s }}
+    motor m: single_cage {{ pole_pairs = 2, Rs = 0.171 ohm, Ls = 1.46 mH, Lm = Lm,
+        Rr = 0.164 ohm, Lr = 1.46 mH, rotor = s
+        supply {{ voltage = 400 V, frequency = 50 Hz, connection = star }} }}
+    damping rayleigh {{ alpha = 0 1/s, beta = 2e-5 s }}
+}}
+simulate run {{ until = 0.15 s, grid = 5 ms, outputs = [speed(c), torque(m), force(bs, y), force(bc, z)] }}",
+            b[0], b[1], b[2], b[3]
+        )
+    };
+    let nominal = [1e9, 5.0, 1e9, 54.6];
+    let m = model(&drive(&nominal));
+    let sim = first_simulation(&m).clone();
+    let ids: Vec<DesignId> = (0..4).map(DesignId).collect();
+    let settings = |sens: Vec<DesignId>| Settings {
+        rtol: Some(1e-10),
+        atol: Some(1e-9),
+        sensitivities: Some(sens),
+    };
+    let run = simulate::simulate(&m, &sim, &settings(ids)).unwrap();
+    eprintln!("planar planetary: {:?}", run.stats);
+    let h = 1e-3;
+    let (mut worst, mut compared) = (0.0f64, 0);
+    for k in 0..4 {
+        let at = |f: f64| {
+            let mut b = nominal;
+            b[k] *= f;
+            simulate::simulate(&model(&drive(&b)), &sim, &settings(vec![])).unwrap()
+        };
+        let runs: Vec<_> = [1.0 + h, 1.0 - h, 1.0 + 2.0 * h, 1.0 - 2.0 * h]
+            .iter()
+            .map(|f| at(*f))
+            .collect();
+        let b = m.designs[k].nominal;
+        for (o, series) in run.outputs.iter().enumerate() {
+            let scale = series.values.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            for j in (2..series.values.len()).step_by(2) {
+                let v = |r: usize| runs[r].outputs[o].values[j];
+                let fd = (4.0 * (v(0) - v(1)) / (2.0 * h) - (v(2) - v(3)) / (4.0 * h)) / 3.0;
+                let exact = series.sens[k][j] * b;
+                let err = (exact - fd).abs() / scale;
+                assert!(
+                    err < 1e-4,
+                    "{} d/d{} at t = {}: {exact} vs {fd} ({err:.1e} of the scale)",
+                    series.label,
+                    m.designs[k].name,
+                    run.times[j]
+                );
+                worst = worst.max(err);
+                compared += usize::from(fd.abs() > 1e-3 * scale);
+            }
+        }
+    }
+    eprintln!(
+        "planetary sensitivities: largest deviation {worst:.1e} of the scale, {compared} compared"
+    );
+    assert!(compared > 40, "{compared}");
+}
+
+/// The exact Newton matrix `B(y) + (dB/dy) z - c df/dy` against central differences of
+/// `B(y) z - c f(t, y)`, at a state where the motor runs, the gears are loaded and the
+/// carrier has turned: the electromechanical cross terms and the carrier-angle terms.
+#[test]
+fn newton_matrix_matches_differences_of_the_residual() {
+    use drivec::simulate::bdf::Ode;
+    let planetary = "drive d {
+    dofs = planar
+    rigid s { inertia = 0.05 kg*m^2, mass = 8 kg }
+    rigid c { inertia = 0.9 kg*m^2, mass = 30 kg }
+    bearing bs on s { radial = 5e8 N/m }
+    bearing bc on c { radial = 8e8 N/m }
+    planetary p {
+        sun on s { teeth = 24 }
+        ring fixed { teeth = 84 }
+        planets 2 { teeth = 30, mass = 5 kg, inertia = 0.08 kg*m^2, bearing = 1e9 N/m }
+        carrier on c
+        module = 6 mm, pressure_angle = 20 deg, mesh_stiffness = 1e9 N/m, mesh_damping = 1e3 N*s/m
+    }
+    load l on c { fan = 800 N*m at 30 rad/s }
+    motor m: single_cage { pole_pairs = 2, Rs = 0.171 ohm, Ls = 1.46 mH, Lm = 54.6 mH,
+        Rr = 0.164 ohm, Lr = 1.46 mH, rotor = s
+        supply { voltage = 400 V, frequency = 50 Hz, connection = star } }
+    damping rayleigh { alpha = 0.3 1/s, beta = 2e-5 s }
+}";
+    for text in [
+        std::fs::read_to_string("examples/chain_8.drive").unwrap(),
+        planetary.to_string(),
+    ] {
+        let m = model(&text);
+        let sys = assemble::assemble(&m, m.dofs).unwrap();
+        let mut c = Coupled::new(&m, &sys, vec![], 1e-6, 1e-8).unwrap();
+        let len = c.len();
+        // A state with everything moving: currents, twists, speeds, a turned carrier.
+        let y: Vec<f64> = (0..len)
+            .map(|i| 0.37 + 0.61 * ((i as f64) * 1.7).sin())
+            .collect();
+        let mut y = y;
+        y[..c.ne].iter_mut().for_each(|v| *v *= 300.0);
+        y[c.ne..c.ne + c.n].iter_mut().for_each(|v| *v *= 1e-4);
+        if let Some(cr) = &c.carriers_coordinates() {
+            for &k in cr {
+                y[c.ne + k] = 0.8;
+            }
+        }
+        let z: Vec<f64> = (0..len).map(|i| 0.2 * ((i as f64) * 0.9).cos()).collect();
+        let (t, cc) = (0.1, 3e-4);
+        // G(y) = B(y) (z + y - y0) - c f(t, y) has the Newton matrix as its derivative at y0.
+        let y0 = y.clone();
+        let residual = |c: &mut Coupled, y: &[f64]| {
+            let (mut f, mut b) = (vec![0.0; len], vec![0.0; len]);
+            c.rhs(t, y, &mut f);
+            let w: Vec<f64> = (0..len).map(|i| z[i] + y[i] - y0[i]).collect();
+            c.mass(y, &w, &mut b);
+            b.iter()
+                .zip(&f)
+                .map(|(b, f)| b - cc * f)
+                .collect::<Vec<f64>>()
+        };
+        c.linearize(t, &y, &z, cc);
+        let x: Vec<f64> = (0..len).map(|i| ((i as f64) * 2.3).cos()).collect();
+        let mut nx = vec![0.0; len];
+        c.exact_mul(&x, &mut nx);
+        // Step relative to each component's size.
+        let hs: Vec<f64> = y.iter().map(|v| 1e-6 * v.abs().max(1e-6)).collect();
+        let mut yp = y.clone();
+        let mut ym = y.clone();
+        for i in 0..len {
+            yp[i] += hs[i] * x[i];
+            ym[i] -= hs[i] * x[i];
+        }
+        // Differences along the scaled direction: compare with N (h x).
+        let (rp, rm) = (residual(&mut c, &yp), residual(&mut c, &ym));
+        let hx: Vec<f64> = x.iter().zip(&hs).map(|(x, h)| x * h).collect();
+        let mut nhx = vec![0.0; len];
+        c.exact_mul(&hx, &mut nhx);
+        let scale = nhx.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        for i in 0..len {
+            let fd = (rp[i] - rm[i]) / 2.0;
+            assert!(
+                (nhx[i] - fd).abs() < 1e-6 * scale,
+                "row {i}: {} vs {fd} (scale {scale})",
+                nhx[i]
+            );
+        }
+        // The factored (reduced) matrix solves the same system.
+        c.factor(t, &y, &z, cc).unwrap();
+        let mut back = nx.clone();
+        c.solve(&mut back);
+        for (a, b) in back.iter().zip(&x) {
+            assert!((a - b).abs() < 1e-8 * b.abs().max(1.0), "solve: {a} vs {b}");
+        }
+    }
+}

@@ -87,6 +87,8 @@ pub struct System {
     /// integrator's Jacobian (the planets' position angles turn with the carrier).
     pub dk_dcarrier: Vec<Entries>,
     pub dm_dcarrier: Vec<Entries>,
+    /// dC/d(carrier angle): the planetary dampers' and Rayleigh damping's share.
+    pub dc_dcarrier: Vec<Entries>,
     /// Per planetary set and design variable: d/db of dK/d(carrier angle) and of
     /// dM/d(carrier angle), exact (hyper-dual numbers).
     pub dk_dcarrier_db: Vec<Vec<Entries>>,
@@ -115,6 +117,38 @@ struct Asm<'m> {
     model: &'m Model,
     sys: System,
     carrier: &'m [f64],
+    scope: Scope<'m>,
+}
+
+/// Which elements an assembly covers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Which {
+    All,
+    WithoutPlanetary,
+    /// The planetary sets alone (with their share of Rayleigh damping): the part of the
+    /// matrices that turns with the carriers.
+    OnlyPlanetary,
+}
+
+/// What an assembly computes.
+#[derive(Clone, Copy, Debug)]
+pub struct Scope<'a> {
+    pub which: Which,
+    /// Keep entries whose value happens to be zero, so that the pattern does not depend on the
+    /// carrier angle.
+    pub keep_zeros: bool,
+    /// Only these design variables' derivatives (all when `None`).
+    pub designs: Option<&'a [DesignId]>,
+}
+
+impl Default for Scope<'_> {
+    fn default() -> Self {
+        Scope {
+            which: Which::All,
+            keep_zeros: false,
+            designs: None,
+        }
+    }
 }
 
 /// Assembles M, K and C (Rayleigh damping plus discrete dampers) of `model` in `set`, with
@@ -125,6 +159,16 @@ pub fn assemble(model: &Model, set: DofSet) -> Result<System, AssembleError> {
 
 /// As [`assemble`], with the carrier of planetary set `i` turned by `carrier[i]` (rad).
 pub fn assemble_at(model: &Model, set: DofSet, carrier: &[f64]) -> Result<System, AssembleError> {
+    assemble_scoped(model, set, carrier, Scope::default())
+}
+
+/// As [`assemble_at`], for the elements and derivatives `scope` names.
+pub fn assemble_scoped<'m>(
+    model: &'m Model,
+    set: DofSet,
+    carrier: &'m [f64],
+    scope: Scope<'m>,
+) -> Result<System, AssembleError> {
     let dofs = DofMap::new(model, set);
     let nd = model.designs.len();
     let mut a = Asm {
@@ -140,25 +184,32 @@ pub fn assemble_at(model: &Model, set: DofSet, carrier: &[f64]) -> Result<System
             stiffness_parts: Vec::new(),
             dk_dcarrier: vec![Entries::default(); model.planetaries.len()],
             dm_dcarrier: vec![Entries::default(); model.planetaries.len()],
+            dc_dcarrier: vec![Entries::default(); model.planetaries.len()],
             dk_dcarrier_db: vec![vec![Entries::default(); nd]; model.planetaries.len()],
             dm_dcarrier_db: vec![vec![Entries::default(); nd]; model.planetaries.len()],
         },
         carrier,
+        scope,
     };
-    a.rigids();
-    a.springs();
-    a.shafts();
-    a.meshes();
-    a.planetaries();
+    if scope.which != Which::OnlyPlanetary {
+        a.rigids();
+        a.springs();
+        a.shafts();
+        a.meshes();
+    }
+    if scope.which != Which::WithoutPlanetary {
+        a.planetaries();
+    }
     a.rayleigh();
     Ok(a.sys)
 }
 
-/// The designs any of `params` depends on.
-fn designs_of(params: &[&Param]) -> Vec<DesignId> {
+/// The designs any of `params` depends on, among `only` if given.
+fn designs_of(params: &[&Param], only: Option<&[DesignId]>) -> Vec<DesignId> {
     let mut d: Vec<DesignId> = params
         .iter()
         .flat_map(|p| p.grad.iter().map(|(id, _)| *id))
+        .filter(|id| only.is_none_or(|o| o.contains(id)))
         .collect();
     d.sort();
     d.dedup();
@@ -167,12 +218,22 @@ fn designs_of(params: &[&Param]) -> Vec<DesignId> {
 
 /// Adds an element matrix to `out` through `map` (the global index of each local row; `None`
 /// for coordinates the DOF set does not keep), taking the value or the derivative part.
-fn scatter<T>(out: &mut Entries, mat: &[Vec<T>], map: &[Option<usize>], part: fn(&T) -> f64) {
+fn scatter<T>(
+    out: &mut Entries,
+    mat: &[Vec<T>],
+    map: &[Option<usize>],
+    part: fn(&T) -> f64,
+    keep_zeros: bool,
+) {
     for (a, row) in mat.iter().enumerate() {
         let Some(i) = map[a] else { continue };
         for (b, v) in row.iter().enumerate() {
             let Some(j) = map[b] else { continue };
-            out.push(i, j, part(v));
+            if keep_zeros {
+                out.0.push((i, j, part(v)));
+            } else {
+                out.push(i, j, part(v));
+            }
         }
     }
 }
@@ -210,14 +271,15 @@ impl Asm<'_> {
         f: &dyn Fn(&[Dual]) -> Vec<Vec<Dual>>,
     ) {
         let mut part = Entries::default();
-        scatter(&mut part, &f(&seed(params, None)), map, |v| v.re);
-        for d in designs_of(params) {
+        let keep = self.scope.keep_zeros;
+        scatter(&mut part, &f(&seed(params, None)), map, |v| v.re, keep);
+        for d in designs_of(params, self.scope.designs) {
             let out = match target {
                 Target::M => &mut self.sys.dm[d.0],
                 Target::K => &mut self.sys.dk[d.0],
                 Target::C => &mut self.sys.dc[d.0],
             };
-            scatter(out, &f(&seed(params, Some(d))), map, |v| v.eps);
+            scatter(out, &f(&seed(params, Some(d))), map, |v| v.eps, keep);
         }
         let whole = match target {
             Target::M => &mut self.sys.m,
@@ -236,31 +298,39 @@ impl Asm<'_> {
     /// The derivative of an element with respect to its parameter `k` (a planet's angle),
     /// added to `out`.
     fn rate(
+        scope: Scope,
         out: &mut Entries,
         params: &[&Param],
         k: usize,
         map: &[Option<usize>],
         f: &dyn Fn(&[Dual]) -> Vec<Vec<Dual>>,
     ) {
-        scatter(out, &f(&seed_one(params, k)), map, |v| v.eps);
+        scatter(
+            out,
+            &f(&seed_one(params, k)),
+            map,
+            |v| v.eps,
+            scope.keep_zeros,
+        );
     }
 
     /// The mixed derivative d2/(d parameter k)(d design) of an element, per design variable
     /// its parameters depend on, added to `out[design]`.
     fn rate_db(
+        scope: Scope,
         out: &mut [Entries],
         params: &[&Param],
         k: usize,
         map: &[Option<usize>],
         f: &dyn Fn(&[Dual2]) -> Vec<Vec<Dual2>>,
     ) {
-        for d in designs_of(params) {
+        for d in designs_of(params, scope.designs) {
             let seeded: Vec<Dual2> = params
                 .iter()
                 .enumerate()
                 .map(|(i, p)| Dual2::new(p.value, if i == k { 1.0 } else { 0.0 }, p.derivative(d)))
                 .collect();
-            scatter(&mut out[d.0], &f(&seeded), map, |v| v.ab);
+            scatter(&mut out[d.0], &f(&seeded), map, |v| v.ab, scope.keep_zeros);
         }
     }
 
@@ -445,13 +515,17 @@ impl Asm<'_> {
                         &psi,
                     ];
                     self.add(target, &tag("ring_mesh"), &rp, &cpr, &planetary::ring_mesh);
+                    let scope = self.scope;
+                    let out = match target {
+                        Target::K => &mut self.sys.dk_dcarrier[si],
+                        _ => &mut self.sys.dc_dcarrier[si],
+                    };
+                    Self::rate(scope, out, &sp, 5, &scp, &planetary::sun_mesh);
+                    Self::rate(scope, out, &rp, 6, &cpr, &planetary::ring_mesh);
                     if target == Target::K {
-                        let out = &mut self.sys.dk_dcarrier[si];
-                        Self::rate(out, &sp, 5, &scp, &planetary::sun_mesh);
-                        Self::rate(out, &rp, 6, &cpr, &planetary::ring_mesh);
                         let out = &mut self.sys.dk_dcarrier_db[si];
-                        Self::rate_db(out, &sp, 5, &scp, &planetary::sun_mesh);
-                        Self::rate_db(out, &rp, 6, &cpr, &planetary::ring_mesh);
+                        Self::rate_db(scope, out, &sp, 5, &scp, &planetary::sun_mesh);
+                        Self::rate_db(scope, out, &rp, 6, &cpr, &planetary::ring_mesh);
                     }
                 }
                 self.add(
@@ -478,8 +552,9 @@ impl Asm<'_> {
                     planetary::planet_mass(&[p[0], p[1], p[2], p[3] + p[4], p[5]])
                 }
                 self.add(Target::M, &tag("planet"), &mp, &cp, &mass);
-                Self::rate(&mut self.sys.dm_dcarrier[si], &mp, 5, &cp, &mass);
-                Self::rate_db(&mut self.sys.dm_dcarrier_db[si], &mp, 5, &cp, &mass);
+                let scope = self.scope;
+                Self::rate(scope, &mut self.sys.dm_dcarrier[si], &mp, 5, &cp, &mass);
+                Self::rate_db(scope, &mut self.sys.dm_dcarrier_db[si], &mp, 5, &cp, &mass);
             }
         }
     }
@@ -496,6 +571,9 @@ impl Asm<'_> {
             dm,
             dk,
             dc,
+            dk_dcarrier,
+            dm_dcarrier,
+            dc_dcarrier,
             ..
         } = &mut self.sys;
         let add = |c: &mut Entries, src: &Entries, f: f64| {
@@ -509,6 +587,14 @@ impl Asm<'_> {
             add(dcd, &dk[d], be);
             add(dcd, m, r.alpha.derivative(id));
             add(dcd, k, r.beta.derivative(id));
+        }
+        for ((dcs, dms), dks) in dc_dcarrier
+            .iter_mut()
+            .zip(dm_dcarrier.iter())
+            .zip(dk_dcarrier.iter())
+        {
+            add(dcs, dms, al);
+            add(dcs, dks, be);
         }
         add(c, m, al);
         add(c, k, be);

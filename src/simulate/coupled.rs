@@ -11,6 +11,7 @@
 //! d(Omega L* i)/d(omega_1) in the electrical ones.
 
 use super::bdf::Ode;
+use super::carrier::{self, Carriers};
 use super::linear::Singular;
 use super::newton::{Linearization, Reduced};
 use super::supply;
@@ -129,6 +130,8 @@ pub struct Coupled {
     dk: Vec<Triplets>,
     dc: Vec<Triplets>,
     pub(super) loads: Loads,
+    /// The part of M, C, K that turns with planetary carriers.
+    pub(super) carriers: Option<Carriers>,
     /// The design variables of the sensitivities, and their nominal magnitudes.
     pub sens: Vec<DesignId>,
     scale_b: Vec<f64>,
@@ -170,6 +173,20 @@ impl Coupled {
             ne += nm;
         }
         let loads = Loads::new(model, &sys.dofs)?;
+        let carriers = Carriers::new(model, sys.dofs.set, &sys.dofs, &sens)?;
+        // With planetary sets, the fixed part of the matrices is assembled without them.
+        let without;
+        let fixed = if carriers.is_some() {
+            let scope = crate::assemble::Scope {
+                which: crate::assemble::Which::WithoutPlanetary,
+                ..Default::default()
+            };
+            let angles = vec![0.0; model.planetaries.len()];
+            without = crate::assemble::assemble_scoped(model, sys.dofs.set, &angles, scope)?;
+            &without
+        } else {
+            sys
+        };
         let pick = |v: &[Entries]| -> Vec<Triplets> {
             sens.iter().map(|d| Triplets::new(&v[d.0])).collect()
         };
@@ -189,13 +206,14 @@ impl Coupled {
             n,
             ne,
             motors,
-            m: Triplets::new(&sys.m),
-            k: Triplets::new(&sys.k),
-            c: Triplets::new(&sys.c),
-            dm: pick(&sys.dm),
-            dk: pick(&sys.dk),
-            dc: pick(&sys.dc),
+            m: Triplets::new(&fixed.m),
+            k: Triplets::new(&fixed.k),
+            c: Triplets::new(&fixed.c),
+            dm: pick(&fixed.dm),
+            dk: pick(&fixed.dk),
+            dc: pick(&fixed.dc),
             loads,
+            carriers,
             sens,
             scale_b,
             scales,
@@ -225,6 +243,11 @@ impl Coupled {
 
     pub fn loads(&self) -> &Loads {
         &self.loads
+    }
+
+    /// The torsion coordinate of each planetary carrier.
+    pub fn carriers_coordinates(&self) -> Option<Vec<usize>> {
+        self.carriers.as_ref().map(|c| c.coordinates.clone())
     }
 
     /// The reference scales of the error test.
@@ -341,13 +364,18 @@ impl Ode for Coupled {
         let fv = &mut f[iv..iv + n];
         self.k.mul_add(-1.0, q, fv);
         self.c.mul_add(-1.0, v, fv);
+        if let Some(cr) = &self.carriers {
+            let p = cr.at(q);
+            carrier::mul_add(&p.k, -1.0, q, fv);
+            carrier::mul_add(&p.c, -1.0, v, fv);
+        }
         if !self.loads.is_empty() {
             dq.resize(n, 0.0);
             self.loads.add(t, v, fv, dq);
         }
     }
 
-    fn mass(&self, _y: &[f64], z: &[f64], out: &mut [f64]) {
+    fn mass(&self, y: &[f64], z: &[f64], out: &mut [f64]) {
         let (iq, iv, n) = (self.ne, self.ne + self.n, self.n);
         for mp in &self.motors {
             let (o, nm) = (mp.offset, mp.mx.n);
@@ -356,11 +384,15 @@ impl Ode for Coupled {
         out[iq..iv].copy_from_slice(&z[iq..iv]);
         out[iv..].iter_mut().for_each(|v| *v = 0.0);
         self.m.mul_add(1.0, &z[iv..iv + n], &mut out[iv..iv + n]);
+        if let Some(cr) = &self.carriers {
+            let p = cr.at(&y[iq..iv]);
+            carrier::mul_add(&p.m, 1.0, &z[iv..iv + n], &mut out[iv..iv + n]);
+        }
     }
 
-    fn factor(&mut self, t: f64, y: &[f64], _z: &[f64], c: f64) -> Result<(), Singular> {
+    fn factor(&mut self, t: f64, y: &[f64], z: &[f64], c: f64) -> Result<(), Singular> {
         let mut newton = std::mem::take(&mut self.newton);
-        let r = newton.factor(self, t, y, c);
+        let r = newton.factor(self, t, y, z, c);
         self.newton = newton;
         r
     }
@@ -371,8 +403,8 @@ impl Ode for Coupled {
         self.newton = newton;
     }
 
-    fn linearize(&mut self, t: f64, y: &[f64], _z: &[f64], c: f64) {
-        self.linear = Linearization::at(self, t, y, c);
+    fn linearize(&mut self, t: f64, y: &[f64], z: &[f64], c: f64) {
+        self.linear = Linearization::at(self, t, y, z, c);
     }
 
     fn exact_mul(&self, x: &[f64], out: &mut [f64]) {
@@ -422,6 +454,12 @@ impl Ode for Coupled {
         self.dk[k].mul_add(-c, q, ov);
         self.dc[k].mul_add(-c, v, ov);
         self.dm[k].mul_add(-1.0, &z[iv..iv + n], ov);
+        if let Some(cr) = &self.carriers {
+            let p = cr.at(q);
+            carrier::mul_add(&p.dk[d.0], -c, q, ov);
+            carrier::mul_add(&p.dc[d.0], -c, v, ov);
+            carrier::mul_add(&p.dm[d.0], -1.0, &z[iv..iv + n], ov);
+        }
         if !self.loads.is_empty() {
             dq.clear();
             dq.resize(n, 0.0);

@@ -6,6 +6,7 @@
 //! depend on a design variable (the only kind accepted with sensitivities).
 
 pub mod bdf;
+pub mod carrier;
 pub mod coupled;
 pub mod linear;
 pub mod newton;
@@ -123,11 +124,6 @@ pub fn simulate_with(
     if sim.initial == Start::Steady {
         return Err(SimError::NotYet(
             "a start from the steady operating point".into(),
-        ));
-    }
-    if !model.planetaries.is_empty() {
-        return Err(SimError::NotYet(
-            "a planetary set (carrier-angle dependent K)".into(),
         ));
     }
     let rtol = settings.rtol.unwrap_or(sim.rtol);

@@ -7,13 +7,57 @@
 //! the classical effective matrix of second-order systems: half the unknowns, the same
 //! sparsity as K, and an exact solve of the full system.
 
+use super::carrier;
 use super::coupled::{mat_mul, omega_mul, torque_gradient, Coupled};
 use super::linear::{Newton, Singular};
 use crate::assemble::pattern::Pattern;
 
+/// The turning (planetary) part of the Newton matrix at one state: the matrices at the
+/// carrier angles and, per set, the coordinate block's carrier column
+/// `c (dK/dphi q + dC/dphi v) + dM/dphi z_v` with the rows it has.
+pub struct Turning {
+    part: std::rc::Rc<crate::assemble::System>,
+    columns: Vec<Vec<f64>>,
+    rows: Vec<Vec<usize>>,
+}
+
+impl Turning {
+    fn at(cp: &Coupled, y: &[f64], z: &[f64], c: f64) -> Option<Turning> {
+        let cr = cp.carriers.as_ref()?;
+        let (ne, n) = (cp.ne, cp.n);
+        let (q, v) = (&y[ne..ne + n], &y[ne + n..ne + 2 * n]);
+        let zv = &z[ne + n..ne + 2 * n];
+        let part = cr.at(q);
+        let sets = cr.coordinates.len();
+        let columns = (0..sets)
+            .map(|s| carrier::column(&part, s, c, q, v, zv))
+            .collect();
+        let rows = (0..sets).map(|s| carrier::rate_rows(&part, s)).collect();
+        Some(Turning {
+            part,
+            columns,
+            rows,
+        })
+    }
+
+    /// `out += N_vq x_q` for the turning part: `c K_p x_q + sum_s g_s x_q[carrier_s]`.
+    fn mul_add_q(&self, cp: &Coupled, c: f64, xq: &[f64], out: &mut [f64]) {
+        carrier::mul_add(&self.part.k, c, xq, out);
+        let cr = cp.carriers.as_ref().expect("turning");
+        for (s, g) in self.columns.iter().enumerate() {
+            let x = xq[cr.coordinates[s]];
+            for &row in &self.rows[s] {
+                out[row] += g[row] * x;
+            }
+        }
+    }
+}
+
 /// The factored reduced matrix.
 #[derive(Default)]
 pub struct Reduced {
+    /// The turning part at the factored state.
+    turning: Option<Turning>,
     /// The value slot of each entry, in the order [`emit`] produces them.
     slots: Vec<usize>,
     values: Vec<f64>,
@@ -24,7 +68,13 @@ pub struct Reduced {
 
 /// Every structural entry of the reduced matrix at `(t, y)` and `c`, in a fixed order, zeros
 /// included.
-fn emit(cp: &Coupled, t: f64, y: &[f64], c: f64, out: &mut dyn FnMut(usize, usize, f64)) {
+fn emit(
+    cp: &Coupled,
+    t: f64,
+    (y, z): (&[f64], &[f64]),
+    c: f64,
+    out: &mut dyn FnMut(usize, usize, f64),
+) {
     let (ne, n) = (cp.ne, cp.n);
     let iv = ne + n;
     for mp in &cp.motors {
@@ -59,6 +109,25 @@ fn emit(cp: &Coupled, t: f64, y: &[f64], c: f64, out: &mut dyn FnMut(usize, usiz
     for &(i, j, v) in &cp.k.0 {
         out(ne + i, ne + j, c * c * v);
     }
+    if let Some(turning) = Turning::at(cp, y, z, c) {
+        let p = &turning.part;
+        for &(i, j, v) in &p.m.0 {
+            out(ne + i, ne + j, v);
+        }
+        for &(i, j, v) in &p.c.0 {
+            out(ne + i, ne + j, c * v);
+        }
+        for &(i, j, v) in &p.k.0 {
+            out(ne + i, ne + j, c * c * v);
+        }
+        // The carrier columns, times c from x_q = r_q + c x_v.
+        for (s, g) in turning.columns.iter().enumerate() {
+            let col = cp.carriers.as_ref().expect("turning").coordinates[s];
+            for &row in &turning.rows[s] {
+                out(ne + row, ne + col, c * g[row]);
+            }
+        }
+    }
     if !cp.loads.is_empty() {
         let v = &y[iv..iv + n];
         let (mut q, mut dq) = (vec![0.0; n], vec![0.0; n]);
@@ -74,13 +143,14 @@ impl Reduced {
         let size = cp.ne + cp.n;
         let y = vec![0.0; cp.ne + 2 * cp.n];
         let mut pos = Vec::new();
-        emit(cp, 0.0, &y, 1.0, &mut |i, j, _| pos.push((i, j)));
+        emit(cp, 0.0, (&y, &y), 1.0, &mut |i, j, _| pos.push((i, j)));
         let pattern = Pattern::new(size, [pos.as_slice()]);
         let slots = pos
             .iter()
             .map(|&(i, j)| pattern.slot(i, j).expect("built from these positions"))
             .collect();
         Reduced {
+            turning: None,
             slots,
             values: vec![0.0; pattern.nnz()],
             lu: Some(Newton::new(pattern)),
@@ -89,11 +159,19 @@ impl Reduced {
         }
     }
 
-    pub fn factor(&mut self, cp: &Coupled, t: f64, y: &[f64], c: f64) -> Result<(), Singular> {
+    pub fn factor(
+        &mut self,
+        cp: &Coupled,
+        t: f64,
+        y: &[f64],
+        z: &[f64],
+        c: f64,
+    ) -> Result<(), Singular> {
         self.values.iter_mut().for_each(|v| *v = 0.0);
+        self.turning = Turning::at(cp, y, z, c);
         let (slots, values) = (&self.slots, &mut self.values);
         let mut k = 0;
-        emit(cp, t, y, c, &mut |_, _, v| {
+        emit(cp, t, (y, z), c, &mut |_, _, v| {
             values[slots[k]] += v;
             k += 1;
         });
@@ -118,6 +196,13 @@ impl Reduced {
             b[..ne].copy_from_slice(&x[..ne]);
             b[ne..].copy_from_slice(&x[iv..]);
             cp.k.mul_add(-c, &x[iq..iv], &mut b[ne..]);
+            if let Some(turning) = &self.turning {
+                let mut nq = vec![0.0; n];
+                turning.mul_add_q(cp, c, &x[iq..iv], &mut nq);
+                for (b, v) in b[ne..].iter_mut().zip(&nq) {
+                    *b -= v;
+                }
+            }
         }
         self.lu
             .as_mut()
@@ -145,13 +230,14 @@ struct MotorLinear {
 /// The exact Newton matrix at one state, for products (the sensitivities' residuals).
 #[derive(Default)]
 pub struct Linearization {
+    turning: Option<Turning>,
     c: f64,
     motors: Vec<MotorLinear>,
     dq: Vec<f64>,
 }
 
 impl Linearization {
-    pub fn at(cp: &Coupled, t: f64, y: &[f64], c: f64) -> Linearization {
+    pub fn at(cp: &Coupled, t: f64, y: &[f64], z: &[f64], c: f64) -> Linearization {
         let (ne, n) = (cp.ne, cp.n);
         let iv = ne + n;
         let motors = cp
@@ -175,7 +261,12 @@ impl Linearization {
             .collect();
         let (mut q, mut dq) = (vec![0.0; n], vec![0.0; n]);
         cp.loads.add(t, &y[iv..iv + n], &mut q, &mut dq);
-        Linearization { c, motors, dq }
+        Linearization {
+            turning: Turning::at(cp, y, z, c),
+            c,
+            motors,
+            dq,
+        }
     }
 
     /// `out = N x`.
@@ -205,6 +296,11 @@ impl Linearization {
         cp.k.mul_add(c, xq, ov);
         for ((o, d), x) in ov.iter_mut().zip(&self.dq).zip(xv) {
             *o -= c * d * x;
+        }
+        if let Some(t) = &self.turning {
+            carrier::mul_add(&t.part.m, 1.0, xv, ov);
+            carrier::mul_add(&t.part.c, c, xv, ov);
+            t.mul_add_q(cp, c, xq, ov);
         }
     }
 }

@@ -1,0 +1,108 @@
+//! The part of M, C and K that turns with the carriers of planetary sets (MODEL.md section 3):
+//! the planets' position angles are `gamma_k0 + phi_carrier`, with `phi_carrier` the carrier's
+//! torsion coordinate, so these matrices depend on the state. They are re-assembled at the
+//! carrier angles of each evaluation (cached while the angles stay the same), with their exact
+//! rates d/d(phi_carrier) for the Jacobian and their design derivatives for the
+//! sensitivities. Zero entries are kept, so the pattern does not change with the angle.
+
+use crate::assemble::{self, AssembleError, Entries, Scope, System, Which};
+use crate::model::*;
+use std::cell::RefCell;
+
+pub struct Carriers {
+    model: Model,
+    set: DofSet,
+    sens: Vec<DesignId>,
+    /// The torsion coordinate of each set's carrier.
+    pub coordinates: Vec<usize>,
+    cache: RefCell<Option<(Vec<f64>, std::rc::Rc<System>)>>,
+}
+
+impl Carriers {
+    /// `None` when the model has no planetary set.
+    pub fn new(
+        model: &Model,
+        set: DofSet,
+        dofs: &assemble::DofMap,
+        sens: &[DesignId],
+    ) -> Result<Option<Carriers>, AssembleError> {
+        if model.planetaries.is_empty() {
+            return Ok(None);
+        }
+        let coordinates = model
+            .planetaries
+            .iter()
+            .map(|p| {
+                dofs.get(p.carrier, Axis::Torsion)
+                    .ok_or_else(|| AssembleError::NotYet {
+                        what: format!("planetary set `{}` without a carrier rotation", p.name),
+                    })
+            })
+            .collect::<Result<Vec<usize>, AssembleError>>()?;
+        Ok(Some(Carriers {
+            model: model.clone(),
+            set,
+            sens: sens.to_vec(),
+            coordinates,
+            cache: RefCell::new(None),
+        }))
+    }
+
+    /// The turning part at the carrier angles of the coordinates `q`.
+    pub fn at(&self, q: &[f64]) -> std::rc::Rc<System> {
+        let angles: Vec<f64> = self.coordinates.iter().map(|&c| q[c]).collect();
+        if let Some((a, sys)) = &*self.cache.borrow() {
+            if *a == angles {
+                return sys.clone();
+            }
+        }
+        let scope = Scope {
+            which: Which::OnlyPlanetary,
+            keep_zeros: true,
+            designs: Some(&self.sens),
+        };
+        let sys = std::rc::Rc::new(
+            assemble::assemble_scoped(&self.model, self.set, &angles, scope)
+                .expect("assembled once at construction, with the same model"),
+        );
+        *self.cache.borrow_mut() = Some((angles, sys.clone()));
+        sys
+    }
+
+    /// The design derivatives of sensitivity `k`'s variable, in the order of `sens`.
+    pub fn design(&self, k: usize) -> DesignId {
+        self.sens[k]
+    }
+}
+
+/// `y += f A x` over unsummed triplets.
+pub fn mul_add(e: &Entries, f: f64, x: &[f64], y: &mut [f64]) {
+    for &(i, j, v) in &e.0 {
+        y[i] += f * v * x[j];
+    }
+}
+
+/// The rows of each set's rates: where the Jacobian's carrier column has entries.
+pub fn rate_rows(sys: &System, set: usize) -> Vec<usize> {
+    let mut rows: Vec<usize> = [
+        &sys.dk_dcarrier[set],
+        &sys.dm_dcarrier[set],
+        &sys.dc_dcarrier[set],
+    ]
+    .iter()
+    .flat_map(|e| e.0.iter().map(|&(i, _, _)| i))
+    .collect();
+    rows.sort_unstable();
+    rows.dedup();
+    rows
+}
+
+/// The carrier column of the Newton matrix's coordinate block for set `s`:
+/// `c (dK/dphi q + dC/dphi v) + dM/dphi z_v`, dense over the coordinates.
+pub fn column(sys: &System, s: usize, c: f64, q: &[f64], v: &[f64], zv: &[f64]) -> Vec<f64> {
+    let mut g = vec![0.0; q.len()];
+    mul_add(&sys.dk_dcarrier[s], c, q, &mut g);
+    mul_add(&sys.dc_dcarrier[s], c, v, &mut g);
+    mul_add(&sys.dm_dcarrier[s], 1.0, zv, &mut g);
+    g
+}
