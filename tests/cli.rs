@@ -332,19 +332,20 @@ fn simulate_command_failures() {
     assert!(String::from_utf8_lossy(&none.stderr).contains("it has: startup"));
     let bad = drivec(&["simulate", "examples/chain_8.drive", "--rtol", "0.5"]);
     assert_eq!(bad.status.code(), Some(2));
-    // What cannot be simulated yet is a typed error with a hint, exit code 1.
+    // A failure of the run is a typed error with a hint, exit code 1.
     let dir = std::env::temp_dir().join(format!("drivec-simfail-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("p.drive");
     let text = std::fs::read_to_string("examples/chain_8.drive")
         .unwrap()
-        .replace("until = 2 s,", "until = 2 s, initial = steady,");
+        .replace("until = 2 s,", "until = 2 s, initial = steady,")
+        .replace("switch_on = 0 s", "switch_on = 0.1 s");
     std::fs::write(&file, text).unwrap();
     let out = drivec(&["simulate", file.to_str().unwrap()]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(
-        err.contains("cannot be simulated yet") && err.contains("help:"),
+        err.contains("no steady operating point") && err.contains("help:"),
         "{err}"
     );
     let _ = std::fs::remove_dir_all(&dir);

@@ -3,22 +3,12 @@
 
 mod common;
 
-use common::model;
+use common::{first_simulation, model, with_design};
 use drivec::assemble;
 use drivec::model::*;
 use drivec::simulate::bdf::{Bdf, FirstStep};
 use drivec::simulate::coupled::Coupled;
 use drivec::simulate::{self, Settings};
-
-fn first_simulation(m: &Model) -> &Simulate {
-    m.analyses
-        .iter()
-        .find_map(|a| match a {
-            Analysis::Simulate(s) => Some(s),
-            _ => None,
-        })
-        .expect("a simulate block")
-}
 
 /// The reference's CSV: t, w_rotor, M_el, T_safety, |i_s|.
 fn reference() -> Vec<[f64; 5]> {
@@ -74,22 +64,6 @@ fn chain_start_matches_the_peers_reference() {
 }
 
 /// `text` with design variable `name` set to `value` (its bounds are relative).
-fn with_design(text: &str, name: &str, factor: f64) -> String {
-    let mut out = String::new();
-    for line in text.lines() {
-        let prefix = format!("design {name} = ");
-        if let Some(rest) = line.strip_prefix(&prefix) {
-            let (num, tail) = rest.split_once(' ').unwrap();
-            let v: f64 = num.parse().unwrap();
-            out.push_str(&format!("{prefix}{:e} {tail}\n", v * factor));
-        } else {
-            out.push_str(line);
-            out.push('\n');
-        }
-    }
-    out
-}
-
 /// Sensitivities of the safety torque and the rotor speed along the run against central
 /// differences of whole simulations, for electrical and mechanical design variables.
 #[test]
@@ -100,59 +74,8 @@ fn trajectory_sensitivities_match_central_differences() {
     let mut sim = first_simulation(&m).clone();
     sim.until = 0.3;
     sim.grid = Some(0.01);
-    let ids: Vec<DesignId> = names
-        .iter()
-        .map(|n| DesignId(m.designs.iter().position(|d| d.name == *n).unwrap()))
-        .collect();
-    let tight = Settings {
-        rtol: Some(1e-10),
-        atol: Some(1e-12),
-        sensitivities: Some(ids.clone()),
-    };
-    let run = simulate::simulate(&m, &sim, &tight).unwrap();
-    eprintln!("stats with {} sensitivities: {:?}", ids.len(), run.stats);
-    let plain = Settings {
-        sensitivities: Some(vec![]),
-        ..tight.clone()
-    };
-    // Central differences at h and 2 h, extrapolated (Richardson): the truncation error falls
-    // to h^4 while the integration error stays rtol / h.
-    let h = 1e-3;
-    let mut compared = 0;
-    let mut worst = 0.0f64;
-    for (k, name) in names.iter().enumerate() {
-        let b = m.designs[ids[k].0].nominal;
-        let sim_at = |f: f64| {
-            let mm = model(&with_design(&text, name, f));
-            simulate::simulate(&mm, &sim, &plain).unwrap()
-        };
-        let runs: Vec<_> = [1.0 + h, 1.0 - h, 1.0 + 2.0 * h, 1.0 - 2.0 * h]
-            .iter()
-            .map(|f| sim_at(*f))
-            .collect();
-        for (o, series) in run.outputs.iter().enumerate() {
-            let scale = series.values.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-            for j in (5..series.values.len()).step_by(3) {
-                let v = |r: usize| runs[r].outputs[o].values[j];
-                let d1 = (v(0) - v(1)) / (2.0 * h * b);
-                let d2 = (v(2) - v(3)) / (4.0 * h * b);
-                let fd = (4.0 * d1 - d2) / 3.0;
-                let exact = series.sens[k][j];
-                // Relative to the output's own scale: b dP/db against max |P|.
-                let err = (exact - fd).abs() * b / scale;
-                assert!(
-                    err < 1e-4,
-                    "{} d/d{name} at t = {}: {exact} vs {fd} (error {err:.2e} of the scale)",
-                    series.label,
-                    run.times[j]
-                );
-                compared += usize::from((fd * b / scale).abs() > 1e-3);
-                worst = worst.max(err);
-            }
-        }
-    }
+    let (worst, compared) = common::trajectory_differences(&text, &sim, &names);
     eprintln!("largest deviation {worst:.2e} of the outputs' scales, {compared} compared");
-    assert!(compared > 100, "{compared} significant comparisons");
 }
 
 /// The three largest peaks of the safety torque (the largest local maxima of T_s^2), located

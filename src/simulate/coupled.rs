@@ -2,9 +2,11 @@
 //! integrator. State `y = [i; q; q']`: the currents of every motor, then the mechanical
 //! coordinates and their velocities.
 //!
-//!     L* i' = U(t) - (R + Omega(omega_x, p q'_rotor) L*) i
-//!     q'    = v
-//!     M v'  = Q(t, v) + sum M_el e_rotor - C v - K q
+//! ```text
+//! L* i' = U(t) - (R + Omega(omega_x, p q'_rotor) L*) i
+//! q'    = v
+//! M v'  = Q(t, v) + sum M_el e_rotor - C v - K q
+//! ```
 //!
 //! Everything the sensitivities need is exact: dL*/db, dR/db, dM/db, dC/db, dK/db, dQ/db and
 //! dU/db from the assembly, and the cross terms (6.12): dM_el/di in the mechanical rows,
@@ -62,7 +64,7 @@ pub struct MotorPart {
 
 impl MotorPart {
     /// The supply voltage vector in the motor's frame and the frame's speed at `t`.
-    fn voltage(&self, t: f64) -> ([f64; 2], f64) {
+    pub(super) fn voltage(&self, t: f64) -> ([f64; 2], f64) {
         let s = supply::at(&self.supply, t, &|p| p.value);
         if self.synchronous {
             ([s.voltage, 0.0], s.omega)
@@ -127,7 +129,7 @@ pub struct Coupled {
     pub(super) k: Triplets,
     pub(super) c: Triplets,
     dm: Vec<Triplets>,
-    dk: Vec<Triplets>,
+    pub(super) dk: Vec<Triplets>,
     dc: Vec<Triplets>,
     pub(super) loads: Loads,
     /// The part of M, C, K that turns with planetary carriers.

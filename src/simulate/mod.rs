@@ -12,6 +12,7 @@ pub mod linear;
 pub mod newton;
 pub mod peaks;
 pub mod probes;
+pub mod steady;
 pub mod supply;
 pub mod tolerance;
 
@@ -27,6 +28,8 @@ pub enum SimError {
     Assemble(AssembleError),
     /// Something this version does not simulate, named.
     NotYet(String),
+    /// `initial = steady` found no operating point: why.
+    Steady(String),
     /// The integrator stopped: when and why.
     Integration {
         failure: Failure,
@@ -39,6 +42,7 @@ impl fmt::Display for SimError {
         match self {
             SimError::Assemble(e) => write!(f, "{e}"),
             SimError::NotYet(what) => write!(f, "{what} cannot be simulated yet"),
+            SimError::Steady(why) => write!(f, "no steady operating point to start from: {why}"),
             SimError::Integration { failure, cause } => match failure {
                 Failure::StepTooSmall { t, h } => write!(
                     f,
@@ -121,11 +125,6 @@ pub fn simulate_with(
     settings: &Settings,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Run, SimError> {
-    if sim.initial == Start::Steady {
-        return Err(SimError::NotYet(
-            "a start from the steady operating point".into(),
-        ));
-    }
     let rtol = settings.rtol.unwrap_or(sim.rtol);
     let atol = settings.atol.unwrap_or(sim.atol);
     let sens = settings
@@ -203,7 +202,12 @@ pub fn simulate_with(
             }
         }
     };
-    let mut y = vec![0.0; n * (1 + p)];
+    let mut y = match sim.initial {
+        Start::Rest => vec![0.0; n * (1 + p)],
+        Start::Steady => {
+            steady::initial_state(model, &sys, &c, sim.start).map_err(|e| SimError::Steady(e.0))?
+        }
+    };
     let mut t = sim.start;
     let mut next_grid = 0;
     if grid.first() == Some(&sim.start) {
@@ -274,6 +278,9 @@ pub fn simulate_with(
 /// What the user can do about a failure.
 pub fn hint(e: &SimError) -> String {
     let h = match e {
+        SimError::Steady(_) => {
+            "help: a steady start needs a drive that turns freely as one body, with motors switched on at the start that can carry the load; otherwise use `initial = rest`"
+        }
         SimError::Assemble(_) | SimError::NotYet(_) => {
             "help: this part of the model cannot be simulated by this version; simulate a model without it, or use `drivec modes` for its modal view"
         }
