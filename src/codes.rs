@@ -280,6 +280,13 @@ it is open: say it with `direction = positive` or `direction = negative`.",
 have: bearing forces and displacements need `dofs = planar` or `spatial`.",
     ),
     c(
+        "E0418",
+        "bad overlay",
+        "An overlay (`--overlay FILE`, as `drivec optimize` writes) holds only `design`
+declarations, each replacing the model's declaration of the same name, nominal and bounds. It
+cannot add design variables or other entries.",
+    ),
+    c(
         "W0401",
         "unused design variable",
         "A design variable binds no parameter: varying it changes nothing, and its

@@ -9,6 +9,8 @@ use drivec::source::SourceDb;
 use std::io::{IsTerminal, Write};
 use std::process::ExitCode;
 
+mod cli;
+
 #[derive(Parser)]
 #[command(
     name = "drivec",
@@ -86,6 +88,30 @@ enum Command {
         /// Also plot the outputs into this SVG file.
         #[arg(long)]
         svg: Option<std::path::PathBuf>,
+        /// Apply these design values (an overlay `drivec optimize` wrote).
+        #[arg(long)]
+        overlay: Option<std::path::PathBuf>,
+        #[arg(long, value_enum, default_value_t = Color::Auto)]
+        color: Color,
+    },
+    /// Which design variables drive the objective's peaks: relative sensitivities and the
+    /// predicted change of each peak (the paper's Figs. 12, 15).
+    Sensitivity {
+        file: std::path::PathBuf,
+        /// The `sensitivity` block to run (default: the file's first).
+        #[arg(long)]
+        analysis: Option<String>,
+        /// Write NAME.csv and NAME.json into this directory.
+        #[arg(long)]
+        out: Option<std::path::PathBuf>,
+        #[arg(long, value_enum, default_value_t = Format::Human)]
+        format: Format,
+        /// Also draw the predicted changes as a bar chart into this SVG file.
+        #[arg(long)]
+        svg: Option<std::path::PathBuf>,
+        /// Apply these design values first (an overlay `drivec optimize` wrote).
+        #[arg(long)]
+        overlay: Option<std::path::PathBuf>,
         #[arg(long, value_enum, default_value_t = Color::Auto)]
         color: Color,
     },
@@ -167,6 +193,7 @@ fn main() -> ExitCode {
             atol,
             format,
             svg,
+            overlay,
             color,
         } => simulate(
             &file,
@@ -178,6 +205,26 @@ fn main() -> ExitCode {
                 atol,
                 format,
                 svg,
+                overlay,
+            },
+            color,
+        ),
+        Command::Sensitivity {
+            file,
+            analysis,
+            out,
+            format,
+            svg,
+            overlay,
+            color,
+        } => cli::sensitivity::run(
+            &file,
+            &cli::sensitivity::Args {
+                analysis,
+                out,
+                format,
+                svg,
+                overlay,
             },
             color,
         ),
@@ -233,6 +280,38 @@ fn checked_model(
     checked.model.ok_or(ExitCode::from(1))
 }
 
+/// The options with the overlay read from `path`, if one is given.
+fn overlay_options(path: Option<&std::path::Path>) -> Result<Options, ExitCode> {
+    let mut opts = Options::default();
+    if let Some(path) = path {
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            eprintln!("error: cannot read the overlay {}: {e}", path.display());
+            ExitCode::from(2)
+        })?;
+        opts.overlay = Some(elab::Overlay {
+            name: path.display().to_string(),
+            text,
+        });
+    }
+    Ok(opts)
+}
+
+/// Writes the file `path` atomically.
+fn write_file_atomically(
+    path: &std::path::Path,
+    f: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> std::io::Result<()> {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(std::path::Path::new("."));
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .ok_or_else(|| std::io::Error::other("not a file name"))?;
+    write_atomically(dir, &name, f)
+}
+
 /// Something that writes one output file.
 type Writer<'a> = Box<dyn Fn(&mut dyn Write) -> std::io::Result<()> + 'a>;
 
@@ -258,7 +337,14 @@ fn matrices(
     color: Color,
 ) -> ExitCode {
     use drivec::report::matrices as mm;
-    let model = match checked_model(path, &Options { dofs }, use_color(color)) {
+    let model = match checked_model(
+        path,
+        &Options {
+            dofs,
+            ..Default::default()
+        },
+        use_color(color),
+    ) {
         Ok(m) => m,
         Err(code) => return code,
     };
@@ -441,7 +527,10 @@ fn modes(
     svg: Option<&std::path::Path>,
     color: Color,
 ) -> ExitCode {
-    let opts = Options { dofs };
+    let opts = Options {
+        dofs,
+        ..Default::default()
+    };
     let model = match checked_model(path, &opts, use_color(color)) {
         Ok(m) => m,
         Err(code) => return code,
@@ -528,6 +617,7 @@ struct SimulateArgs {
     atol: Option<f64>,
     format: Format,
     svg: Option<std::path::PathBuf>,
+    overlay: Option<std::path::PathBuf>,
 }
 
 /// Draws `simulating NAME: t = ... s of ... s` on a terminal, at most ten times a second.
@@ -539,6 +629,15 @@ struct Progress {
 }
 
 impl Progress {
+    fn new(name: &str, until: f64) -> Progress {
+        Progress {
+            name: name.to_string(),
+            until,
+            shown: None,
+            on: std::io::stderr().is_terminal(),
+        }
+    }
+
     fn tick(&mut self, t: f64) {
         if !self.on || self.shown.is_some_and(|s| s.elapsed().as_millis() < 100) {
             return;
@@ -561,7 +660,9 @@ impl Progress {
 
 fn simulate(path: &std::path::Path, args: &SimulateArgs, color: Color) -> ExitCode {
     use drivec::model::Analysis;
-    let model = match checked_model(path, &Options::default(), use_color(color)) {
+    let model = match overlay_options(args.overlay.as_deref())
+        .and_then(|opts| checked_model(path, &opts, use_color(color)))
+    {
         Ok(m) => m,
         Err(code) => return code,
     };
@@ -625,12 +726,7 @@ fn simulate(path: &std::path::Path, args: &SimulateArgs, color: Color) -> ExitCo
             return ExitCode::from(2);
         }
     }
-    let mut progress = Progress {
-        name: block.name.clone(),
-        until: block.until,
-        shown: None,
-        on: std::io::stderr().is_terminal(),
-    };
+    let mut progress = Progress::new(&block.name, block.until);
     let result =
         drivec::simulate::simulate_with(&model, block, &settings, &mut |t| progress.tick(t));
     progress.done();
@@ -672,16 +768,8 @@ fn simulate(path: &std::path::Path, args: &SimulateArgs, color: Color) -> ExitCo
         }
     }
     if let Some(path) = &args.svg {
-        let dir = path
-            .parent()
-            .filter(|p| !p.as_os_str().is_empty())
-            .unwrap_or(std::path::Path::new("."));
-        let name = path
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "simulation.svg".into());
         let which: Vec<usize> = (0..run.outputs.len()).collect();
-        if let Err(e) = write_atomically(dir, &name, |w| {
+        if let Err(e) = write_file_atomically(path, |w| {
             drivec::report::svg::time_series(&model, &run, &which, w)
         }) {
             eprintln!("error: cannot write {}: {e}", path.display());
@@ -712,6 +800,7 @@ fn check(
 ) -> ExitCode {
     let opts = Options {
         dofs: dofs.map(dof_set),
+        ..Default::default()
     };
     let color = use_color(color);
     let mut any_error = false;

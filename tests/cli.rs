@@ -350,3 +350,59 @@ fn simulate_command_failures() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `drivec sensitivity` on the peers' chain with a study block: a table, CSV, JSON and an SVG
+/// bar chart, the same bytes on every run; a missing block is a usage error.
+#[test]
+fn sensitivity_command_reports_and_is_deterministic() {
+    let dir = std::env::temp_dir().join(format!("drivec-sens-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("chain.drive");
+    let text = std::fs::read_to_string("examples/chain_8.drive")
+        .unwrap()
+        .replace("until = 2 s,", "until = 0.3 s,");
+    let text = format!(
+        "{text}\nsensitivity peaks {{\n    objective = peaks(torque(safety)^2, count = 2, window = 0 s .. 0.3 s)\n    vary Lm, k_s\n}}\n"
+    );
+    std::fs::write(&file, text).unwrap();
+    let run = |k: usize| {
+        let out = dir.join(format!("out{k}"));
+        let svg = dir.join(format!("bars{k}.svg"));
+        let o = drivec(&[
+            "sensitivity",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--svg",
+            svg.to_str().unwrap(),
+        ]);
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let read = |p: std::path::PathBuf| std::fs::read(p).unwrap();
+        (
+            o.stdout,
+            read(out.join("peaks.csv")),
+            read(out.join("peaks.json")),
+            read(svg),
+        )
+    };
+    let (a, b) = (run(1), run(2));
+    assert_eq!(a, b, "two runs differ");
+    let table = String::from_utf8_lossy(&a.0);
+    assert!(
+        table.contains("relative sensitivity (b/psi) dpsi/db"),
+        "{table}"
+    );
+    assert!(table.contains("torque(safety) #2"), "{table}");
+    let csv = String::from_utf8_lossy(&a.1);
+    assert_eq!(csv.lines().count(), 1 + 2 * 2, "{csv}");
+    assert!(String::from_utf8_lossy(&a.3).starts_with("<svg"));
+    let none = drivec(&["sensitivity", "examples/chain_8.drive"]);
+    assert_eq!(none.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&none.stderr).contains("no `sensitivity` block"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

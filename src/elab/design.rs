@@ -26,9 +26,94 @@ impl<'a> Elab<'a> {
                 done: false,
             });
         }
+        self.check_overlay();
         for i in 0..self.designs.len() {
             self.evaluate_design(i);
         }
+    }
+
+    /// Every overlay entry must redeclare a design variable of the main file.
+    fn check_overlay(&mut self) {
+        let Some(file) = self.overlay else { return };
+        for entry in &file.entries {
+            match &entry.kind {
+                ast::EntryKind::Design { name, .. } => {
+                    if !self.design_ids.contains_key(&name.name) {
+                        let known: Vec<&str> =
+                            self.designs.iter().map(|d| d.name.name.as_str()).collect();
+                        let help = match crate::suggest::closest(&name.name, known.iter().copied())
+                        {
+                            Some(s) => format!("did you mean `{s}`?"),
+                            None => format!("the model's design variables: {}", known.join(", ")),
+                        };
+                        self.err(
+                            Diagnostic::error(
+                                "E0418",
+                                format!(
+                                    "the overlay sets `{}`, which is not a design variable of the model",
+                                    name.name
+                                ),
+                            )
+                            .primary(name.span, "no design variable of this name")
+                            .help(help),
+                        );
+                    }
+                }
+                _ => self.err(
+                    Diagnostic::error("E0418", "an overlay holds only `design` declarations")
+                        .primary(entry.span, "not a `design` declaration")
+                        .help("write each value as `design NAME = VALUE in LOWER .. UPPER`"),
+                ),
+            }
+        }
+    }
+
+    /// An overlaid nominal must keep the declared one's dimension, or every use of the
+    /// variable would report a unit error in the model instead of in the overlay.
+    fn same_dimension_as_declared(
+        &mut self,
+        declared: &'a ast::Entry,
+        entry: &'a ast::Entry,
+        nom: Option<Q>,
+    ) -> Option<Q> {
+        if std::ptr::eq(declared, entry) {
+            return nom;
+        }
+        let (
+            ast::EntryKind::Design { nominal: was, .. },
+            ast::EntryKind::Design { nominal, name, .. },
+        ) = (&declared.kind, &entry.kind)
+        else {
+            return nom;
+        };
+        let q = nom?;
+        let before = self.eval(was, 0)?;
+        if before.dim == q.dim {
+            return Some(q);
+        }
+        self.err(
+            Diagnostic::error(
+                "E0418",
+                format!(
+                    "the overlay gives `{}` in {}, the model declares it in {}",
+                    name.name,
+                    q.dim.describe(),
+                    before.dim.describe()
+                ),
+            )
+            .primary(nominal.span, format!("expected {}", before.dim.describe()))
+            .secondary(was.span, "declared here")
+            .help("write the overlay's value, and its bounds, in the declared variable's unit"),
+        );
+        None
+    }
+
+    /// The overlay's declaration of design variable `name`, if it has one.
+    fn overlaid(&self, name: &str) -> Option<&'a ast::Entry> {
+        self.overlay?
+            .entries
+            .iter()
+            .find(|e| matches!(&e.kind, ast::EntryKind::Design { name: n, .. } if n.name == name))
     }
 
     /// The value of a design variable in an expression: its nominal, derivative 1 on itself.
@@ -68,8 +153,9 @@ impl<'a> Elab<'a> {
             return;
         }
         self.designs[i].evaluating = true;
-        let entry = self.designs[i].entry;
+        let declared = self.designs[i].entry;
         let name = self.designs[i].name;
+        let entry = self.overlaid(&name.name).unwrap_or(declared);
         let ast::EntryKind::Design {
             nominal,
             lower,
@@ -80,6 +166,7 @@ impl<'a> Elab<'a> {
             return;
         };
         let nom = self.eval(nominal, 0);
+        let nom = self.same_dimension_as_declared(declared, entry, nom);
         let nom = match nom {
             Some(q) if !q.grad.is_empty() => {
                 self.err(
@@ -162,7 +249,7 @@ impl<'a> Elab<'a> {
         }
         self.m.designs.push(DesignVar {
             name: name.name.clone(),
-            doc: super::doc_of(entry),
+            doc: super::doc_of(declared),
             unit: nom.dim.unit_text(),
             nominal: nom.v,
             lower: lo,

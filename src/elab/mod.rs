@@ -32,6 +32,17 @@ use std::collections::HashMap;
 pub struct Options {
     /// Also check the model in this DOF set (as `drivec check --dofs`).
     pub dofs: Option<DofSet>,
+    /// Design declarations that replace the main file's of the same names.
+    pub overlay: Option<Overlay>,
+}
+
+/// A `.drive` text of `design` declarations only, such as `drivec optimize` writes: each
+/// replaces the main file's declaration of that name (nominal and bounds).
+#[derive(Clone, Debug, Default)]
+pub struct Overlay {
+    /// The name diagnostics show for it (its path).
+    pub name: String,
+    pub text: String,
 }
 
 /// The outcome of checking one file.
@@ -89,8 +100,13 @@ pub fn check(db: &mut SourceDb, main: SourceId, opts: &Options) -> Checked {
         file,
     }];
     scope::load_imports(db, &mut modules, &mut sink);
+    let overlay = opts.overlay.as_ref().map(|o| {
+        let id = db.add(&o.name, o.text.clone());
+        syntax::parse(db, id, &mut sink)
+    });
     let model = {
         let mut e = Elab::new(&modules, opts, sink.has_errors());
+        e.overlay = overlay.as_ref();
         let model = e.run();
         sink.append(e.sink);
         model
@@ -112,6 +128,8 @@ pub(crate) struct DofUse {
 pub(crate) struct Elab<'a> {
     pub mods: &'a [Module],
     pub opts: &'a Options,
+    /// The overlay's declarations, when there is one.
+    pub overlay: Option<&'a ast::File>,
     pub sink: Sink,
     pub scopes: Vec<HashMap<String, Sym<'a>>>,
     pub consts: HashMap<(usize, String), Option<Q>>,
@@ -155,6 +173,7 @@ impl<'a> Elab<'a> {
         Elab {
             mods,
             opts,
+            overlay: None,
             sink: Sink::new(),
             scopes: Vec::new(),
             consts: HashMap::new(),

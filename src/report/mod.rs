@@ -2,5 +2,6 @@
 
 pub mod matrices;
 pub mod modes;
+pub mod sensitivity;
 pub mod simulation;
 pub mod svg;

@@ -110,7 +110,7 @@ pub fn mode_shapes(
     out.write_all(s.as_bytes())
 }
 
-fn esc(t: &str) -> String {
+pub(crate) fn esc(t: &str) -> String {
     t.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
