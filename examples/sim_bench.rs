@@ -43,9 +43,17 @@ fn main() {
     };
     let t = std::time::Instant::now();
     let run = simulate(&m, &sim, &settings).expect("simulates");
+    let elapsed = t.elapsed().as_secs_f64();
+    // A fingerprint of the final state and sensitivities: a change that should not alter the
+    // arithmetic shows the same one.
+    let print = run
+        .final_state
+        .iter()
+        .fold(0xcbf2_9ce4_8422_2325u64, |h, v| {
+            (h ^ v.to_bits()).wrapping_mul(0x100_0000_01b3)
+        });
     println!(
-        "N = {n}, P = {p}: {:.3} s, {:?}",
-        t.elapsed().as_secs_f64(),
+        "N = {n}, P = {p}: {elapsed:.3} s, {:?}, state {print:016x}",
         run.stats
     );
 }
