@@ -16,6 +16,8 @@
 
 use super::linear::Singular;
 
+mod history;
+
 pub const MAX_ORDER: usize = 5;
 const NEWTON_MAXITER: usize = 4;
 const MIN_FACTOR: f64 = 0.2;
@@ -55,6 +57,22 @@ pub trait Ode {
     }
     /// The RMS of `scale e` with the weights `w` (1 is the tolerance).
     fn norm(&self, w: &[f64], e: &[f64], scale: f64) -> f64;
+    /// The norms of `e`, `lo + e` and `e - hi` with the scales, each as [`Ode::norm`] gives
+    /// it: a step's error and the neighbouring orders' estimates after it, in one pass.
+    fn norms3(
+        &self,
+        w: &[f64],
+        (e, lo, hi): (&[f64], &[f64], &[f64]),
+        scale: [f64; 3],
+    ) -> [f64; 3] {
+        let lo: Vec<f64> = lo.iter().zip(e).map(|(a, b)| a + b).collect();
+        let hi: Vec<f64> = e.iter().zip(hi).map(|(a, b)| a - b).collect();
+        [
+            self.norm(w, e, scale[0]),
+            self.norm(w, &lo, scale[1]),
+            self.norm(w, &hi, scale[2]),
+        ]
+    }
 }
 
 /// How the first step size is chosen.
@@ -320,23 +338,13 @@ impl Bdf {
         let order = self.order;
         let r = compute_r(order, factor);
         let u = compute_r(order, 1.0);
-        // RU = R U; D[:order+1] = RU^T D[:order+1]
-        let mut ru = vec![vec![0.0; order + 1]; order + 1];
-        for (i, row) in ru.iter_mut().enumerate() {
-            for (j, v) in row.iter_mut().enumerate() {
+        let mut ru = [[0.0; MAX_ORDER + 1]; MAX_ORDER + 1];
+        for (i, row) in ru.iter_mut().enumerate().take(order + 1) {
+            for (j, v) in row.iter_mut().enumerate().take(order + 1) {
                 *v = (0..=order).map(|k| r[i][k] * u[k][j]).sum();
             }
         }
-        let old: Vec<Vec<f64>> = self.d[..=order].to_vec();
-        for (j, row) in self.d[..=order].iter_mut().enumerate() {
-            row.iter_mut().for_each(|v| *v = 0.0);
-            for (k, o) in old.iter().enumerate() {
-                let c = ru[k][j];
-                if c != 0.0 {
-                    axpy(c, o, row);
-                }
-            }
-        }
+        history::change(&mut self.d, &ru, order);
         self.h *= factor;
         self.n_equal_steps = 0;
     }
@@ -401,14 +409,11 @@ impl Bdf {
             let h = t_new - t;
             let order = self.order;
             // Predictor and the history part of the derivative.
-            self.pred.copy_from_slice(&self.d[0]);
-            for row in &self.d[1..=order] {
-                axpy(1.0, row, &mut self.pred);
+            let mut g = [0.0; MAX_ORDER + 1];
+            for (j, g) in g.iter_mut().enumerate().take(order + 1).skip(1) {
+                *g = self.k.gamma[j] / self.k.alpha[order];
             }
-            self.psi.iter_mut().for_each(|v| *v = 0.0);
-            for (j, row) in self.d.iter().enumerate().take(order + 1).skip(1) {
-                axpy(self.k.gamma[j] / self.k.alpha[order], row, &mut self.psi);
-            }
+            history::predict(&mut self.d, order, &g, &mut self.pred, &mut self.psi);
             let c = h / self.k.alpha[order];
             let mut fresh = false;
             let iterations = loop {
@@ -435,8 +440,10 @@ impl Bdf {
             let safety =
                 0.9 * (2 * NEWTON_MAXITER + 1) as f64 / (2 * NEWTON_MAXITER + iterations) as f64;
             // The state's error, then the sensitivities' (solved on the same matrix).
-            let ec = self.k.error_const[order];
-            let mut error_norm = ode.norm(&self.tol[0], &self.dvec[..n], ec);
+            // When the step will be followed by a choice of order, the neighbouring orders'
+            // estimates come from the same pass over the weights.
+            let ahead = self.n_equal_steps >= order;
+            let mut norms = self.block_norms(ode, 0, ahead);
             if self.p > 0 {
                 for i in 0..n {
                     self.work.z[i] = self.psi[i] + self.dvec[i];
@@ -454,11 +461,13 @@ impl Bdf {
                 self.lu_c = Some(c);
                 ok?;
                 for k in 0..self.p {
-                    let b = ode.param_scale(k);
-                    let e = &self.dvec[n * (1 + k)..n * (2 + k)];
-                    error_norm = error_norm.max(ode.norm(&self.tol[1 + k], e, b * ec));
+                    let b = self.block_norms(ode, 1 + k, ahead);
+                    for (m, b) in norms.iter_mut().zip(b) {
+                        *m = m.max(b);
+                    }
                 }
             }
+            let error_norm = norms[0];
             if error_norm > 1.0 {
                 self.stats.rejected_steps += 1;
                 let factor = MIN_FACTOR.max(safety * error_norm.powf(-1.0 / (order as f64 + 1.0)));
@@ -469,25 +478,11 @@ impl Bdf {
             self.stats.steps += 1;
             self.n_equal_steps += 1;
             self.t = t_new;
-            {
-                let (lo, hi) = self.d.split_at_mut(order + 2);
-                for ((a, b), d) in hi[0]
-                    .iter_mut()
-                    .zip(lo[order + 1].iter_mut())
-                    .zip(&self.dvec)
-                {
-                    *a = d - *b;
-                    *b = *d;
-                }
-            }
-            for j in (0..=order).rev() {
-                let (lo, hi) = self.d.split_at_mut(j + 1);
-                axpy(1.0, &hi[0], &mut lo[j]);
-            }
+            history::accept(&mut self.d, order, &self.dvec);
             for i in 0..n {
                 self.slope[i] = (self.psi[i] + self.dvec[i]) / c;
             }
-            self.choose_next(ode, safety, error_norm);
+            self.choose_next(safety, norms);
             return Ok(());
         }
     }
@@ -570,35 +565,40 @@ impl Bdf {
         Ok(())
     }
 
-    /// The stacked norm: the state's, and each sensitivity's scaled by its parameter.
-    fn stacked_norm<O: Ode>(&self, ode: &O, row: &[f64], f: f64) -> f64 {
-        let n = self.n;
-        let mut m = ode.norm(&self.tol[0], &row[..n], f);
-        for k in 0..self.p {
-            let b = ode.param_scale(k);
-            m = m.max(ode.norm(&self.tol[1 + k], &row[n * (1 + k)..n * (2 + k)], b * f));
+    /// The norms of block `b` of the stacked vector (the state, then each sensitivity scaled
+    /// by its parameter): of the step's correction and, when `ahead`, of the differences
+    /// `D_order` and `D_{order+2}` as the step's acceptance will leave them, the error
+    /// estimates of the orders below and above (NaN when not `ahead`).
+    fn block_norms<O: Ode>(&self, ode: &O, b: usize, ahead: bool) -> [f64; 3] {
+        let (n, order) = (self.n, self.order);
+        let f = if b == 0 { 1.0 } else { ode.param_scale(b - 1) };
+        let r = n * b..n * (b + 1);
+        let e = &self.dvec[r.clone()];
+        let ec = &self.k.error_const;
+        if !ahead {
+            return [ode.norm(&self.tol[b], e, f * ec[order]), f64::NAN, f64::NAN];
         }
-        m
+        let lo = &self.d[order][r.clone()];
+        let hi = &self.d[order + 1][r];
+        // Order 1 has no order below; its estimate is computed and not used.
+        let below = ec[order.max(2) - 1];
+        ode.norms3(
+            &self.tol[b],
+            (e, lo, hi),
+            [f * ec[order], f * below, f * ec[order + 1]],
+        )
     }
 
     /// After an accepted step: the next order and step size (scipy's rule), once the step size
     /// has been constant for order + 1 steps. Small increases are skipped, which keeps the
     /// factorization.
-    fn choose_next<O: Ode>(&mut self, ode: &O, safety: f64, error_norm: f64) {
+    fn choose_next(&mut self, safety: f64, [error_norm, em, ep]: [f64; 3]) {
         let order = self.order;
         if self.n_equal_steps < order + 1 {
             return;
         }
-        let em = if order > 1 {
-            self.stacked_norm(ode, &self.d[order], self.k.error_const[order - 1])
-        } else {
-            f64::INFINITY
-        };
-        let ep = if order < MAX_ORDER {
-            self.stacked_norm(ode, &self.d[order + 2], self.k.error_const[order + 1])
-        } else {
-            f64::INFINITY
-        };
+        let em = if order > 1 { em } else { f64::INFINITY };
+        let ep = if order < MAX_ORDER { ep } else { f64::INFINITY };
         let norms = [em, error_norm, ep];
         let mut best = (1usize, 0.0f64);
         for (i, nrm) in norms.iter().enumerate() {

@@ -485,4 +485,8 @@ impl Ode for Coupled {
     fn norm(&self, w: &[f64], e: &[f64], scale: f64) -> f64 {
         tolerance::norm(self.layout(), &self.forces, w, e, scale)
     }
+
+    fn norms3(&self, w: &[f64], e: (&[f64], &[f64], &[f64]), scale: [f64; 3]) -> [f64; 3] {
+        tolerance::norms3(self.layout(), &self.forces, w, e, scale)
+    }
 }

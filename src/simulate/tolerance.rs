@@ -32,6 +32,16 @@ pub struct ElementForces {
     row_ptr: Vec<usize>,
     cols: Vec<usize>,
     vals: Vec<f64>,
+    /// The same rows when every element kept one row of at most two entries (springs and
+    /// meshes: every torsional drive), padded with a zero entry: a loop without the
+    /// indirections of rows and elements, where the norm spends most of its time.
+    pairs: Option<Vec<Pair>>,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Pair {
+    cols: [usize; 2],
+    vals: [f64; 2],
 }
 
 /// Whether `a` is `f b` with `|f| <= 1` (same columns, sorted).
@@ -85,7 +95,67 @@ impl ElementForces {
             }
             f.elem_ptr.push(f.row_ptr.len() - 1);
         }
+        f.pairs = f.single_rows();
         f
+    }
+
+    fn single_rows(&self) -> Option<Vec<Pair>> {
+        let one_row = self.elem_ptr.windows(2).all(|w| w[1] == w[0] + 1);
+        let narrow = self.row_ptr.windows(2).all(|w| w[1] - w[0] <= 2);
+        if !(one_row && narrow) {
+            return None;
+        }
+        let pair = |w: &[usize]| {
+            let (cols, vals) = (&self.cols[w[0]..w[1]], &self.vals[w[0]..w[1]]);
+            match cols.len() {
+                1 => Pair {
+                    cols: [cols[0], cols[0]],
+                    vals: [vals[0], 0.0],
+                },
+                _ => Pair {
+                    cols: [cols[0], cols[1]],
+                    vals: [vals[0], vals[1]],
+                },
+            }
+        };
+        Some(self.row_ptr.windows(2).map(pair).collect())
+    }
+
+    /// Calls `f(element, [largest |K_e x_k| component; K])` for each element in order, for
+    /// the vectors whose components `x(j)` gives.
+    fn each_of<const K: usize>(
+        &self,
+        x: impl Fn(usize) -> [f64; K],
+        mut f: impl FnMut(usize, [f64; K]),
+    ) {
+        if let Some(pairs) = &self.pairs {
+            for (e, p) in pairs.iter().enumerate() {
+                let (a, b) = (x(p.cols[0]), x(p.cols[1]));
+                f(
+                    e,
+                    std::array::from_fn(|m| {
+                        0.0f64.max((p.vals[0] * a[m] + p.vals[1] * b[m]).abs())
+                    }),
+                );
+            }
+            return;
+        }
+        for (e, w) in self.elem_ptr.windows(2).enumerate() {
+            let mut m = [0.0f64; K];
+            for r in w[0]..w[1] {
+                let span = self.row_ptr[r]..self.row_ptr[r + 1];
+                let mut v = [0.0f64; K];
+                for (&j, &k) in self.cols[span.clone()].iter().zip(&self.vals[span]) {
+                    for (v, x) in v.iter_mut().zip(x(j)) {
+                        *v += k * x;
+                    }
+                }
+                for (m, v) in m.iter_mut().zip(v) {
+                    *m = m.max(v.abs());
+                }
+            }
+            f(e, m);
+        }
     }
 
     pub fn len(&self) -> usize {
@@ -99,6 +169,15 @@ impl ElementForces {
     /// Calls `f(element, largest |K_e x| component, largest |K_e| |x| component)` for each
     /// element in order; `bound` false skips the second (passed as 0).
     fn each(&self, x: &[f64], bound: bool, mut f: impl FnMut(usize, f64, f64)) {
+        if let Some(pairs) = &self.pairs {
+            // A padding entry adds an exact zero, so the sums are those of the rows below.
+            for (e, p) in pairs.iter().enumerate() {
+                let (a, b) = (p.vals[0] * x[p.cols[0]], p.vals[1] * x[p.cols[1]]);
+                let m = 0.0f64.max((a + b).abs());
+                f(e, m, if bound { a.abs() + b.abs() } else { 0.0 });
+            }
+            return;
+        }
         for (e, w) in self.elem_ptr.windows(2).enumerate() {
             let (mut m, mut b) = (0.0f64, 0.0f64);
             for r in w[0]..w[1] {
@@ -157,27 +236,79 @@ pub fn weights(
 
 /// The RMS of `scale e` weighted by `w`, element forces included.
 pub fn norm(l: Layout, forces: &ElementForces, w: &[f64], e: &[f64], scale: f64) -> f64 {
-    let len = e.len();
-    let mut sum = sum_of_squares(e, &w[..len]);
-    let mut fsum = 0.0;
-    forces.each(&e[l.ne..l.ne + l.n], false, |k, f, _| {
-        fsum += (f * w[len + k]).powi(2)
-    });
-    sum += fsum;
-    scale.abs() * (sum / (len + forces.len()) as f64).sqrt()
+    norms(l, forces, w, e.len(), |i| [e[i]], [scale])[0]
 }
 
-/// `sum (e_i w_i)^2` with four partial sums, which lets the loop vectorize.
-fn sum_of_squares(e: &[f64], w: &[f64]) -> f64 {
-    let mut acc = [0.0f64; 4];
-    let (ec, wc) = (e.chunks_exact(4), w.chunks_exact(4));
-    let (er, wr) = (ec.remainder(), wc.remainder());
-    for (a, b) in ec.zip(wc) {
-        for k in 0..4 {
-            let x = a[k] * b[k];
-            acc[k] += x * x;
+/// The norms of `e`, `e + lo` and `e - hi` (the sums formed as the integrator forms them),
+/// in one pass over the weights and the elements.
+pub fn norms3(
+    l: Layout,
+    forces: &ElementForces,
+    w: &[f64],
+    (e, lo, hi): (&[f64], &[f64], &[f64]),
+    scale: [f64; 3],
+) -> [f64; 3] {
+    let (lo, hi) = (&lo[..e.len()], &hi[..e.len()]);
+    norms(
+        l,
+        forces,
+        w,
+        e.len(),
+        |i| [e[i], lo[i] + e[i], e[i] - hi[i]],
+        scale,
+    )
+}
+
+/// The norms of the `K` vectors whose components `x(i)` gives, of length `len`: the RMS of
+/// `scale_k x_k` weighted by `w`, element forces included.
+fn norms<const K: usize>(
+    l: Layout,
+    forces: &ElementForces,
+    w: &[f64],
+    len: usize,
+    x: impl Fn(usize) -> [f64; K],
+    scale: [f64; K],
+) -> [f64; K] {
+    let mut sum = sum_of_squares(len, &x, &w[..len]);
+    let mut fsum = [0.0; K];
+    forces.each_of(
+        |j| x(l.ne + j),
+        |k, f| {
+            for (s, f) in fsum.iter_mut().zip(f) {
+                *s += (f * w[len + k]).powi(2);
+            }
+        },
+    );
+    let count = (len + forces.len()) as f64;
+    for ((s, f), c) in sum.iter_mut().zip(fsum).zip(scale) {
+        *s += f;
+        *s = c.abs() * (*s / count).sqrt();
+    }
+    sum
+}
+
+/// `sum (x_i w_i)^2` with four partial sums, which lets the loop vectorize.
+fn sum_of_squares<const K: usize>(
+    len: usize,
+    x: &impl Fn(usize) -> [f64; K],
+    w: &[f64],
+) -> [f64; K] {
+    let mut acc = [[0.0f64; 4]; K];
+    let body = len - len % 4;
+    for (c, wc) in w[..body].chunks_exact(4).enumerate() {
+        for (k, wk) in wc.iter().enumerate() {
+            for (a, v) in acc.iter_mut().zip(x(4 * c + k)) {
+                let y = v * wk;
+                a[k] += y * y;
+            }
         }
     }
-    let tail: f64 = er.iter().zip(wr).map(|(a, b)| (a * b) * (a * b)).sum();
-    acc.iter().sum::<f64>() + tail
+    let mut tail = [0.0f64; K];
+    for (i, wi) in w.iter().enumerate().skip(body) {
+        for (t, v) in tail.iter_mut().zip(x(i)) {
+            *t += (v * wi) * (v * wi);
+        }
+    }
+    // Squares are not negative, so the order of these sums is the only one that matters.
+    std::array::from_fn(|m| acc[m].iter().fold(0.0, |s, a| s + a) + tail[m])
 }
