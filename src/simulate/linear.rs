@@ -141,8 +141,14 @@ impl Newton {
         let n = self.pattern.n();
         match &mut self.kind {
             Kind::Dense { lu, perm, x } => {
-                for r in rhs.chunks_exact_mut(n) {
-                    dense_solve(n, lu, perm, r, x);
+                // Four right-hand sides at a time: their sums are independent, so they
+                // overlap instead of waiting on each other's additions.
+                let mut blocks = rhs.chunks_exact_mut(4 * n);
+                for b in &mut blocks {
+                    dense_solve::<4>(n, lu, perm, b, x);
+                }
+                for r in blocks.into_remainder().chunks_exact_mut(n) {
+                    dense_solve::<1>(n, lu, perm, r, x);
                 }
             }
             Kind::Sparse(lu) => {
@@ -209,21 +215,51 @@ fn dense_lu(n: usize, a: &mut [f64], perm: &mut [usize]) -> Result<(), Singular>
     Ok(())
 }
 
-fn dense_solve(n: usize, lu: &[f64], perm: &[usize], b: &mut [f64], x: &mut [f64]) {
-    for (x, &p) in x.iter_mut().zip(perm) {
-        *x = b[p];
+/// Solves `W` right-hand sides stored one after the other in `b`, with `x` as scratch. Each
+/// sum runs over the same terms in the same order as for one right-hand side alone.
+fn dense_solve<const W: usize>(
+    n: usize,
+    lu: &[f64],
+    perm: &[usize],
+    b: &mut [f64],
+    x: &mut Vec<f64>,
+) {
+    x.resize(n * W, 0.0);
+    let x = &mut x[..n * W];
+    for (i, &p) in perm.iter().enumerate() {
+        for r in 0..W {
+            x[i * W + r] = b[r * n + p];
+        }
     }
     for i in 0..n {
-        let row = &lu[i * n..i * n + i];
-        let s: f64 = row.iter().zip(&x[..i]).map(|(a, b)| a * b).sum();
-        x[i] -= s;
+        let mut s = [-0.0f64; W];
+        for (j, a) in lu[i * n..i * n + i].iter().enumerate() {
+            for (s, x) in s.iter_mut().zip(&x[j * W..(j + 1) * W]) {
+                *s += a * x;
+            }
+        }
+        for (x, s) in x[i * W..(i + 1) * W].iter_mut().zip(s) {
+            *x -= s;
+        }
     }
     for i in (0..n).rev() {
-        let row = &lu[i * n + i + 1..(i + 1) * n];
-        let s: f64 = row.iter().zip(&x[i + 1..]).map(|(a, b)| a * b).sum();
-        x[i] = (x[i] - s) / lu[i * n + i];
+        let mut s = [-0.0f64; W];
+        for (j, a) in lu[i * n + i + 1..(i + 1) * n].iter().enumerate() {
+            let j = i + 1 + j;
+            for (s, x) in s.iter_mut().zip(&x[j * W..(j + 1) * W]) {
+                *s += a * x;
+            }
+        }
+        let d = lu[i * n + i];
+        for (x, s) in x[i * W..(i + 1) * W].iter_mut().zip(s) {
+            *x = (*x - s) / d;
+        }
     }
-    b.copy_from_slice(x);
+    for i in 0..n {
+        for r in 0..W {
+            b[r * n + i] = x[i * W + r];
+        }
+    }
 }
 
 #[cfg(test)]
