@@ -58,17 +58,39 @@ impl Turning {
 pub struct Reduced {
     /// The turning part at the factored state.
     turning: Option<Turning>,
-    /// The value slot of each entry, in the order [`emit`] produces them.
-    slots: Vec<usize>,
+    /// The value slot of each entry, in the order [`emit_fixed`] and [`emit_state`] produce
+    /// them.
+    fixed_slots: Vec<usize>,
+    state_slots: Vec<usize>,
+    /// The fixed part's values and the `c` they are for: a step refactors at the same `c`
+    /// (at the accepted state, for the sensitivities), so only the state's part is re-formed.
+    fixed: Vec<f64>,
+    fixed_c: Option<f64>,
     values: Vec<f64>,
     lu: Option<Newton>,
     c: f64,
     rhs: Vec<f64>,
 }
 
-/// Every structural entry of the reduced matrix at `(t, y)` and `c`, in a fixed order, zeros
-/// included.
-fn emit(
+/// The entries of the reduced matrix that depend on `c` alone, `M + c C + c^2 K`, in a fixed
+/// order.
+fn emit_fixed(cp: &Coupled, c: f64, out: &mut dyn FnMut(usize, usize, f64)) {
+    let ne = cp.ne;
+    for &(i, j, v) in &cp.m.0 {
+        out(ne + i, ne + j, v);
+    }
+    for &(i, j, v) in &cp.c.0 {
+        out(ne + i, ne + j, c * v);
+    }
+    for &(i, j, v) in &cp.k.0 {
+        out(ne + i, ne + j, c * c * v);
+    }
+}
+
+/// Every other structural entry of the reduced matrix at `(t, y)` and `c`, in a fixed order,
+/// zeros included: the motors (whose entries are not the fixed part's), the turning part and
+/// the loads (added onto the fixed part, in this order).
+fn emit_state(
     cp: &Coupled,
     t: f64,
     (y, z): (&[f64], &[f64]),
@@ -99,15 +121,6 @@ fn emit(
         for (a, da) in torque_gradient(&mp.mx, i).iter().enumerate() {
             out(ne + mp.rotor, o + a, -c * da);
         }
-    }
-    for &(i, j, v) in &cp.m.0 {
-        out(ne + i, ne + j, v);
-    }
-    for &(i, j, v) in &cp.c.0 {
-        out(ne + i, ne + j, c * v);
-    }
-    for &(i, j, v) in &cp.k.0 {
-        out(ne + i, ne + j, c * c * v);
     }
     if let Some(turning) = Turning::at(cp, y, z, c) {
         let p = &turning.part;
@@ -142,16 +155,21 @@ impl Reduced {
     pub fn new(cp: &Coupled) -> Reduced {
         let size = cp.ne + cp.n;
         let y = vec![0.0; cp.ne + 2 * cp.n];
-        let mut pos = Vec::new();
-        emit(cp, 0.0, (&y, &y), 1.0, &mut |i, j, _| pos.push((i, j)));
-        let pattern = Pattern::new(size, [pos.as_slice()]);
-        let slots = pos
-            .iter()
-            .map(|&(i, j)| pattern.slot(i, j).expect("built from these positions"))
-            .collect();
+        let (mut fixed, mut state) = (Vec::new(), Vec::new());
+        emit_fixed(cp, 1.0, &mut |i, j, _| fixed.push((i, j)));
+        emit_state(cp, 0.0, (&y, &y), 1.0, &mut |i, j, _| state.push((i, j)));
+        let pattern = Pattern::new(size, [fixed.as_slice(), state.as_slice()]);
+        let slots = |pos: &[(usize, usize)]| -> Vec<usize> {
+            pos.iter()
+                .map(|&(i, j)| pattern.slot(i, j).expect("built from these positions"))
+                .collect()
+        };
         Reduced {
             turning: None,
-            slots,
+            fixed_slots: slots(&fixed),
+            state_slots: slots(&state),
+            fixed: vec![0.0; pattern.nnz()],
+            fixed_c: None,
             values: vec![0.0; pattern.nnz()],
             lu: Some(Newton::new(pattern)),
             c: 0.0,
@@ -167,11 +185,21 @@ impl Reduced {
         z: &[f64],
         c: f64,
     ) -> Result<(), Singular> {
-        self.values.iter_mut().for_each(|v| *v = 0.0);
+        if self.fixed_c != Some(c) {
+            self.fixed.iter_mut().for_each(|v| *v = 0.0);
+            let (slots, values) = (&self.fixed_slots, &mut self.fixed);
+            let mut k = 0;
+            emit_fixed(cp, c, &mut |_, _, v| {
+                values[slots[k]] += v;
+                k += 1;
+            });
+            self.fixed_c = Some(c);
+        }
+        self.values.copy_from_slice(&self.fixed);
         self.turning = Turning::at(cp, y, z, c);
-        let (slots, values) = (&self.slots, &mut self.values);
+        let (slots, values) = (&self.state_slots, &mut self.values);
         let mut k = 0;
-        emit(cp, t, (y, z), c, &mut |_, _, v| {
+        emit_state(cp, t, (y, z), c, &mut |_, _, v| {
             values[slots[k]] += v;
             k += 1;
         });
