@@ -78,6 +78,11 @@ impl MotorPart {
 
     /// d/db of the voltage vector and of the frame speed.
     fn voltage_derivative(&self, t: f64, d: DesignId) -> ([f64; 2], f64) {
+        // Most designs are not the supply's: skip its evaluation in duals (a sine and a
+        // cosine, for every sensitivity at every step).
+        if !supply_depends_on(&self.supply, d) {
+            return ([0.0; 2], 0.0);
+        }
         let s = supply::at(&self.supply, t, &|p| Dual::new(p.value, p.derivative(d)));
         if self.synchronous {
             ([s.voltage.eps, 0.0], s.omega.eps)
@@ -92,6 +97,25 @@ impl MotorPart {
             )
         }
     }
+}
+
+fn supply_depends_on(s: &Supply, d: DesignId) -> bool {
+    let on = |ps: &[&Param]| ps.iter().any(|p| p.derivative(d) != 0.0);
+    on(&[&s.voltage, &s.frequency, &s.switch_on])
+        || s.events.iter().any(|e| match e {
+            SupplyEvent::VoltageStep { time, factor } => on(&[time, factor]),
+            SupplyEvent::VoltageDip {
+                time,
+                duration,
+                factor,
+            } => on(&[time, duration, factor]),
+            SupplyEvent::FrequencyRamp {
+                time,
+                duration,
+                from,
+                to,
+            } => on(&[time, duration, from, to]),
+        })
 }
 
 /// `Omega x` with `omega_x` on the stator block and `omega_x - omega_1` on the rotor blocks.
