@@ -51,9 +51,10 @@ pub trait Ode {
     fn param_scale(&self, k: usize) -> f64;
     /// The weight (inverse tolerance) of each error component for a state near `y`.
     fn weights(&self, y: &[f64], w: &mut Vec<f64>);
-    /// The weights of a sensitivity (scaled by its parameter) near `s`.
-    fn sens_weights(&self, s: &[f64], w: &mut Vec<f64>) {
-        self.weights(s, w)
+    /// The weights of a sensitivity near `s`, scaled by its parameter's `scale`.
+    fn sens_weights(&self, s: &[f64], scale: f64, w: &mut Vec<f64>) {
+        let s: Vec<f64> = s.iter().map(|v| scale * v).collect();
+        self.weights(&s, w)
     }
     /// The RMS of `scale e` with the weights `w` (1 is the tolerance).
     fn norm(&self, w: &[f64], e: &[f64], scale: f64) -> f64;
@@ -316,13 +317,9 @@ impl Bdf {
         let n = self.n;
         let cur = &self.d[0];
         ode.weights(&cur[..n], &mut self.tol[0]);
-        let mut s = vec![0.0; n];
         for k in 0..self.p {
             let b = ode.param_scale(k);
-            for (x, v) in s.iter_mut().zip(&cur[n * (1 + k)..n * (2 + k)]) {
-                *x = b * v;
-            }
-            ode.sens_weights(&s, &mut self.tol[1 + k]);
+            ode.sens_weights(&cur[n * (1 + k)..n * (2 + k)], b, &mut self.tol[1 + k]);
         }
     }
 

@@ -499,11 +499,12 @@ impl Ode for Coupled {
     }
 
     fn weights(&self, y: &[f64], w: &mut Vec<f64>) {
-        tolerance::weights(&self.scales, self.layout(), &self.forces, y, true, w);
+        tolerance::weights(&self.scales, self.layout(), &self.forces, (y, 1.0), true, w);
     }
 
-    fn sens_weights(&self, s: &[f64], w: &mut Vec<f64>) {
-        tolerance::weights(&self.scales, self.layout(), &self.forces, s, false, w);
+    fn sens_weights(&self, s: &[f64], scale: f64, w: &mut Vec<f64>) {
+        let (l, f) = (self.layout(), &self.forces);
+        tolerance::weights(&self.scales, l, f, (s, scale), false, w);
     }
 
     fn norm(&self, w: &[f64], e: &[f64], scale: f64) -> f64 {

@@ -168,11 +168,11 @@ impl ElementForces {
 
     /// Calls `f(element, largest |K_e x| component, largest |K_e| |x| component)` for each
     /// element in order; `bound` false skips the second (passed as 0).
-    fn each(&self, x: &[f64], bound: bool, mut f: impl FnMut(usize, f64, f64)) {
+    fn each(&self, x: impl Fn(usize) -> f64, bound: bool, mut f: impl FnMut(usize, f64, f64)) {
         if let Some(pairs) = &self.pairs {
             // A padding entry adds an exact zero, so the sums are those of the rows below.
             for (e, p) in pairs.iter().enumerate() {
-                let (a, b) = (p.vals[0] * x[p.cols[0]], p.vals[1] * x[p.cols[1]]);
+                let (a, b) = (p.vals[0] * x(p.cols[0]), p.vals[1] * x(p.cols[1]));
                 let m = 0.0f64.max((a + b).abs());
                 f(e, m, if bound { a.abs() + b.abs() } else { 0.0 });
             }
@@ -185,7 +185,7 @@ impl ElementForces {
                 let (cols, vals) = (&self.cols[span.clone()], &self.vals[span]);
                 let (mut v, mut a) = (0.0, 0.0);
                 for (&j, &k) in cols.iter().zip(vals) {
-                    let p = k * x[j];
+                    let p = k * x(j);
                     v += p;
                     a += p.abs();
                 }
@@ -206,8 +206,8 @@ pub struct Layout {
     pub n: usize,
 }
 
-/// Error weights (inverse tolerances) for a state near `y`: one per state component, then
-/// one per element force.
+/// Error weights (inverse tolerances) for a state near `scale y`: one per state component,
+/// then one per element force.
 ///
 /// `round_off` adds the force floor of absolute coordinates; sensitivities, which are solved
 /// directly rather than iterated, do without.
@@ -215,23 +215,30 @@ pub fn weights(
     s: &Scales,
     l: Layout,
     forces: &ElementForces,
-    y: &[f64],
+    (y, scale): (&[f64], f64),
     round_off: bool,
     tol: &mut Vec<f64>,
 ) {
     let (iq, iv) = (l.ne, l.ne + l.n);
     tol.clear();
-    tol.resize(y.len(), 0.0);
+    tol.reserve(y.len() + forces.len());
     // Straight loops over each kind, so that they vectorize.
     for (range, reference) in [(0..iq, s.current), (iq..iv, 1.0), (iv..y.len(), s.speed)] {
         let floor = s.atol * reference;
-        for (w, v) in tol[range.clone()].iter_mut().zip(&y[range]) {
-            *w = 1.0 / (s.rtol * v.abs() + floor);
-        }
+        tol.extend(
+            y[range]
+                .iter()
+                .map(|v| 1.0 / (s.rtol * (scale * v).abs() + floor)),
+        );
     }
-    forces.each(&y[iq..iv], round_off, |_, f, bound| {
-        tol.push(1.0 / (s.rtol * f + s.atol * s.force + 100.0 * f64::EPSILON * bound));
-    });
+    let q = &y[iq..iv];
+    forces.each(
+        |j| scale * q[j],
+        round_off,
+        |_, f, bound| {
+            tol.push(1.0 / (s.rtol * f + s.atol * s.force + 100.0 * f64::EPSILON * bound));
+        },
+    );
 }
 
 /// The RMS of `scale e` weighted by `w`, element forces included.
