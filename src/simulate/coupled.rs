@@ -2,9 +2,11 @@
 //! integrator. State `y = [i; q; q']`: the currents of every motor, then the mechanical
 //! coordinates and their velocities.
 //!
-//!     L* i' = U(t) - (R + Omega(omega_x, p q'_rotor) L*) i
-//!     q'    = v
-//!     M v'  = Q(t, v) + sum M_el e_rotor - C v - K q
+//! ```text
+//! L* i' = U(t) - (R + Omega(omega_x, p q'_rotor) L*) i
+//! q'    = v
+//! M v'  = Q(t, v) + sum M_el e_rotor - C v - K q
+//! ```
 //!
 //! Everything the sensitivities need is exact: dL*/db, dR/db, dM/db, dC/db, dK/db, dQ/db and
 //! dU/db from the assembly, and the cross terms (6.12): dM_el/di in the mechanical rows,

@@ -2,7 +2,9 @@
 //! currents and velocities before factoring. Its coordinate rows say `x_q - c x_v = r_q`, so
 //! `x_q = r_q + c x_v`, and the velocity rows become
 //!
-//!     (M + c C + c^2 K - c dQ/dv) x_v + (dM_el/di terms) x_i = r_v - c K r_q
+//! ```text
+//! (M + c C + c^2 K - c dQ/dv) x_v + (dM_el/di terms) x_i = r_v - c K r_q
+//! ```
 //!
 //! the classical effective matrix of second-order systems: half the unknowns, the same
 //! sparsity as K, and an exact solve of the full system.
