@@ -80,6 +80,11 @@ impl MotorPart {
 
     /// d/db of the voltage vector and of the frame speed.
     fn voltage_derivative(&self, t: f64, d: DesignId) -> ([f64; 2], f64) {
+        // Most designs are not the supply's: skip its evaluation in duals (a sine and a
+        // cosine, for every sensitivity at every step).
+        if !supply_depends_on(&self.supply, d) {
+            return ([0.0; 2], 0.0);
+        }
         let s = supply::at(&self.supply, t, &|p| Dual::new(p.value, p.derivative(d)));
         if self.synchronous {
             ([s.voltage.eps, 0.0], s.omega.eps)
@@ -94,6 +99,25 @@ impl MotorPart {
             )
         }
     }
+}
+
+fn supply_depends_on(s: &Supply, d: DesignId) -> bool {
+    let on = |ps: &[&Param]| ps.iter().any(|p| p.derivative(d) != 0.0);
+    on(&[&s.voltage, &s.frequency, &s.switch_on])
+        || s.events.iter().any(|e| match e {
+            SupplyEvent::VoltageStep { time, factor } => on(&[time, factor]),
+            SupplyEvent::VoltageDip {
+                time,
+                duration,
+                factor,
+            } => on(&[time, duration, factor]),
+            SupplyEvent::FrequencyRamp {
+                time,
+                duration,
+                from,
+                to,
+            } => on(&[time, duration, from, to]),
+        })
 }
 
 /// `Omega x` with `omega_x` on the stator block and `omega_x - omega_1` on the rotor blocks.
@@ -477,14 +501,19 @@ impl Ode for Coupled {
     }
 
     fn weights(&self, y: &[f64], w: &mut Vec<f64>) {
-        tolerance::weights(&self.scales, self.layout(), &self.forces, y, true, w);
+        tolerance::weights(&self.scales, self.layout(), &self.forces, (y, 1.0), true, w);
     }
 
-    fn sens_weights(&self, s: &[f64], w: &mut Vec<f64>) {
-        tolerance::weights(&self.scales, self.layout(), &self.forces, s, false, w);
+    fn sens_weights(&self, s: &[f64], scale: f64, w: &mut Vec<f64>) {
+        let (l, f) = (self.layout(), &self.forces);
+        tolerance::weights(&self.scales, l, f, (s, scale), false, w);
     }
 
     fn norm(&self, w: &[f64], e: &[f64], scale: f64) -> f64 {
         tolerance::norm(self.layout(), &self.forces, w, e, scale)
+    }
+
+    fn norms3(&self, w: &[f64], e: (&[f64], &[f64], &[f64]), scale: [f64; 3]) -> [f64; 3] {
+        tolerance::norms3(self.layout(), &self.forces, w, e, scale)
     }
 }
