@@ -10,6 +10,7 @@ pub mod elab;
 pub mod generate;
 pub mod modal;
 pub mod model;
+pub mod optimize;
 pub mod report;
 pub mod simulate;
 pub mod source;
