@@ -1,4 +1,6 @@
 //! The optimization core of `drivec optimize`: the min-max of peaks by sequential linear
-//! programming (MODEL.md, section 6). [`lp`] solves each linearized problem with clarabel.
+//! programming (MODEL.md, section 6). [`slp`] drives the iterations against a black-box
+//! objective; [`lp`] solves each linearized problem with clarabel.
 
 pub mod lp;
+pub mod slp;
