@@ -115,6 +115,22 @@ enum Command {
         #[arg(long, value_enum, default_value_t = Color::Auto)]
         color: Color,
     },
+    /// Min-max optimization of the objective's peaks by sequential linear programming: the
+    /// before/after table; with --out the result as JSON, an overlay for `drivec simulate
+    /// --overlay`, and the outputs before and after as SVG.
+    Optimize {
+        file: std::path::PathBuf,
+        /// The `optimize` block to run (default: the file's first).
+        #[arg(long)]
+        analysis: Option<String>,
+        /// Write NAME.json, NAME.overlay.drive and NAME.svg into this directory.
+        #[arg(long)]
+        out: Option<std::path::PathBuf>,
+        #[arg(long, value_enum, default_value_t = Format::Human)]
+        format: Format,
+        #[arg(long, value_enum, default_value_t = Color::Auto)]
+        color: Color,
+    },
     /// Write M, C, K, the motors' L* and R, and every derivative as Matrix Market files, with
     /// the DOF map as CSV.
     Matrices {
@@ -225,6 +241,21 @@ fn main() -> ExitCode {
                 format,
                 svg,
                 overlay,
+            },
+            color,
+        ),
+        Command::Optimize {
+            file,
+            analysis,
+            out,
+            format,
+            color,
+        } => cli::optimize::run(
+            &file,
+            &cli::optimize::Args {
+                analysis,
+                out,
+                format,
             },
             color,
         ),

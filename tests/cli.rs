@@ -406,3 +406,69 @@ fn sensitivity_command_reports_and_is_deterministic() {
     assert!(String::from_utf8_lossy(&none.stderr).contains("no `sensitivity` block"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `drivec optimize --out` writes the result, an overlay and the before/after plot; the
+/// overlay applies with `drivec simulate --overlay`, and a bad overlay is a diagnostic.
+#[test]
+fn optimize_command_writes_an_overlay_that_simulate_applies() {
+    let dir = std::env::temp_dir().join(format!("drivec-opt-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("chain.drive");
+    let text = std::fs::read_to_string("examples/chain_8.drive")
+        .unwrap()
+        .replace("until = 2 s,", "until = 0.3 s,");
+    let text = format!(
+        "{text}\noptimize soft {{\n    minimize max peaks(torque(safety)^2, count = 2, window = 0 s .. 0.25 s)\n    vary k_s\n    max_iterations = 3\n}}\n"
+    );
+    std::fs::write(&file, text).unwrap();
+    let out = dir.join("out");
+    let o = drivec(&[
+        "optimize",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{stderr}");
+    assert!(stderr.contains("step   1:"), "the iteration log: {stderr}");
+    let table = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        table.contains("largest peak:") && table.contains("k_s"),
+        "{table}"
+    );
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("soft.json")).unwrap()).unwrap();
+    let (before, after) = (
+        json["worst_before"].as_f64().unwrap(),
+        json["worst_after"].as_f64().unwrap(),
+    );
+    assert!(after <= before, "{after} > {before}");
+    assert!(std::fs::read_to_string(out.join("soft.svg"))
+        .unwrap()
+        .starts_with("<svg"));
+    let overlay = out.join("soft.overlay.drive");
+    let sim = drivec(&[
+        "simulate",
+        file.to_str().unwrap(),
+        "--overlay",
+        overlay.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        sim.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&sim.stderr)
+    );
+    let bad = dir.join("bad.drive");
+    std::fs::write(&bad, "design k_q = 1 N*m/rad in 0.5 N*m/rad .. 2 N*m/rad\n").unwrap();
+    let sim = drivec(&[
+        "simulate",
+        file.to_str().unwrap(),
+        "--overlay",
+        bad.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&sim.stderr);
+    assert_eq!(sim.status.code(), Some(1), "{err}");
+    assert!(err.contains("E0418") && err.contains("bad.drive"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

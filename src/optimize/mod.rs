@@ -2,5 +2,6 @@
 //! programming (MODEL.md, section 6). [`slp`] drives the iterations against a black-box
 //! objective; [`lp`] solves each linearized problem with clarabel.
 
+pub mod drive;
 pub mod lp;
 pub mod slp;

@@ -2,6 +2,7 @@
 
 pub mod matrices;
 pub mod modes;
+pub mod optimization;
 pub mod sensitivity;
 pub mod simulation;
 pub mod svg;

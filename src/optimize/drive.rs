@@ -1,0 +1,305 @@
+//! The min-max optimization of a drive (MODEL.md section 6): each evaluation elaborates the
+//! source again with the trial values as an overlay (so every parameter bound through any
+//! expression follows), simulates with the sensitivities to the varied variables, and finds
+//! the objective's peaks again.
+
+use super::slp::{self, Objective, Peak, Termination};
+use crate::elab::{self, Options, Overlay};
+use crate::model::*;
+use crate::objective::{self, ObjectivePeak};
+use crate::simulate::{self, Run, SimError};
+use crate::source::SourceDb;
+use std::fmt;
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum OptError {
+    /// The source with trial values does not check (rendered diagnostics).
+    Model(String),
+    /// A simulation failed at the trial values.
+    Simulation { values: Vec<f64>, error: SimError },
+    /// The start has no peak in the objective's window.
+    NoPeaks,
+}
+
+impl fmt::Display for OptError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            OptError::Model(d) => write!(f, "the model does not check at the trial values:\n{d}"),
+            OptError::Simulation { values, error } => {
+                write!(
+                    f,
+                    "the simulation failed at the trial values {values:?}: {error}"
+                )
+            }
+            OptError::NoPeaks => write!(f, "the objective has no peak in its window"),
+        }
+    }
+}
+
+impl std::error::Error for OptError {}
+
+/// One design variable's start and optimum.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct DesignResult {
+    pub name: String,
+    pub unit: String,
+    pub start: f64,
+    pub optimum: f64,
+    pub lower: f64,
+    pub upper: f64,
+}
+
+/// One SLP iteration, in the engineer's units: the largest peak is `sqrt(psi)`.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Step {
+    pub index: usize,
+    pub values: Vec<f64>,
+    /// Largest |P| at the trial point.
+    pub worst: f64,
+    /// Predicted and actual decrease of the largest psi = P^2.
+    pub predicted: f64,
+    pub actual: f64,
+    pub move_limit: f64,
+    pub accepted: bool,
+    pub peaks: usize,
+}
+
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct OptimizationResult {
+    pub name: String,
+    pub simulation: String,
+    pub designs: Vec<DesignResult>,
+    pub peaks_before: Vec<ObjectivePeak>,
+    pub peaks_after: Vec<ObjectivePeak>,
+    /// Largest |P| before and after.
+    pub worst_before: f64,
+    pub worst_after: f64,
+    pub steps: Vec<Step>,
+    pub termination: String,
+    /// Whether the run ended at a (first-order) optimum rather than at a limit.
+    pub converged: bool,
+    pub evaluations: usize,
+    #[serde(skip)]
+    pub run_before: Option<Run>,
+    #[serde(skip)]
+    pub run_after: Option<Run>,
+    /// The objective pairs' indices among the runs' outputs.
+    #[serde(skip)]
+    pub pairs: Vec<usize>,
+}
+
+/// `design NAME = VALUE UNIT in LOWER UNIT .. UPPER UNIT` for each variable, in SI.
+pub fn overlay_text(model: &Model, vary: &[DesignId], values: &[f64], header: &str) -> String {
+    let mut s = String::new();
+    for line in header.lines() {
+        s.push_str("//! ");
+        s.push_str(line);
+        s.push('\n');
+    }
+    for (d, v) in vary.iter().zip(values) {
+        let dv = &model.designs[d.0];
+        let u = if dv.unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {}", dv.unit)
+        };
+        s.push_str(&format!(
+            "design {} = {v:e}{u} in {:e}{u} .. {:e}{u}\n",
+            dv.name, dv.lower, dv.upper
+        ));
+    }
+    s
+}
+
+/// One simulation at trial values: the values, the objective's peaks, the run, and the pairs'
+/// indices among its outputs.
+#[derive(Clone)]
+struct Evaluation {
+    b: Vec<f64>,
+    peaks: Vec<ObjectivePeak>,
+    run: Run,
+    pairs: Vec<usize>,
+}
+
+impl Evaluation {
+    fn worst(&self) -> f64 {
+        self.peaks.iter().fold(0.0f64, |m, p| m.max(p.psi))
+    }
+}
+
+/// The drive as an SLP objective.
+struct Drive<'a> {
+    name: &'a str,
+    text: &'a str,
+    base: &'a Model,
+    block: &'a Optimize,
+    evaluations: Vec<Evaluation>,
+    progress: &'a mut dyn FnMut(f64),
+}
+
+impl Drive<'_> {
+    fn model_at(&self, b: &[f64]) -> Result<Model, OptError> {
+        let mut db = SourceDb::new();
+        let id = db.add(self.name, self.text.to_string());
+        let opts = Options {
+            overlay: Some(Overlay {
+                name: "trial values".into(),
+                text: overlay_text(self.base, &self.block.vary, b, ""),
+            }),
+            ..Default::default()
+        };
+        let c = elab::check(&mut db, id, &opts);
+        c.model
+            .ok_or_else(|| OptError::Model(crate::diag::render_plain(&db, &c.diagnostics)))
+    }
+}
+
+impl Objective for Drive<'_> {
+    type Error = OptError;
+
+    fn evaluate(&mut self, b: &[f64]) -> Result<Vec<Peak>, OptError> {
+        let model = self.model_at(b)?;
+        let Analysis::Simulate(sim) = &model.analyses[self.block.simulation] else {
+            unreachable!("the elaborator points an optimize block at a simulate block")
+        };
+        let obj = &self.block.objective;
+        let (mut sim, index) = objective::simulation_for(sim, obj, &self.block.vary);
+        // Nothing after the window matters; a little beyond it lets a peak near its end be
+        // seen falling.
+        sim.until = sim
+            .until
+            .min(obj.window.1 + 0.02 * (obj.window.1 - obj.window.0));
+        let run = simulate::simulate_with(&model, &sim, &Default::default(), self.progress)
+            .map_err(|error| OptError::Simulation {
+                values: b.to_vec(),
+                error,
+            })?;
+        let peaks = objective::peaks(&run, obj, &index);
+        let out = peaks
+            .iter()
+            .map(|p| Peak {
+                value: p.psi,
+                gradient: p.gradient.clone(),
+            })
+            .collect();
+        self.evaluations.push(Evaluation {
+            b: b.to_vec(),
+            peaks,
+            run,
+            pairs: index,
+        });
+        // Only the start and the best so far are reported: keep their runs, drop the rest.
+        if self.evaluations.len() > 2 {
+            let last = self.evaluations.len() - 1;
+            let keep = if self.evaluations[last].worst() < self.evaluations[1].worst() {
+                last
+            } else {
+                1
+            };
+            let kept = self.evaluations.swap_remove(keep);
+            self.evaluations.truncate(1);
+            self.evaluations.push(kept);
+        }
+        Ok(out)
+    }
+}
+
+/// Runs optimization `block` of the model elaborated from `text` (named `name`).
+pub fn optimize(
+    name: &str,
+    text: &str,
+    model: &Model,
+    block: &Optimize,
+    log: &mut dyn FnMut(&Step),
+    progress: &mut dyn FnMut(f64),
+) -> Result<OptimizationResult, OptError> {
+    let vars: Vec<slp::Variable> = block
+        .vary
+        .iter()
+        .map(|d| {
+            let v = &model.designs[d.0];
+            slp::Variable {
+                name: v.name.clone(),
+                nominal: v.nominal,
+                lower: v.lower,
+                upper: v.upper,
+            }
+        })
+        .collect();
+    let settings = slp::Settings {
+        max_iterations: block.max_iterations,
+        move_limit: block.move_limit,
+        tolerance: block.tolerance,
+    };
+    let mut drive = Drive {
+        name,
+        text,
+        base: model,
+        block,
+        evaluations: Vec::new(),
+        progress,
+    };
+    let mut steps = Vec::new();
+    let outcome = slp::minimize_max(&mut drive, &vars, &settings, &mut |it| {
+        let step = Step {
+            index: it.index,
+            values: it.b.clone(),
+            worst: it.worst.max(0.0).sqrt(),
+            predicted: it.predicted,
+            actual: it.actual,
+            move_limit: it.move_limit,
+            accepted: it.accepted,
+            peaks: it.peaks,
+        };
+        log(&step);
+        steps.push(step);
+    })?;
+    if outcome.peaks_start.is_empty() {
+        return Err(OptError::NoPeaks);
+    }
+    let mut evaluations = std::mem::take(&mut drive.evaluations);
+    let (start, best) = (&outcome.start, &outcome.best);
+    let before = evaluations.remove(0);
+    let after = match evaluations.pop() {
+        Some(e) if &e.b == best => e,
+        _ if best == start => before.clone(),
+        // Not kept (it cannot happen when every accepted step lowers the worst peak, but
+        // the report must not depend on that): simulate it again.
+        _ => {
+            drive.evaluate(best)?;
+            drive.evaluations.pop().expect("just evaluated")
+        }
+    };
+    let designs = block
+        .vary
+        .iter()
+        .zip(start.iter().zip(best))
+        .map(|(d, (s, b))| {
+            let v = &model.designs[d.0];
+            DesignResult {
+                name: v.name.clone(),
+                unit: v.unit.clone(),
+                start: *s,
+                optimum: *b,
+                lower: v.lower,
+                upper: v.upper,
+            }
+        })
+        .collect();
+    Ok(OptimizationResult {
+        name: block.name.clone(),
+        simulation: before.run.analysis.clone(),
+        designs,
+        worst_before: outcome.worst_start.max(0.0).sqrt(),
+        worst_after: outcome.worst_best.max(0.0).sqrt(),
+        peaks_before: before.peaks,
+        peaks_after: after.peaks,
+        steps,
+        converged: matches!(outcome.termination, Termination::Converged),
+        termination: outcome.termination.to_string(),
+        evaluations: outcome.evaluations,
+        run_before: Some(before.run),
+        run_after: Some(after.run),
+        pairs: before.pairs,
+    })
+}
