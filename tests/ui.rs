@@ -1,9 +1,10 @@
 //! Golden diagnostics: every `tests/ui/*.drive` is checked and its rendered, uncoloured
 //! diagnostics compared with `tests/ui/*.stderr`. A case must produce an error, except the
 //! `warn_*` cases, which must produce warnings and no error. `BLESS=1 cargo test --test ui` rewrites the
-//! snapshots; review the diff before committing.
+//! snapshots; review the diff before committing. A case `NAME.drive` with a `NAME.overlay` beside
+//! it is checked with that overlay.
 
-use drivec::elab::{self, Options};
+use drivec::elab::{self, Options, Overlay};
 use drivec::source::SourceDb;
 use std::path::Path;
 
@@ -11,7 +12,15 @@ fn render(path: &Path) -> (String, Vec<drivec::diag::Diagnostic>) {
     let bytes = std::fs::read(path).expect("readable test file");
     let mut db = SourceDb::new();
     let name = format!("tests/ui/{}", path.file_name().unwrap().to_string_lossy());
-    let checked = elab::check_bytes(&mut db, &name, &bytes, &Options::default());
+    let overlay = path.with_extension("overlay");
+    let opts = Options {
+        overlay: std::fs::read_to_string(&overlay).ok().map(|text| Overlay {
+            name: format!("tests/ui/{}", overlay.file_name().unwrap().to_string_lossy()),
+            text,
+        }),
+        ..Default::default()
+    };
+    let checked = elab::check_bytes(&mut db, &name, &bytes, &opts);
     let out = drivec::diag::render_plain(&db, &checked.diagnostics);
     (out, checked.diagnostics)
 }

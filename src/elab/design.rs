@@ -95,7 +95,7 @@ impl<'a> Elab<'a> {
             Diagnostic::error(
                 "E0418",
                 format!(
-                    "the overlay gives `{}` in {}, the model declares it in {}",
+                    "the overlay's `{}` is {}, the model's is {}",
                     name.name,
                     q.dim.describe(),
                     before.dim.describe()
