@@ -15,7 +15,10 @@ fn render(path: &Path) -> (String, Vec<drivec::diag::Diagnostic>) {
     let overlay = path.with_extension("overlay");
     let opts = Options {
         overlay: std::fs::read_to_string(&overlay).ok().map(|text| Overlay {
-            name: format!("tests/ui/{}", overlay.file_name().unwrap().to_string_lossy()),
+            name: format!(
+                "tests/ui/{}",
+                overlay.file_name().unwrap().to_string_lossy()
+            ),
             text,
         }),
         ..Default::default()
