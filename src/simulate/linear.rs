@@ -19,12 +19,52 @@ pub struct Singular {
 }
 
 enum Kind {
-    Dense {
-        lu: Vec<f64>,
-        perm: Vec<usize>,
-        x: Vec<f64>,
-    },
+    Dense(DenseLu),
     Sparse(Box<SparseLu>),
+}
+
+/// A dense LU with partial pivoting of a row-major matrix filled in place.
+pub struct DenseLu {
+    n: usize,
+    lu: Vec<f64>,
+    perm: Vec<usize>,
+    x: Vec<f64>,
+}
+
+impl DenseLu {
+    pub fn new(n: usize) -> DenseLu {
+        DenseLu {
+            n,
+            lu: vec![0.0; n * n],
+            perm: (0..n).collect(),
+            x: vec![0.0; n],
+        }
+    }
+
+    /// The row-major matrix to fill before [`DenseLu::factor`].
+    pub fn matrix_mut(&mut self) -> &mut [f64] {
+        &mut self.lu
+    }
+
+    /// Factors the matrix in place.
+    pub fn factor(&mut self) -> Result<(), Singular> {
+        dense_lu(self.n, &mut self.lu, &mut self.perm)
+    }
+
+    /// Solves right-hand sides stored one after the other, in place.
+    pub fn solve_many(&mut self, rhs: &mut [f64]) {
+        let DenseLu { n, lu, perm, x } = self;
+        let n = *n;
+        // Four right-hand sides at a time: their sums are independent, so they overlap
+        // instead of waiting on each other's additions.
+        let mut blocks = rhs.chunks_exact_mut(4 * n);
+        for b in &mut blocks {
+            dense_solve::<4>(n, lu, perm, b, x);
+        }
+        for r in blocks.into_remainder().chunks_exact_mut(n) {
+            dense_solve::<1>(n, lu, perm, r, x);
+        }
+    }
 }
 
 struct SparseLu {
@@ -49,11 +89,7 @@ impl Newton {
     pub fn new(pattern: Pattern) -> Newton {
         let n = pattern.n();
         let kind = if n <= DENSE_MAX {
-            Kind::Dense {
-                lu: vec![0.0; n * n],
-                perm: (0..n).collect(),
-                x: vec![0.0; n],
-            }
+            Kind::Dense(DenseLu::new(n))
         } else {
             let matrix = pattern
                 .matrix(vec![0.0; pattern.nnz()])
@@ -91,10 +127,11 @@ impl Newton {
         self.factorizations += 1;
         let n = self.pattern.n();
         match &mut self.kind {
-            Kind::Dense { lu, perm, .. } => {
+            Kind::Dense(d) => {
+                let lu = d.matrix_mut();
                 lu.fill(0.0);
                 self.pattern.for_each(values, |i, j, v| lu[i * n + j] += v);
-                dense_lu(n, lu, perm)
+                d.factor()
             }
             Kind::Sparse(lu) => {
                 let SparseLu {
@@ -140,17 +177,7 @@ impl Newton {
         self.solves += count;
         let n = self.pattern.n();
         match &mut self.kind {
-            Kind::Dense { lu, perm, x } => {
-                // Four right-hand sides at a time: their sums are independent, so they
-                // overlap instead of waiting on each other's additions.
-                let mut blocks = rhs.chunks_exact_mut(4 * n);
-                for b in &mut blocks {
-                    dense_solve::<4>(n, lu, perm, b, x);
-                }
-                for r in blocks.into_remainder().chunks_exact_mut(n) {
-                    dense_solve::<1>(n, lu, perm, r, x);
-                }
-            }
+            Kind::Dense(d) => d.solve_many(&mut rhs[..n * count]),
             Kind::Sparse(lu) => {
                 let SparseLu {
                     symbolic,

@@ -6,6 +6,7 @@
 //! depend on a design variable (the only kind accepted with sensitivities).
 
 pub mod bdf;
+pub mod bordered;
 pub mod carrier;
 pub mod coupled;
 pub mod linear;

@@ -9,6 +9,7 @@
 //! the classical effective matrix of second-order systems: half the unknowns, the same
 //! sparsity as K, and an exact solve of the full system.
 
+use super::bordered::Bordered;
 use super::carrier;
 use super::coupled::{mat_mul, omega_mul, torque_gradient, Coupled};
 use super::linear::{Newton, Singular};
@@ -70,6 +71,10 @@ pub struct Reduced {
     fixed_c: Option<f64>,
     values: Vec<f64>,
     lu: Option<Newton>,
+    /// The bordered solver, for models without a turning part, and whether the last
+    /// factorization is its.
+    bordered: Option<Bordered>,
+    use_bordered: bool,
     c: f64,
     rhs: Vec<f64>,
 }
@@ -166,8 +171,18 @@ impl Reduced {
                 .map(|&(i, j)| pattern.slot(i, j).expect("built from these positions"))
                 .collect()
         };
+        // The split pays only when the same `c` is refactored at new states, which the
+        // sensitivities do after every step; without them each factorization is at a new
+        // `c` (measured at N = 512, P = 0: 7 % more instructions per step with the split).
+        let bordered = if cp.carriers.is_none() && !cp.sens.is_empty() {
+            Bordered::new(size, &fixed, &state)
+        } else {
+            None
+        };
         Reduced {
             turning: None,
+            bordered,
+            use_bordered: false,
             fixed_slots: slots(&fixed),
             state_slots: slots(&state),
             fixed: vec![0.0; pattern.nnz()],
@@ -187,6 +202,18 @@ impl Reduced {
         z: &[f64],
         c: f64,
     ) -> Result<(), Singular> {
+        self.c = c;
+        if let Some(b) = &mut self.bordered {
+            // A singular A or S leaves the decision (and the typed error naming the
+            // coordinate) to the full factorization.
+            if b.prepare(c, |out| emit_fixed(cp, c, out)).is_ok()
+                && b.factor(|out| emit_state(cp, t, (y, z), c, out)).is_ok()
+            {
+                self.use_bordered = true;
+                return Ok(());
+            }
+        }
+        self.use_bordered = false;
         if self.fixed_c != Some(c) {
             self.fixed.iter_mut().for_each(|v| *v = 0.0);
             let (slots, values) = (&self.fixed_slots, &mut self.fixed);
@@ -205,7 +232,6 @@ impl Reduced {
             values[slots[k]] += v;
             k += 1;
         });
-        self.c = c;
         let lu = self.lu.as_mut().expect("built by new");
         lu.factor(&self.values)
             .map_err(|Singular { index }| Singular {
@@ -221,8 +247,13 @@ impl Reduced {
         let (iq, iv) = (ne, ne + n);
         let (full, red) = (ne + 2 * n, ne + n);
         let count = r.len() / full;
-        self.rhs.resize(red * count, 0.0);
-        for (x, b) in r.chunks_exact(full).zip(self.rhs.chunks_exact_mut(red)) {
+        // Grown only: a shrink and regrow between the state's one right-hand side and the
+        // sensitivities' many would zero-fill each time.
+        if self.rhs.len() < red * count {
+            self.rhs.resize(red * count, 0.0);
+        }
+        let rhs = &mut self.rhs[..red * count];
+        for (x, b) in r.chunks_exact(full).zip(rhs.chunks_exact_mut(red)) {
             b[..ne].copy_from_slice(&x[..ne]);
             b[ne..].copy_from_slice(&x[iv..]);
             cp.k.mul_add(-c, &x[iq..iv], &mut b[ne..]);
@@ -234,11 +265,15 @@ impl Reduced {
                 }
             }
         }
-        self.lu
-            .as_mut()
-            .expect("built by new")
-            .solve_many(&mut self.rhs, count);
-        for (x, b) in r.chunks_exact_mut(full).zip(self.rhs.chunks_exact(red)) {
+        match &mut self.bordered {
+            Some(b) if self.use_bordered => b.solve_many(rhs, count),
+            _ => self
+                .lu
+                .as_mut()
+                .expect("built by new")
+                .solve_many(rhs, count),
+        }
+        for (x, b) in r.chunks_exact_mut(full).zip(rhs.chunks_exact(red)) {
             x[..ne].copy_from_slice(&b[..ne]);
             let xv = &b[ne..];
             for (q, v) in x[iq..iv].iter_mut().zip(xv) {
