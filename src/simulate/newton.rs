@@ -72,8 +72,9 @@ pub struct Reduced {
     values: Vec<f64>,
     lu: Option<Newton>,
     /// The bordered solver, for models without a turning part, and whether the last
-    /// factorization is its.
-    bordered: Option<Bordered>,
+    /// factorization is its. Boxed: `Coupled` moves this struct out and back on every factor
+    /// and solve, and inline it made those copies cost 2 % per step at N = 8.
+    bordered: Option<Box<Bordered>>,
     use_bordered: bool,
     c: f64,
     rhs: Vec<f64>,
@@ -175,7 +176,7 @@ impl Reduced {
         // sensitivities do after every step; without them each factorization is at a new
         // `c` (measured at N = 512, P = 0: 7 % more instructions per step with the split).
         let bordered = if cp.carriers.is_none() && !cp.sens.is_empty() {
-            Bordered::new(size, &fixed, &state)
+            Bordered::new(size, &fixed, &state).map(Box::new)
         } else {
             None
         };
