@@ -1,6 +1,7 @@
 //! Overlays: `design` declarations that replace the model's, as `drivec optimize` writes them.
 
 use drivec::elab::{self, Options, Overlay};
+use drivec::model::Axis;
 use drivec::source::SourceDb;
 
 fn check(overlay: &str) -> (SourceDb, elab::Checked) {
@@ -25,12 +26,9 @@ fn an_overlay_replaces_nominal_and_bounds_and_reaches_the_parameters() {
     let k = m.designs.iter().find(|d| d.name == "k_s").unwrap();
     assert_eq!((k.nominal, k.lower, k.upper), (3.5e5, 1e5, 4e5));
     let safety = m.springs.iter().find(|s| s.name == "safety").unwrap();
-    let torsion = safety
-        .stiffness
-        .iter()
-        .flatten()
-        .find(|p| p.value == 3.5e5)
-        .expect("the overlaid stiffness in the spring");
+    let torsion = safety.stiffness[Axis::Torsion.index()]
+        .as_ref()
+        .expect("a torsional stiffness");
     assert_eq!(torsion.value, 3.5e5);
     // The others keep their declarations.
     let lm = m.designs.iter().find(|d| d.name == "Lm").unwrap();

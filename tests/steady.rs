@@ -121,20 +121,7 @@ fn steady_start_is_the_same_in_both_frames() {
         simulate::simulate(&m, &sim, &tight()).unwrap()
     };
     let (a, b) = (run(&text), run(&stationary));
-    for (sa, sb) in a.outputs.iter().zip(&b.outputs) {
-        let scale = sa.values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let worst = sa
-            .values
-            .iter()
-            .zip(&sb.values)
-            .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
-        eprintln!(
-            "{}: frames differ by {:.1e} of the peak",
-            sa.label,
-            worst / scale
-        );
-        assert!(worst < 1e-6 * scale, "{}: {worst} of {scale}", sa.label);
-    }
+    common::assert_runs_agree(&a, &b, 1e-6);
 }
 
 /// Sensitivities through the steady start (its derivatives from the steady equations), a

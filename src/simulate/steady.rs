@@ -318,15 +318,7 @@ impl Jacobian {
         e.push((rk + r, il, 1.0));
         e.push((il, iq + r, 1.0));
         let size = il + 1;
-        let pos: Vec<(usize, usize)> = e.iter().map(|&(i, j, _)| (i, j)).collect();
-        let pattern = Pattern::new(size, [pos.as_slice()]);
-        let mut values = vec![0.0; pattern.nnz()];
-        for &(i, j, v) in &e {
-            values[pattern.slot(i, j).expect("built from these positions")] += v;
-        }
-        let mut lu = Newton::new(pattern);
-        lu.factor(&values)
-            .map_err(|s| singular(cs, s.index, size))?;
+        let lu = factored(size, &e).map_err(|s| singular(cs, s.index, size))?;
         Ok(Jacobian { lu })
     }
 
@@ -357,6 +349,17 @@ fn singular(cs: &Coupled, index: usize, size: usize) -> NoSteadyState {
 
 /// Factors the summed `entries` of an `n` x `n` matrix and solves `rhs` in place.
 fn factor_and_solve(n: usize, entries: &[(usize, usize, f64)], rhs: &mut [f64]) -> Result<(), ()> {
+    let mut lu = factored(n, entries).map_err(|_| ())?;
+    lu.solve(rhs);
+    if rhs.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(())
+    }
+}
+
+/// The LU of the summed `entries` of an `n` x `n` matrix.
+fn factored(n: usize, entries: &[(usize, usize, f64)]) -> Result<Newton, super::linear::Singular> {
     let pos: Vec<(usize, usize)> = entries.iter().map(|&(i, j, _)| (i, j)).collect();
     let pattern = Pattern::new(n, [pos.as_slice()]);
     let mut values = vec![0.0; pattern.nnz()];
@@ -364,13 +367,8 @@ fn factor_and_solve(n: usize, entries: &[(usize, usize, f64)], rhs: &mut [f64]) 
         values[pattern.slot(i, j).expect("built from these positions")] += v;
     }
     let mut lu = Newton::new(pattern);
-    lu.factor(&values).map_err(|_| ())?;
-    lu.solve(rhs);
-    if rhs.iter().all(|v| v.is_finite()) {
-        Ok(())
-    } else {
-        Err(())
-    }
+    lu.factor(&values)?;
+    Ok(lu)
 }
 
 /// Rotates the currents of motors simulated in the stationary frame from the synchronous

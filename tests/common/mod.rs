@@ -121,3 +121,21 @@ pub fn trajectory_differences(text: &str, sim: &Simulate, names: &[&str]) -> (f6
     assert!(compared > 100, "{compared} significant comparisons");
     (worst, compared)
 }
+
+/// Every output of `a` and `b` agrees to `tol` of its largest magnitude in `a`.
+pub fn assert_runs_agree(a: &simulate::Run, b: &simulate::Run, tol: f64) {
+    for (sa, sb) in a.outputs.iter().zip(&b.outputs) {
+        let scale = sa.values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let worst = sa
+            .values
+            .iter()
+            .zip(&sb.values)
+            .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+        eprintln!(
+            "{}: runs differ by {:.1e} of the peak",
+            sa.label,
+            worst / scale
+        );
+        assert!(worst < tol * scale, "{}: {worst} of {scale}", sa.label);
+    }
+}
