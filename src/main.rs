@@ -346,6 +346,34 @@ fn write_file_atomically(
 /// Something that writes one output file.
 type Writer<'a> = Box<dyn Fn(&mut dyn Write) -> std::io::Result<()> + 'a>;
 
+/// Writes each named file into `dir` (created if missing), atomically; exit code 2 on failure.
+fn write_files(dir: &std::path::Path, files: &[(String, Writer<'_>)]) -> Result<(), ExitCode> {
+    if let Err(e) = std::fs::create_dir_all(dir) {
+        eprintln!("error: cannot create {}: {e}", dir.display());
+        return Err(ExitCode::from(2));
+    }
+    for (name, f) in files {
+        if let Err(e) = write_atomically(dir, name, |w| f(w)) {
+            eprintln!("error: cannot write {}: {e}", dir.join(name).display());
+            return Err(ExitCode::from(2));
+        }
+    }
+    Ok(())
+}
+
+/// Prints the report on stdout: exit 0, or 2 when stdout cannot take it.
+fn print_report(f: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> ExitCode {
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    match f(&mut out).and_then(|_| out.flush()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: cannot write the report: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
 /// Writes `name` in `dir` through a temporary file, so a reader never sees half a file.
 fn write_atomically(
     dir: &std::path::Path,
@@ -771,10 +799,6 @@ fn simulate(path: &std::path::Path, args: &SimulateArgs, color: Color) -> ExitCo
     };
     use drivec::report::simulation as rs;
     if let Some(dir) = &args.out {
-        if let Err(e) = std::fs::create_dir_all(dir) {
-            eprintln!("error: cannot create {}: {e}", dir.display());
-            return ExitCode::from(2);
-        }
         let mut files: Vec<(String, Writer<'_>)> = vec![
             (
                 format!("{}.csv", run.analysis),
@@ -791,11 +815,8 @@ fn simulate(path: &std::path::Path, args: &SimulateArgs, color: Color) -> ExitCo
                 Box::new(|w: &mut dyn Write| rs::sensitivity_csv(&model, &run, w)),
             ));
         }
-        for (name, f) in &files {
-            if let Err(e) = write_atomically(dir, name, |w| f(w)) {
-                eprintln!("error: cannot write {}: {e}", dir.join(name).display());
-                return ExitCode::from(2);
-            }
+        if let Err(code) = write_files(dir, &files) {
+            return code;
         }
     }
     if let Some(path) = &args.svg {
@@ -807,19 +828,10 @@ fn simulate(path: &std::path::Path, args: &SimulateArgs, color: Color) -> ExitCo
             return ExitCode::from(2);
         }
     }
-    let stdout = std::io::stdout();
-    let mut out = stdout.lock();
-    let written = match args.format {
-        Format::Human => rs::summary(&model, &run, &mut out),
-        Format::Json => rs::json(&run, &mut out),
-    };
-    match written {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: cannot write the report: {e}");
-            ExitCode::from(2)
-        }
-    }
+    print_report(|out| match args.format {
+        Format::Human => rs::summary(&model, &run, out),
+        Format::Json => rs::json(&run, out),
+    })
 }
 
 fn check(

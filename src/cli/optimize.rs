@@ -1,6 +1,6 @@
 //! `drivec optimize FILE`: the min-max optimization of the objective's peaks.
 
-use crate::{use_color, write_atomically, Color, Format, Progress};
+use crate::{use_color, Color, Format, Progress};
 use drivec::model::Analysis;
 use drivec::optimize::drive;
 use drivec::report::optimization as report;
@@ -71,10 +71,6 @@ pub fn run(path: &Path, args: &Args, color: Color) -> ExitCode {
         }
     };
     if let Some(dir) = &args.out {
-        if let Err(e) = std::fs::create_dir_all(dir) {
-            eprintln!("error: cannot create {}: {e}", dir.display());
-            return ExitCode::from(2);
-        }
         let overlay = drive::overlay_text(
             &model,
             &block.vary,
@@ -105,24 +101,12 @@ pub fn run(path: &Path, args: &Args, color: Color) -> ExitCode {
                 Box::new(|w: &mut dyn Write| report::before_after(&result, w)),
             ),
         ];
-        for (file, f) in &files {
-            if let Err(e) = write_atomically(dir, file, |w| f(w)) {
-                eprintln!("error: cannot write {}: {e}", dir.join(file).display());
-                return ExitCode::from(2);
-            }
+        if let Err(code) = crate::write_files(dir, &files) {
+            return code;
         }
     }
-    let stdout = std::io::stdout();
-    let mut out = stdout.lock();
-    let r = match args.format {
-        Format::Human => report::table(&result, &mut out),
-        Format::Json => report::json(&result, &mut out),
-    };
-    match r.and_then(|_| out.flush()) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: cannot write the report: {e}");
-            ExitCode::from(2)
-        }
-    }
+    crate::print_report(|out| match args.format {
+        Format::Human => report::table(&result, out),
+        Format::Json => report::json(&result, out),
+    })
 }

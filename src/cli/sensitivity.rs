@@ -1,6 +1,6 @@
 //! `drivec sensitivity FILE`: which parameters drive the peaks.
 
-use crate::{checked_model, overlay_options, use_color, write_atomically, Color, Format, Progress};
+use crate::{checked_model, overlay_options, use_color, Color, Format, Progress};
 use drivec::model::Analysis;
 use drivec::report::sensitivity as report;
 use std::io::Write;
@@ -51,25 +51,19 @@ pub fn run(path: &Path, args: &Args, color: Color) -> ExitCode {
         }
     };
     if let Some(dir) = &args.out {
-        if let Err(e) = std::fs::create_dir_all(dir) {
-            eprintln!("error: cannot create {}: {e}", dir.display());
-            return ExitCode::from(2);
-        }
-        for (name, csv) in [
-            (format!("{}.csv", study.name), true),
-            (format!("{}.json", study.name), false),
-        ] {
-            let r = write_atomically(dir, &name, |w| {
-                if csv {
-                    report::csv(&study, w)
-                } else {
-                    report::json(&study, w)
-                }
-            });
-            if let Err(e) = r {
-                eprintln!("error: cannot write {}: {e}", dir.join(&name).display());
-                return ExitCode::from(2);
-            }
+        let name = &study.name;
+        let files: [(String, crate::Writer<'_>); 2] = [
+            (
+                format!("{name}.csv"),
+                Box::new(|w: &mut dyn Write| report::csv(&study, w)),
+            ),
+            (
+                format!("{name}.json"),
+                Box::new(|w: &mut dyn Write| report::json(&study, w)),
+            ),
+        ];
+        if let Err(code) = crate::write_files(dir, &files) {
+            return code;
         }
     }
     if let Some(svg) = &args.svg {
@@ -78,17 +72,8 @@ pub fn run(path: &Path, args: &Args, color: Color) -> ExitCode {
             return ExitCode::from(2);
         }
     }
-    let stdout = std::io::stdout();
-    let mut out = stdout.lock();
-    let r = match args.format {
-        Format::Human => report::table(&study, &mut out),
-        Format::Json => report::json(&study, &mut out),
-    };
-    match r.and_then(|_| out.flush()) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: cannot write the report: {e}");
-            ExitCode::from(2)
-        }
-    }
+    crate::print_report(|out| match args.format {
+        Format::Human => report::table(&study, out),
+        Format::Json => report::json(&study, out),
+    })
 }
