@@ -1,4 +1,9 @@
 //! Times one DOL start of the peers' chain: `cargo run --release --example sim_bench -- N P`.
+//!
+//! Environment: `UNTIL` (end time, s), `ONLY` (one design variable instead of the first P),
+//! `TIGHT` (rtol 1e-10, atol 1e-12: a reference for accuracy), `REF` (the peers'
+//! `reference_fd_N{N}.json`: prints the error of the peak sensitivities against it) and
+//! `TABLE` (with `REF`: prints each relative peak sensitivity).
 use drivec::model::{Analysis, DesignId};
 use drivec::simulate::{simulate, Settings};
 
@@ -37,9 +42,11 @@ fn main() {
         .iter()
         .map(|name| DesignId(m.designs.iter().position(|d| d.name == *name).unwrap()))
         .collect();
+    let tight = std::env::var("TIGHT").is_ok();
     let settings = Settings {
         sensitivities: Some(ids),
-        ..Settings::default()
+        rtol: tight.then_some(1e-10),
+        atol: tight.then_some(1e-12),
     };
     let t = std::time::Instant::now();
     let run = simulate(&m, &sim, &settings).expect("simulates");
@@ -56,4 +63,36 @@ fn main() {
         "N = {n}, P = {p}: {elapsed:.3} s, {:?}, state {print:016x}",
         run.stats
     );
+    // With REF (the peers' `reference_fd_N{N}.json`): the largest error of the relative
+    // sensitivities (b / T) dT/db of the three largest safety-torque peaks, the peers' own
+    // accuracy figure.
+    if let Ok(path) = std::env::var("REF") {
+        let text = std::fs::read_to_string(path).expect("REF readable");
+        let fd: serde_json::Value = serde_json::from_str(&text).expect("REF is JSON");
+        let peaks = drivec::simulate::peaks::largest(&run.peaks[0], 3, (0.0, 0.3));
+        let ref_t = fd["peaks_t"].as_array().expect("peaks_t");
+        let mut worst = 0.0f64;
+        for (k, name) in names.iter().enumerate() {
+            let b = m
+                .designs
+                .iter()
+                .find(|d| d.name == *name)
+                .expect("design")
+                .nominal;
+            let rel = fd["sens"][name]["rel_sens"].as_array().expect("rel_sens");
+            for (t, r) in ref_t.iter().zip(rel) {
+                let t = t.as_f64().expect("time");
+                let p = peaks
+                    .iter()
+                    .min_by(|a, b| (a.t - t).abs().total_cmp(&(b.t - t).abs()))
+                    .expect("three peaks");
+                let exact = p.gradient[k] / (2.0 * p.value) * b / p.value;
+                worst = worst.max((exact - r.as_f64().expect("number")).abs());
+                if std::env::var("TABLE").is_ok() {
+                    println!("{name} {t:.6} {exact:.9e}");
+                }
+            }
+        }
+        println!("max abs error of the relative peak sensitivities: {worst:.2e}");
+    }
 }

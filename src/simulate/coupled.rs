@@ -58,6 +58,8 @@ pub struct MotorPart {
     pub offset: usize,
     /// The rotor's torsion coordinate.
     pub rotor: usize,
+    /// Whether L* or R depends on each design variable.
+    pub circuit_depends: Vec<bool>,
     pub synchronous: bool,
     pub supply: Supply,
 }
@@ -188,7 +190,12 @@ impl Coupled {
                 }
             })?;
             let nm = mx.n;
+            let nonzero = |m: &Vec<Vec<f64>>| m.iter().flatten().any(|v| *v != 0.0);
+            let circuit_depends = (0..nd)
+                .map(|d| nonzero(&mx.dl[d]) || nonzero(&mx.dr[d]))
+                .collect();
             motors.push(MotorPart {
+                circuit_depends,
                 name: m.name.clone(),
                 mx,
                 offset: ne,
@@ -452,13 +459,17 @@ impl Ode for Coupled {
             let (dl, dr) = (&mp.mx.dl[d.0], &mp.mx.dr[d.0]);
             li.resize(nm, 0.0);
             om.resize(nm, 0.0);
-            // c (dU - dR i - Omega dL i - dOmega/d(omega_x) dwx L i) - dL z
-            mat_mul(dl, i, li);
-            omega_mul(nm, wx, w1, li, om);
-            for a in 0..nm {
-                let dri: f64 = dr[a].iter().zip(i).map(|(r, x)| r * x).sum();
-                let dlz: f64 = dl[a].iter().zip(&z[o..o + nm]).map(|(l, x)| l * x).sum();
-                out[o + a] = c * (-dri - om[a]) - dlz;
+            // c (dU - dR i - Omega dL i - dOmega/d(omega_x) dwx L i) - dL z; the products
+            // are skipped for the designs of the mechanics (all zero: at N = 8 they were a
+            // tenth of the run with ten sensitivities).
+            if mp.circuit_depends[d.0] {
+                mat_mul(dl, i, li);
+                omega_mul(nm, wx, w1, li, om);
+                for a in 0..nm {
+                    let dri: f64 = dr[a].iter().zip(i).map(|(r, x)| r * x).sum();
+                    let dlz: f64 = dl[a].iter().zip(&z[o..o + nm]).map(|(l, x)| l * x).sum();
+                    out[o + a] = c * (-dri - om[a]) - dlz;
+                }
             }
             if dwx != 0.0 {
                 mat_mul(&mp.mx.l, i, li);

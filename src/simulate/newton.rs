@@ -257,7 +257,16 @@ impl Reduced {
         for (x, b) in r.chunks_exact(full).zip(rhs.chunks_exact_mut(red)) {
             b[..ne].copy_from_slice(&x[..ne]);
             b[ne..].copy_from_slice(&x[iv..]);
-            cp.k.mul_add(-c, &x[iq..iv], &mut b[ne..]);
+        }
+        // `b_v -= c K x_q` for all right-hand sides in one pass over K: each entry is read
+        // once, and each sum is formed in the same order as a product per right-hand side.
+        for &(i, j, v) in &cp.k.0 {
+            let f = -c * v;
+            for (x, b) in r.chunks_exact(full).zip(rhs.chunks_exact_mut(red)) {
+                b[ne + i] += f * x[iq + j];
+            }
+        }
+        for (x, b) in r.chunks_exact(full).zip(rhs.chunks_exact_mut(red)) {
             if let Some(turning) = &self.turning {
                 let mut nq = vec![0.0; n];
                 turning.mul_add_q(cp, c, &x[iq..iv], &mut nq);

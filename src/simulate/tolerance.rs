@@ -220,30 +220,39 @@ pub fn weights(
     tol: &mut Vec<f64>,
 ) {
     let (iq, iv) = (l.ne, l.ne + l.n);
-    tol.clear();
-    tol.reserve(y.len() + forces.len());
+    tol.resize(y.len() + forces.len(), 0.0);
+    let (states, elements) = tol.split_at_mut(y.len());
     // Straight loops over each kind, so that they vectorize.
     for (range, reference) in [(0..iq, s.current), (iq..iv, 1.0), (iv..y.len(), s.speed)] {
         let floor = s.atol * reference;
-        tol.extend(
-            y[range]
-                .iter()
-                .map(|v| 1.0 / (s.rtol * (scale * v).abs() + floor)),
-        );
+        for (w, v) in states[range.clone()].iter_mut().zip(&y[range]) {
+            *w = 1.0 / (s.rtol * (scale * v).abs() + floor);
+        }
     }
+    // The tolerances first, the divisions after: a division per element in the loop over
+    // the elements' rows waited on each one in turn.
     let q = &y[iq..iv];
+    let floor = s.atol * s.force;
     forces.each(
         |j| scale * q[j],
         round_off,
-        |_, f, bound| {
-            tol.push(1.0 / (s.rtol * f + s.atol * s.force + 100.0 * f64::EPSILON * bound));
-        },
+        |e, f, bound| elements[e] = s.rtol * f + floor + 100.0 * f64::EPSILON * bound,
     );
+    for w in elements.iter_mut() {
+        *w = 1.0 / *w;
+    }
 }
 
 /// The RMS of `scale e` weighted by `w`, element forces included.
 pub fn norm(l: Layout, forces: &ElementForces, w: &[f64], e: &[f64], scale: f64) -> f64 {
-    norms(l, forces, w, e.len(), |i| [e[i]], [scale])[0]
+    let x = |i: usize| [e[i]];
+    norms(
+        l,
+        forces,
+        w,
+        (sum_of_squares(&w[..e.len()], [e], |[a]| [a]), x),
+        [scale],
+    )[0]
 }
 
 /// The norms of `e`, `e + lo` and `e - hi` (the sums formed as the integrator forms them),
@@ -256,27 +265,24 @@ pub fn norms3(
     scale: [f64; 3],
 ) -> [f64; 3] {
     let (lo, hi) = (&lo[..e.len()], &hi[..e.len()]);
-    norms(
-        l,
-        forces,
-        w,
-        e.len(),
-        |i| [e[i], lo[i] + e[i], e[i] - hi[i]],
-        scale,
-    )
+    let combine = |[e, lo, hi]: [f64; 3]| [e, lo + e, e - hi];
+    let states = sum_of_squares(&w[..e.len()], [e, lo, hi], combine);
+    let x = |i: usize| combine([e[i], lo[i], hi[i]]);
+    norms(l, forces, w, (states, x), scale)
 }
 
-/// The norms of the `K` vectors whose components `x(i)` gives, of length `len`: the RMS of
-/// `scale_k x_k` weighted by `w`, element forces included.
+/// The norms of `K` vectors of length `len = states.len()` from the sums of squares of their
+/// weighted state components and their components `x(i)`: the RMS of `scale_k x_k`
+/// weighted by `w`, element forces included.
 fn norms<const K: usize>(
     l: Layout,
     forces: &ElementForces,
     w: &[f64],
-    len: usize,
-    x: impl Fn(usize) -> [f64; K],
+    (states, x): ([f64; K], impl Fn(usize) -> [f64; K]),
     scale: [f64; K],
 ) -> [f64; K] {
-    let mut sum = sum_of_squares(len, &x, &w[..len]);
+    let len = w.len() - forces.len();
+    let mut sum = states;
     let mut fsum = [0.0; K];
     forces.each_of(
         |j| x(l.ne + j),
@@ -294,17 +300,22 @@ fn norms<const K: usize>(
     sum
 }
 
-/// `sum (x_i w_i)^2` with four partial sums, which lets the loop vectorize.
-fn sum_of_squares<const K: usize>(
-    len: usize,
-    x: &impl Fn(usize) -> [f64; K],
+/// `sum (x_i w_i)^2` for the `K` vectors that `combine` forms from the components of `xs`,
+/// with four partial sums, which lets the loop vectorize.
+fn sum_of_squares<const S: usize, const K: usize>(
     w: &[f64],
+    xs: [&[f64]; S],
+    combine: impl Fn([f64; S]) -> [f64; K],
 ) -> [f64; K] {
-    let mut acc = [[0.0f64; 4]; K];
+    let len = w.len();
     let body = len - len % 4;
-    for (c, wc) in w[..body].chunks_exact(4).enumerate() {
+    let mut acc = [[0.0f64; 4]; K];
+    let mut chunks = xs.map(|x| x[..body].chunks_exact(4));
+    for wc in w[..body].chunks_exact(4) {
+        let xc: [&[f64]; S] = std::array::from_fn(|s| chunks[s].next().expect("as long as w"));
         for (k, wk) in wc.iter().enumerate() {
-            for (a, v) in acc.iter_mut().zip(x(4 * c + k)) {
+            let v = combine(std::array::from_fn(|s| xc[s][k]));
+            for (a, v) in acc.iter_mut().zip(v) {
                 let y = v * wk;
                 a[k] += y * y;
             }
@@ -312,7 +323,8 @@ fn sum_of_squares<const K: usize>(
     }
     let mut tail = [0.0f64; K];
     for (i, wi) in w.iter().enumerate().skip(body) {
-        for (t, v) in tail.iter_mut().zip(x(i)) {
+        let v = combine(std::array::from_fn(|s| xs[s][i]));
+        for (t, v) in tail.iter_mut().zip(v) {
             *t += (v * wi) * (v * wi);
         }
     }
