@@ -539,3 +539,56 @@ fn newton_matrix_matches_differences_of_the_residual() {
         }
     }
 }
+
+/// With sensitivities, a model too large for the dense LU takes the bordered solve, whose
+/// interior goes to the band LU when it is narrow: the torsional chain's is tridiagonal, and a
+/// planar chain (lateral springs, masses and the mesh's line of action) gives a wider band.
+/// At two states with the same `c`, the second reusing the interior's factorization, the
+/// solve inverts the exact Newton matrix.
+#[test]
+fn bordered_solve_inverts_the_newton_matrix() {
+    use drivec::simulate::bdf::Ode;
+    let planar: String = drivec::generate::chain(30)
+        .lines()
+        .map(|l| {
+            let l = l.replace("dofs = torsional", "dofs = planar");
+            if l.starts_with("    rigid ") {
+                l.replace(" }", ", mass = 40 kg }")
+            } else if l.starts_with("    spring ") {
+                l.replace(" }", ", radial = 3e8 N/m }")
+            } else {
+                l
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    for text in [drivec::generate::chain(64), planar] {
+        let m = model(&text);
+        let sys = assemble::assemble(&m, m.dofs).unwrap();
+        let sens = (0..m.designs.len()).map(DesignId).collect();
+        let mut c = Coupled::new(&m, &sys, sens, 1e-6, 1e-8).unwrap();
+        let len = c.len();
+        let z: Vec<f64> = (0..len).map(|i| 0.2 * ((i as f64) * 0.9).cos()).collect();
+        let x: Vec<f64> = (0..len).map(|i| ((i as f64) * 2.3).cos()).collect();
+        let (t, cc) = (0.1, 3e-4);
+        for phase in [0.0, 0.5] {
+            // Currents, twists and speeds all moving, and differently at the second state.
+            let mut y: Vec<f64> = (0..len)
+                .map(|i| 0.37 + 0.61 * ((i as f64) * 1.7 + phase).sin())
+                .collect();
+            y[..c.ne].iter_mut().for_each(|v| *v *= 300.0);
+            y[c.ne..c.ne + c.n].iter_mut().for_each(|v| *v *= 1e-4);
+            c.linearize(t, &y, &z, cc);
+            let mut nx = vec![0.0; len];
+            c.exact_mul(&x, &mut nx);
+            c.factor(t, &y, &z, cc).unwrap();
+            c.solve(&mut nx);
+            let worst = nx
+                .iter()
+                .zip(&x)
+                .fold(0.0f64, |w, (a, b)| w.max((a - b).abs()));
+            eprintln!("bordered solve, {len} unknowns: largest error {worst:.1e}");
+            assert!(worst < 1e-9);
+        }
+    }
+}

@@ -95,6 +95,15 @@ impl Pattern {
         Ok(SparseColMat::new(sym, values))
     }
 
+    /// The `(row, column)` of every slot, in slot order.
+    pub fn positions(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        (0..self.n).flat_map(move |j| {
+            self.row_idx[self.col_ptr[j]..self.col_ptr[j + 1]]
+                .iter()
+                .map(move |&i| (i, j))
+        })
+    }
+
     /// Calls `f(i, j, value)` for every slot.
     pub fn for_each(&self, values: &[f64], mut f: impl FnMut(usize, usize, f64)) {
         for j in 0..self.n {

@@ -10,8 +10,11 @@
 //!
 //! solves `N x = b` exactly. A, X and the fixed part of S are formed once per `c`; a new state
 //! at the same `c` (the sensitivities' refactorization after each step) only re-forms and
-//! factors the small dense S, instead of the whole sparse LU.
+//! factors the small dense S, instead of the whole sparse LU. A is factored by the band LU
+//! (`banded.rs`) when it is narrow and symmetric positive definite, as a chain's is, and by
+//! faer's sparse LU otherwise.
 
+use super::banded::Banded;
 use super::linear::{DenseLu, Newton, Singular, DENSE_MAX};
 use crate::assemble::pattern::Pattern;
 
@@ -73,6 +76,39 @@ fn scatter(runs: &[Run], local: &[f64], reduced: &mut [f64]) {
     }
 }
 
+/// A's factorization: the band solver's when A is narrow and symmetric positive definite,
+/// the general LU's (which names the unknown of a singular A) otherwise.
+struct Interior {
+    band: Option<Banded>,
+    lu: Newton,
+    banded: bool,
+}
+
+impl Interior {
+    fn new(pattern: Pattern) -> Interior {
+        Interior {
+            band: Banded::new(&pattern),
+            lu: Newton::new(pattern),
+            banded: false,
+        }
+    }
+
+    fn factor(&mut self, values: &[f64]) -> Result<(), Singular> {
+        self.banded = self.band.as_mut().is_some_and(|b| b.factor(values));
+        if self.banded {
+            return Ok(());
+        }
+        self.lu.factor(values)
+    }
+
+    fn solve_many(&mut self, rhs: &mut [f64], count: usize) {
+        match &mut self.band {
+            Some(b) if self.banded => b.solve_many(rhs, count),
+            _ => self.lu.solve_many(rhs, count),
+        }
+    }
+}
+
 pub struct Bordered {
     interior: Vec<usize>,
     border: Vec<usize>,
@@ -83,7 +119,7 @@ pub struct Bordered {
     fixed_to: Vec<Dest>,
     /// The index into S of each state entry.
     state_to: Vec<usize>,
-    a: Newton,
+    a: Interior,
     a_values: Vec<f64>,
     /// `N_BI` as (border row, interior column) with its values.
     bi_pos: Vec<(usize, usize)>,
@@ -176,7 +212,7 @@ impl Bordered {
             fixed_to,
             state_to,
             a_values: vec![0.0; pattern.nnz()],
-            a: Newton::new(pattern),
+            a: Interior::new(pattern),
             bi: vec![0.0; bi_pos.len()],
             bi_pos,
             x: vec![0.0; ni * coupled.len()],
@@ -363,6 +399,53 @@ mod tests {
         full.solve_many(&mut y, 2);
         for (a, b) in x.iter().zip(&y) {
             assert!((a - b).abs() < 1e-13, "{a} vs {b}");
+        }
+    }
+
+    /// A symmetric positive definite chain with an entry closing a loop far from the
+    /// diagonal (a mesh back onto the chain): the interior goes to the band solver, in its
+    /// own order, and the solve still matches the full LU's.
+    #[test]
+    fn a_narrow_interior_is_solved_in_the_band() {
+        let n = 60;
+        let mut fixed = Vec::new();
+        let mut spring = |a: usize, b: usize, k: f64| {
+            fixed.extend([(a, a, k), (b, b, k), (a, b, -k), (b, a, -k)]);
+        };
+        for i in 0..n - 1 {
+            spring(i, i + 1, 1.0 + 0.1 * i as f64);
+        }
+        spring(10, 45, 3.0);
+        for i in 0..n {
+            fixed.push((i, i, 0.01 + 0.001 * i as f64));
+        }
+        let state = [(0, 0, 0.5), (0, 59, -0.1), (59, 0, 0.2), (59, 59, 1.5)];
+        let pos = |e: &[(usize, usize, f64)]| -> Vec<(usize, usize)> {
+            e.iter().map(|&(i, j, _)| (i, j)).collect()
+        };
+        let (fp, sp) = (pos(&fixed), pos(&state));
+        let mut b = Bordered::new(n, &fp, &sp).expect("a small border");
+        b.prepare(0.5, |out| fixed.iter().for_each(|&(i, j, v)| out(i, j, v)))
+            .unwrap();
+        // The natural order's half-bandwidth is 35; reverse Cuthill–McKee folds the loop,
+        // with the chain's far end hanging off it, into one of 3.
+        assert!(b.a.banded);
+        assert!(b.a.band.as_ref().is_some_and(|s| s.bandwidth() == 3));
+        b.factor(|out| state.iter().for_each(|&(i, j, v)| out(i, j, v)))
+            .unwrap();
+        let pattern = Pattern::new(n, [fp.as_slice(), sp.as_slice()]);
+        let mut values = vec![0.0; pattern.nnz()];
+        for &(i, j, v) in fixed.iter().chain(&state) {
+            values[pattern.slot(i, j).unwrap()] += v;
+        }
+        let mut full = Newton::new(pattern);
+        full.factor(&values).unwrap();
+        let r: Vec<f64> = (0..5 * n).map(|i| (i as f64 * 0.37).cos()).collect();
+        let (mut x, mut y) = (r.clone(), r);
+        b.solve_many(&mut x, 5);
+        full.solve_many(&mut y, 5);
+        for (a, b) in x.iter().zip(&y) {
+            assert!((a - b).abs() < 1e-10 * (1.0 + b.abs()), "{a} vs {b}");
         }
     }
 
