@@ -38,13 +38,13 @@ fn main() {
         Some(o) => vec![o.as_str()],
         None => ORDER[..p].to_vec(),
     };
-    let ids = names
+    let ids: Vec<DesignId> = names
         .iter()
         .map(|name| DesignId(m.designs.iter().position(|d| d.name == *name).unwrap()))
         .collect();
     let tight = std::env::var("TIGHT").is_ok();
     let settings = Settings {
-        sensitivities: Some(ids),
+        sensitivities: Some(ids.clone()),
         rtol: tight.then_some(1e-10),
         atol: tight.then_some(1e-12),
     };
@@ -71,14 +71,10 @@ fn main() {
         let fd: serde_json::Value = serde_json::from_str(&text).expect("REF is JSON");
         let peaks = drivec::simulate::peaks::largest(&run.peaks[0], 3, (0.0, 0.3));
         let ref_t = fd["peaks_t"].as_array().expect("peaks_t");
+        let table = std::env::var("TABLE").is_ok();
         let mut worst = 0.0f64;
-        for (k, name) in names.iter().enumerate() {
-            let b = m
-                .designs
-                .iter()
-                .find(|d| d.name == *name)
-                .expect("design")
-                .nominal;
+        for (k, (name, id)) in names.iter().zip(&ids).enumerate() {
+            let b = m.designs[id.0].nominal;
             let rel = fd["sens"][name]["rel_sens"].as_array().expect("rel_sens");
             for (t, r) in ref_t.iter().zip(rel) {
                 let t = t.as_f64().expect("time");
@@ -88,7 +84,7 @@ fn main() {
                     .expect("three peaks");
                 let exact = p.gradient[k] / (2.0 * p.value) * b / p.value;
                 worst = worst.max((exact - r.as_f64().expect("number")).abs());
-                if std::env::var("TABLE").is_ok() {
+                if table {
                     println!("{name} {t:.6} {exact:.9e}");
                 }
             }

@@ -357,6 +357,35 @@ impl Bordered {
 mod tests {
     use super::*;
 
+    type Entries = [(usize, usize, f64)];
+
+    /// The positions of the entries.
+    fn pos(e: &Entries) -> Vec<(usize, usize)> {
+        e.iter().map(|&(i, j, _)| (i, j)).collect()
+    }
+
+    /// `count` right-hand sides solved by the factored `b` and by the full LU of the matrix
+    /// with the `fixed` and `state` entries.
+    fn both_solutions(
+        b: &mut Bordered,
+        n: usize,
+        (fixed, state): (&Entries, &Entries),
+        count: usize,
+    ) -> (Vec<f64>, Vec<f64>) {
+        let pattern = Pattern::new(n, [pos(fixed).as_slice(), pos(state).as_slice()]);
+        let mut values = vec![0.0; pattern.nnz()];
+        for &(i, j, v) in fixed.iter().chain(state) {
+            values[pattern.slot(i, j).unwrap()] += v;
+        }
+        let mut full = Newton::new(pattern);
+        full.factor(&values).unwrap();
+        let r: Vec<f64> = (0..count * n).map(|i| (i as f64 * 0.37).cos()).collect();
+        let (mut x, mut y) = (r.clone(), r);
+        b.solve_many(&mut x, count);
+        full.solve_many(&mut y, count);
+        (x, y)
+    }
+
     /// A non-symmetric chain of `n` unknowns whose first three and last are the border, with
     /// state entries among them: the bordered solve matches the full LU's.
     #[test]
@@ -377,26 +406,13 @@ mod tests {
             (39, 2, 0.1),
             (39, 39, 2.0),
         ];
-        let pos = |e: &[(usize, usize, f64)]| -> Vec<(usize, usize)> {
-            e.iter().map(|&(i, j, _)| (i, j)).collect()
-        };
         let (fp, sp) = (pos(&fixed), pos(&state));
         let mut b = Bordered::new(n, &fp, &sp).expect("a small border");
         b.prepare(0.5, |out| fixed.iter().for_each(|&(i, j, v)| out(i, j, v)))
             .unwrap();
         b.factor(|out| state.iter().for_each(|&(i, j, v)| out(i, j, v)))
             .unwrap();
-        let pattern = Pattern::new(n, [fp.as_slice(), sp.as_slice()]);
-        let mut values = vec![0.0; pattern.nnz()];
-        for &(i, j, v) in fixed.iter().chain(&state) {
-            values[pattern.slot(i, j).unwrap()] += v;
-        }
-        let mut full = Newton::new(pattern);
-        full.factor(&values).unwrap();
-        let r: Vec<f64> = (0..2 * n).map(|i| (i as f64 * 0.37).cos()).collect();
-        let (mut x, mut y) = (r.clone(), r);
-        b.solve_many(&mut x, 2);
-        full.solve_many(&mut y, 2);
+        let (x, y) = both_solutions(&mut b, n, (&fixed, &state), 2);
         for (a, b) in x.iter().zip(&y) {
             assert!((a - b).abs() < 1e-13, "{a} vs {b}");
         }
@@ -420,9 +436,6 @@ mod tests {
             fixed.push((i, i, 0.01 + 0.001 * i as f64));
         }
         let state = [(0, 0, 0.5), (0, 59, -0.1), (59, 0, 0.2), (59, 59, 1.5)];
-        let pos = |e: &[(usize, usize, f64)]| -> Vec<(usize, usize)> {
-            e.iter().map(|&(i, j, _)| (i, j)).collect()
-        };
         let (fp, sp) = (pos(&fixed), pos(&state));
         let mut b = Bordered::new(n, &fp, &sp).expect("a small border");
         b.prepare(0.5, |out| fixed.iter().for_each(|&(i, j, v)| out(i, j, v)))
@@ -433,17 +446,7 @@ mod tests {
         assert!(b.a.band.as_ref().is_some_and(|s| s.bandwidth() == 3));
         b.factor(|out| state.iter().for_each(|&(i, j, v)| out(i, j, v)))
             .unwrap();
-        let pattern = Pattern::new(n, [fp.as_slice(), sp.as_slice()]);
-        let mut values = vec![0.0; pattern.nnz()];
-        for &(i, j, v) in fixed.iter().chain(&state) {
-            values[pattern.slot(i, j).unwrap()] += v;
-        }
-        let mut full = Newton::new(pattern);
-        full.factor(&values).unwrap();
-        let r: Vec<f64> = (0..5 * n).map(|i| (i as f64 * 0.37).cos()).collect();
-        let (mut x, mut y) = (r.clone(), r);
-        b.solve_many(&mut x, 5);
-        full.solve_many(&mut y, 5);
+        let (x, y) = both_solutions(&mut b, n, (&fixed, &state), 5);
         for (a, b) in x.iter().zip(&y) {
             assert!((a - b).abs() < 1e-10 * (1.0 + b.abs()), "{a} vs {b}");
         }

@@ -83,15 +83,21 @@ pub struct Reduced {
 /// The entries of the reduced matrix that depend on `c` alone, `M + c C + c^2 K`, in a fixed
 /// order.
 fn emit_fixed(cp: &Coupled, c: f64, out: &mut dyn FnMut(usize, usize, f64)) {
-    let ne = cp.ne;
-    for &(i, j, v) in &cp.m.0 {
-        out(ne + i, ne + j, v);
-    }
-    for &(i, j, v) in &cp.c.0 {
-        out(ne + i, ne + j, c * v);
-    }
-    for &(i, j, v) in &cp.k.0 {
-        out(ne + i, ne + j, c * c * v);
+    emit_mck(cp.ne, c, [&cp.m.0, &cp.c.0, &cp.k.0], out);
+}
+
+/// The entries of `M + c C + c^2 K` for the mechanical triplets `[m, c, k]`, offset past the
+/// currents.
+fn emit_mck(
+    ne: usize,
+    c: f64,
+    parts: [&[(usize, usize, f64)]; 3],
+    out: &mut dyn FnMut(usize, usize, f64),
+) {
+    for (part, f) in parts.into_iter().zip([1.0, c, c * c]) {
+        for &(i, j, v) in part {
+            out(ne + i, ne + j, f * v);
+        }
     }
 }
 
@@ -100,9 +106,9 @@ fn emit_fixed(cp: &Coupled, c: f64, out: &mut dyn FnMut(usize, usize, f64)) {
 /// the loads (added onto the fixed part, in this order).
 fn emit_state(
     cp: &Coupled,
-    t: f64,
-    (y, z): (&[f64], &[f64]),
+    (t, y): (f64, &[f64]),
     c: f64,
+    turning: Option<&Turning>,
     out: &mut dyn FnMut(usize, usize, f64),
 ) {
     let (ne, n) = (cp.ne, cp.n);
@@ -130,17 +136,9 @@ fn emit_state(
             out(ne + mp.rotor, o + a, -c * da);
         }
     }
-    if let Some(turning) = Turning::at(cp, y, z, c) {
+    if let Some(turning) = turning {
         let p = &turning.part;
-        for &(i, j, v) in &p.m.0 {
-            out(ne + i, ne + j, v);
-        }
-        for &(i, j, v) in &p.c.0 {
-            out(ne + i, ne + j, c * v);
-        }
-        for &(i, j, v) in &p.k.0 {
-            out(ne + i, ne + j, c * c * v);
-        }
+        emit_mck(ne, c, [&p.m.0, &p.c.0, &p.k.0], out);
         // The carrier columns, times c from x_q = r_q + c x_v.
         for (s, g) in turning.columns.iter().enumerate() {
             let col = cp.carriers.as_ref().expect("turning").coordinates[s];
@@ -165,7 +163,10 @@ impl Reduced {
         let y = vec![0.0; cp.ne + 2 * cp.n];
         let (mut fixed, mut state) = (Vec::new(), Vec::new());
         emit_fixed(cp, 1.0, &mut |i, j, _| fixed.push((i, j)));
-        emit_state(cp, 0.0, (&y, &y), 1.0, &mut |i, j, _| state.push((i, j)));
+        let turning = Turning::at(cp, &y, &y, 1.0);
+        emit_state(cp, (0.0, &y), 1.0, turning.as_ref(), &mut |i, j, _| {
+            state.push((i, j))
+        });
         let pattern = Pattern::new(size, [fixed.as_slice(), state.as_slice()]);
         let slots = |pos: &[(usize, usize)]| -> Vec<usize> {
             pos.iter()
@@ -204,11 +205,15 @@ impl Reduced {
         c: f64,
     ) -> Result<(), Singular> {
         self.c = c;
+        // Once per factorization: at a new carrier angle this re-assembles the planetary
+        // part.
+        self.turning = Turning::at(cp, y, z, c);
         if let Some(b) = &mut self.bordered {
             // A singular A or S leaves the decision (and the typed error naming the
             // coordinate) to the full factorization.
             if b.prepare(c, |out| emit_fixed(cp, c, out)).is_ok()
-                && b.factor(|out| emit_state(cp, t, (y, z), c, out)).is_ok()
+                && b.factor(|out| emit_state(cp, (t, y), c, self.turning.as_ref(), out))
+                    .is_ok()
             {
                 self.use_bordered = true;
                 return Ok(());
@@ -226,10 +231,9 @@ impl Reduced {
             self.fixed_c = Some(c);
         }
         self.values.copy_from_slice(&self.fixed);
-        self.turning = Turning::at(cp, y, z, c);
         let (slots, values) = (&self.state_slots, &mut self.values);
         let mut k = 0;
-        emit_state(cp, t, (y, z), c, &mut |_, _, v| {
+        emit_state(cp, (t, y), c, self.turning.as_ref(), &mut |_, _, v| {
             values[slots[k]] += v;
             k += 1;
         });
@@ -266,9 +270,10 @@ impl Reduced {
                 b[ne + i] += f * x[iq + j];
             }
         }
-        for (x, b) in r.chunks_exact(full).zip(rhs.chunks_exact_mut(red)) {
-            if let Some(turning) = &self.turning {
-                let mut nq = vec![0.0; n];
+        if let Some(turning) = &self.turning {
+            let mut nq = vec![0.0; n];
+            for (x, b) in r.chunks_exact(full).zip(rhs.chunks_exact_mut(red)) {
+                nq.fill(0.0);
                 turning.mul_add_q(cp, c, &x[iq..iv], &mut nq);
                 for (b, v) in b[ne..].iter_mut().zip(&nq) {
                     *b -= v;
