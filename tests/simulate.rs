@@ -582,6 +582,10 @@ fn bordered_solve_inverts_the_newton_matrix() {
             let mut nx = vec![0.0; len];
             c.exact_mul(&x, &mut nx);
             c.factor(t, &y, &z, cc).unwrap();
+            assert!(
+                c.bordered_in_use(),
+                "{len} unknowns: not the bordered solve"
+            );
             c.solve(&mut nx);
             let worst = nx
                 .iter()

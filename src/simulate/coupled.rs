@@ -284,6 +284,11 @@ impl Coupled {
     }
 
     /// The reference scales of the error test.
+    /// Whether the last Newton matrix was factored by the bordered solve (for tests).
+    pub fn bordered_in_use(&self) -> bool {
+        self.newton.bordered_in_use()
+    }
+
     pub fn scales(&self) -> &Scales {
         &self.scales
     }

@@ -245,6 +245,11 @@ impl Reduced {
             })
     }
 
+    /// Whether the last factorization was the bordered solver's.
+    pub fn bordered_in_use(&self) -> bool {
+        self.use_bordered
+    }
+
     /// Solves the full system `N x = r` in place, for right-hand sides stored one after the
     /// other.
     pub fn solve(&mut self, cp: &Coupled, r: &mut [f64]) {
