@@ -447,7 +447,8 @@ simulate run {{ until = 0.15 s, grid = 5 ms, outputs = [speed(c), torque(m), for
 
 /// The exact Newton matrix `B(y) + (dB/dy) z - c df/dy` against central differences of
 /// `B(y) z - c f(t, y)`, at a state where the motor runs, the gears are loaded and the
-/// carrier has turned: the electromechanical cross terms and the carrier-angle terms.
+/// carrier has turned: the electromechanical cross terms, the carrier-angle terms and two
+/// loads on one node.
 #[test]
 fn newton_matrix_matches_differences_of_the_residual() {
     use drivec::simulate::bdf::Ode;
@@ -465,6 +466,8 @@ fn newton_matrix_matches_differences_of_the_residual() {
         module = 6 mm, pressure_angle = 20 deg, mesh_stiffness = 1e9 N/m, mesh_damping = 1e3 N*s/m
     }
     load l on c { fan = 800 N*m at 30 rad/s }
+    // A second load on the same node: the Jacobian's one entry holds both.
+    load l2 on c { torque = 100 N*m, fan = 300 N*m at 25 rad/s }
     motor m: single_cage { pole_pairs = 2, Rs = 0.171 ohm, Ls = 1.46 mH, Lm = 54.6 mH,
         Rr = 0.164 ohm, Lr = 1.46 mH, rotor = s
         supply { voltage = 400 V, frequency = 50 Hz, connection = star } }

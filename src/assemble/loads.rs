@@ -18,6 +18,9 @@ struct Term {
 #[derive(Clone, Debug, Default)]
 pub struct Loads {
     terms: Vec<Term>,
+    /// The coordinates loads act on, each once: two loads on one node share its Jacobian
+    /// entry, which must hold their sum, not be emitted twice.
+    dofs: Vec<usize>,
 }
 
 /// `w |w|`, the fan's law, odd in w.
@@ -88,7 +91,10 @@ impl Loads {
                 load: l.clone(),
             });
         }
-        Ok(Loads { terms })
+        let mut dofs: Vec<usize> = terms.iter().map(|x| x.dof).collect();
+        dofs.sort_unstable();
+        dofs.dedup();
+        Ok(Loads { terms, dofs })
     }
 
     /// The times at which a step changes a load: the integrator stops and restarts there.
@@ -131,6 +137,19 @@ impl Loads {
         }
     }
 
+    /// `f(dof, dQ_dof/dq'_dof)` for each coordinate of [`Loads::dofs`] in order, the loads on
+    /// one coordinate summed, without the state-length vectors of [`Loads::add`].
+    pub fn each_speed_derivative(&self, t: f64, v: &[f64], mut f: impl FnMut(usize, f64)) {
+        for &d in &self.dofs {
+            let mut sum = 0.0;
+            for x in self.terms.iter().filter(|x| x.dof == d) {
+                let w = Dual::new(v[d], 1.0);
+                sum += torque(&x.load, t, w, &|p| Dual::cst(p.value)).eps;
+            }
+            f(d, sum);
+        }
+    }
+
     /// `out[dof] += dQ/db` for design variable `d`, at fixed speeds.
     pub fn add_design(&self, t: f64, v: &[f64], d: DesignId, out: &mut [f64]) {
         for x in &self.terms {
@@ -140,9 +159,9 @@ impl Loads {
         }
     }
 
-    /// The coordinates loads act on (the Jacobian's pattern).
-    pub fn dofs(&self) -> Vec<usize> {
-        self.terms.iter().map(|x| x.dof).collect()
+    /// The coordinates loads act on, sorted, each once (the Jacobian's pattern).
+    pub fn dofs(&self) -> &[usize] {
+        &self.dofs
     }
 
     pub fn is_empty(&self) -> bool {

@@ -49,11 +49,14 @@ fn block<T: Scalar>(m: &mut [Vec<T>], bi: usize, bj: usize, v: T) {
     m[2 * bi + 1][2 * bj + 1] = m[2 * bi + 1][2 * bj + 1] + v;
 }
 
+/// The largest circuit vector: the stator and two rotor cages, two axes each.
+pub const MAX_CIRCUITS: usize = 6;
+
 /// L* and R of (4.6); `p` in the order of [`params`], already mapped to the model.
 fn matrices<T: Scalar>(p: &[T], double: bool) -> (Vec<Vec<T>>, Vec<Vec<T>>) {
     let (rs, ls, lm, rr, lr, rp, lp, lw, rw) =
         (p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8]);
-    let n = if double { 6 } else { 4 };
+    let n = if double { MAX_CIRCUITS } else { 4 };
     let mut l = vec![vec![T::default(); n]; n];
     let mut r = vec![vec![T::default(); n]; n];
     block(&mut l, 0, 0, lm + ls);
@@ -125,31 +128,27 @@ pub fn motor_matrices(m: &Motor, designs: usize) -> MotorMatrices {
 }
 
 impl MotorMatrices {
-    /// `Omega` of (4.6): `omega_x J` on the stator, `(omega_x - omega_1) J` on each rotor circuit.
-    pub fn omega(&self, omega_x: f64, omega_1: f64) -> Dense {
-        let mut o = vec![vec![0.0; self.n]; self.n];
-        for b in 0..self.n / 2 {
-            let w = if b == 0 { omega_x } else { omega_x - omega_1 };
-            o[2 * b][2 * b + 1] = -w;
-            o[2 * b + 1][2 * b] = w;
-        }
-        o
-    }
-
     /// `R* = R + Omega L*` at frame speed `omega_x` and electrical rotor speed `omega_1`.
     pub fn r_star(&self, omega_x: f64, omega_1: f64) -> Dense {
-        let o = self.omega(omega_x, omega_1);
-        let mut rs = self.r.clone();
-        for (row, orow) in rs.iter_mut().zip(&o) {
+        let n = self.n;
+        let mut flat = [0.0; MAX_CIRCUITS * MAX_CIRCUITS];
+        self.r_star_into(omega_x, omega_1, &mut flat[..n * n]);
+        flat[..n * n].chunks_exact(n).map(<[f64]>::to_vec).collect()
+    }
+
+    /// [`MotorMatrices::r_star`] into a row-major `n x n` slice, without allocating (the
+    /// Newton matrix takes it at every factorization). `Omega` of (4.6) is `omega_x J` on the
+    /// stator and `(omega_x - omega_1) J` on each rotor circuit, one entry per row.
+    pub fn r_star_into(&self, omega_x: f64, omega_1: f64, out: &mut [f64]) {
+        let n = self.n;
+        for (a, row) in out.chunks_exact_mut(n).enumerate() {
+            let w = if a < 2 { omega_x } else { omega_x - omega_1 };
+            // Row 2b of Omega holds -w at column 2b + 1, row 2b + 1 holds w at column 2b.
+            let (o, k) = if a % 2 == 0 { (-w, a + 1) } else { (w, a - 1) };
             for (j, v) in row.iter_mut().enumerate() {
-                *v += orow
-                    .iter()
-                    .zip(&self.l)
-                    .map(|(ok, lk)| ok * lk[j])
-                    .sum::<f64>();
+                *v = self.r[a][j] + o * self.l[k][j];
             }
         }
-        rs
     }
 
     /// `M_el = p Lm (i_mx i_sy - i_my i_sx)`, `i_m` the sum of stator and rotor currents (4.2).

@@ -296,20 +296,25 @@ impl Coupled {
 
 /// dM_el/di for `M_el = p Lm (i_mx i_sy - i_my i_sx)`.
 pub fn torque_gradient(mx: &MotorMatrices, i: &[f64]) -> Vec<f64> {
+    let mut g = vec![0.0; mx.n];
+    torque_gradient_into(mx, i, &mut g);
+    g
+}
+
+/// [`torque_gradient`] into `g` (of the motor's circuit length), without allocating.
+pub fn torque_gradient_into(mx: &MotorMatrices, i: &[f64], g: &mut [f64]) {
     let (mut imx, mut imy) = (0.0, 0.0);
     for b in 0..mx.n / 2 {
         imx += i[2 * b];
         imy += i[2 * b + 1];
     }
     let f = mx.pole_pairs * mx.lm;
-    let mut g = vec![0.0; mx.n];
     for b in 0..mx.n / 2 {
         g[2 * b] = f * i[1];
         g[2 * b + 1] = -f * i[0];
     }
     g[0] -= f * imy;
     g[1] += f * imx;
-    g
 }
 
 /// Reference magnitudes for `atol`: the locked-rotor current and torque of the first motor

@@ -11,8 +11,9 @@
 
 use super::bordered::Bordered;
 use super::carrier;
-use super::coupled::{mat_mul, omega_mul, torque_gradient, Coupled};
+use super::coupled::{mat_mul, omega_mul, torque_gradient, torque_gradient_into, Coupled};
 use super::linear::{Newton, Singular};
+use crate::assemble::motor::MAX_CIRCUITS;
 use crate::assemble::pattern::Pattern;
 
 /// The turning (planetary) part of the Newton matrix at one state: the matrices at the
@@ -117,22 +118,26 @@ fn emit_state(
         let (o, nm) = (mp.offset, mp.mx.n);
         let (wx, p) = (mp.frame_speed(t), mp.mx.pole_pairs);
         let w1 = p * y[iv + mp.rotor];
-        let rs = mp.mx.r_star(wx, w1);
-        for (a, (lrow, rrow)) in mp.mx.l.iter().zip(&rs).enumerate() {
+        // Stack arrays: this runs at every factorization, and a motor has at most
+        // MAX_CIRCUITS currents.
+        let mut rs = [0.0; MAX_CIRCUITS * MAX_CIRCUITS];
+        mp.mx.r_star_into(wx, w1, &mut rs[..nm * nm]);
+        for (a, (lrow, rrow)) in mp.mx.l.iter().zip(rs.chunks_exact(nm)).enumerate() {
             for (b, (l, r)) in lrow.iter().zip(rrow).enumerate() {
                 out(o + a, o + b, l + c * r);
             }
         }
         // d f_e / d v_rotor = p Jrot L* i, with Jrot = J on the rotor blocks.
         let i = &y[o..o + nm];
-        let mut li = vec![0.0; nm];
-        mat_mul(&mp.mx.l, i, &mut li);
-        let mut g = vec![0.0; nm];
+        let (mut li, mut g) = ([0.0; MAX_CIRCUITS], [0.0; MAX_CIRCUITS]);
+        mat_mul(&mp.mx.l, i, &mut li[..nm]);
         omega_mul(nm, 0.0, -1.0, &li, &mut g);
-        for (a, ga) in g.iter().enumerate() {
+        for (a, ga) in g[..nm].iter().enumerate() {
             out(o + a, ne + mp.rotor, -c * p * ga);
         }
-        for (a, da) in torque_gradient(&mp.mx, i).iter().enumerate() {
+        let mut tg = [0.0; MAX_CIRCUITS];
+        torque_gradient_into(&mp.mx, i, &mut tg[..nm]);
+        for (a, da) in tg[..nm].iter().enumerate() {
             out(ne + mp.rotor, o + a, -c * da);
         }
     }
@@ -147,14 +152,8 @@ fn emit_state(
             }
         }
     }
-    if !cp.loads.is_empty() {
-        let v = &y[iv..iv + n];
-        let (mut q, mut dq) = (vec![0.0; n], vec![0.0; n]);
-        cp.loads.add(t, v, &mut q, &mut dq);
-        for d in cp.loads.dofs() {
-            out(ne + d, ne + d, -c * dq[d]);
-        }
-    }
+    cp.loads
+        .each_speed_derivative(t, &y[iv..iv + n], |d, dq| out(ne + d, ne + d, -c * dq));
 }
 
 impl Reduced {

@@ -310,7 +310,7 @@ impl Jacobian {
         if !cs.loads.is_empty() {
             let (mut f, mut dq) = (vec![0.0; n], vec![0.0; n]);
             cs.loads.add(t, v, &mut f, &mut dq);
-            for d in cs.loads.dofs() {
+            for &d in cs.loads.dofs() {
                 e.push((rf + d, iv + d, dq[d]));
             }
         }
