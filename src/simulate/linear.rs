@@ -55,14 +55,26 @@ impl DenseLu {
     pub fn solve_many(&mut self, rhs: &mut [f64]) {
         let DenseLu { n, lu, perm, x } = self;
         let n = *n;
-        // Four right-hand sides at a time: their sums are independent, so they overlap
-        // instead of waiting on each other's additions.
-        let mut blocks = rhs.chunks_exact_mut(4 * n);
+        // Eight right-hand sides at a time, then four, two, one: their sums are independent,
+        // so they overlap instead of waiting on each other's additions (ten sensitivities
+        // solved as 4 + 4 + 1 + 1 spent half their time on the two single ones).
+        let mut blocks = rhs.chunks_exact_mut(8 * n);
         for b in &mut blocks {
-            dense_solve::<4>(n, lu, perm, b, x);
+            dense_solve::<8>(n, lu, perm, b, x);
         }
-        for r in blocks.into_remainder().chunks_exact_mut(n) {
-            dense_solve::<1>(n, lu, perm, r, x);
+        let mut rest = blocks.into_remainder();
+        if rest.len() >= 4 * n {
+            let (b, r) = rest.split_at_mut(4 * n);
+            dense_solve::<4>(n, lu, perm, b, x);
+            rest = r;
+        }
+        if rest.len() >= 2 * n {
+            let (b, r) = rest.split_at_mut(2 * n);
+            dense_solve::<2>(n, lu, perm, b, x);
+            rest = r;
+        }
+        if !rest.is_empty() {
+            dense_solve::<1>(n, lu, perm, rest, x);
         }
     }
 }
