@@ -180,6 +180,9 @@ pub struct Bdf {
     slope: Vec<f64>,
     pred: Vec<f64>,
     psi: Vec<f64>,
+    /// Whether `pred` and `psi` are the predictor of the history as it stands, at the current
+    /// order (the passes that change the history form it).
+    predicted: bool,
     dvec: Vec<f64>,
     work: Work,
 }
@@ -237,6 +240,7 @@ impl Bdf {
             slope: vec![0.0; n],
             pred: vec![0.0; len],
             psi: vec![0.0; len],
+            predicted: false,
             dvec: vec![0.0; len],
             work: Work {
                 y: vec![0.0; n],
@@ -331,6 +335,15 @@ impl Bdf {
         self.h
     }
 
+    /// The weights `g_j = gamma_j / alpha_order` of the history part of the derivative.
+    fn history_weights(&self, order: usize) -> [f64; MAX_ORDER + 1] {
+        let mut g = [0.0; MAX_ORDER + 1];
+        for (j, g) in g.iter_mut().enumerate().take(order + 1).skip(1) {
+            *g = self.k.gamma[j] / self.k.alpha[order];
+        }
+        g
+    }
+
     fn change_d(&mut self, factor: f64) {
         let order = self.order;
         let r = compute_r(order, factor);
@@ -341,7 +354,14 @@ impl Bdf {
                 *v = (0..=order).map(|k| r[i][k] * u[k][j]).sum();
             }
         }
-        history::change(&mut self.d, &ru, order);
+        let g = self.history_weights(order);
+        let next = history::Prediction {
+            g: &g,
+            pred: &mut self.pred,
+            psi: &mut self.psi,
+        };
+        history::change(&mut self.d, &ru, order, next);
+        self.predicted = true;
         self.h *= factor;
         self.n_equal_steps = 0;
     }
@@ -405,12 +425,16 @@ impl Bdf {
             }
             let h = t_new - t;
             let order = self.order;
-            // Predictor and the history part of the derivative.
-            let mut g = [0.0; MAX_ORDER + 1];
-            for (j, g) in g.iter_mut().enumerate().take(order + 1).skip(1) {
-                *g = self.k.gamma[j] / self.k.alpha[order];
+            if !self.predicted {
+                let g = self.history_weights(order);
+                let out = history::Prediction {
+                    g: &g,
+                    pred: &mut self.pred,
+                    psi: &mut self.psi,
+                };
+                history::predict(&mut self.d, order, out);
+                self.predicted = true;
             }
-            history::predict(&mut self.d, order, &g, &mut self.pred, &mut self.psi);
             let c = h / self.k.alpha[order];
             let mut fresh = false;
             let iterations = loop {
@@ -475,10 +499,16 @@ impl Bdf {
             self.stats.steps += 1;
             self.n_equal_steps += 1;
             self.t = t_new;
-            history::accept(&mut self.d, order, &self.dvec);
             for i in 0..n {
                 self.slope[i] = (self.psi[i] + self.dvec[i]) / c;
             }
+            let g = self.history_weights(order);
+            let next = history::Prediction {
+                g: &g,
+                pred: &mut self.pred,
+                psi: &mut self.psi,
+            };
+            history::accept(&mut self.d, order, &self.dvec, next);
             self.choose_next(safety, norms);
             return Ok(());
         }

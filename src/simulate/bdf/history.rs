@@ -2,6 +2,11 @@
 //! vector: with sensitivities the rows are long, and a pass per row (an axpy each) spent more
 //! time moving them through the cache than computing. Every sum is formed in the order of
 //! the row-by-row form, so the results are the same to the bit.
+//!
+//! Every step starts with the predictor, and the differences it reads were last written by
+//! the previous step's acceptance or by a change of step size. Both therefore form the
+//! predictor for the next step in the same pass ([`Prediction`]); a separate pass is needed only
+//! for the first step.
 
 use super::MAX_ORDER;
 
@@ -11,49 +16,68 @@ fn rows(d: &mut [Vec<f64>]) -> [&mut [f64]; MAX_ORDER + 3] {
     std::array::from_fn(|_| it.next().expect("MAX_ORDER + 3 rows").as_mut_slice())
 }
 
-/// The predictor `sum_{j <= order} D_j` and the history part of the derivative,
-/// `sum_{1 <= j <= order} g_j D_j`.
-pub fn predict(d: &mut [Vec<f64>], order: usize, g: &[f64], pred: &mut [f64], psi: &mut [f64]) {
+/// Where the fused passes leave the next step's predictor `sum_{j <= order} D_j` and the
+/// history part of its derivative `sum_{1 <= j <= order} g_j D_j`.
+pub struct Prediction<'a> {
+    pub g: &'a [f64],
+    pub pred: &'a mut [f64],
+    pub psi: &'a mut [f64],
+}
+
+/// The predictor alone, for a history no fused pass has written.
+pub fn predict(d: &mut [Vec<f64>], order: usize, out: Prediction) {
     let r = rows(d);
     match order {
-        1 => predict_n::<1>(&r, g, pred, psi),
-        2 => predict_n::<2>(&r, g, pred, psi),
-        3 => predict_n::<3>(&r, g, pred, psi),
-        4 => predict_n::<4>(&r, g, pred, psi),
-        _ => predict_n::<MAX_ORDER>(&r, g, pred, psi),
+        1 => predict_n::<1>(&r, out),
+        2 => predict_n::<2>(&r, out),
+        3 => predict_n::<3>(&r, out),
+        4 => predict_n::<4>(&r, out),
+        _ => predict_n::<MAX_ORDER>(&r, out),
     }
 }
 
-fn predict_n<const O: usize>(r: &[&mut [f64]], g: &[f64], pred: &mut [f64], psi: &mut [f64]) {
-    let len = pred.len();
+fn predict_n<const O: usize>(r: &[&mut [f64]], out: Prediction) {
+    let len = out.pred.len();
     let first: &[f64] = &r[0][..len];
     let hist: [&[f64]; O] = std::array::from_fn(|j| &r[j + 1][..len]);
-    let g: [f64; O] = std::array::from_fn(|j| g[j + 1]);
-    for (i, (p, s)) in pred.iter_mut().zip(psi.iter_mut()).enumerate() {
-        let (mut a, mut b) = (first[i], 0.0);
-        for (row, gj) in hist.iter().zip(g) {
-            a += row[i];
-            b += gj * row[i];
-        }
-        *p = a;
-        *s = b;
+    let g: [f64; O] = std::array::from_fn(|j| out.g[j + 1]);
+    for i in 0..len {
+        let (p, s) = predicted(first[i], std::array::from_fn(|j| hist[j][i]), &g);
+        out.pred[i] = p;
+        out.psi[i] = s;
     }
+}
+
+/// One component of the predictor and of the history part, from `D_0` and `D_1 ..= D_O`.
+#[inline(always)]
+fn predicted<const O: usize>(first: f64, hist: [f64; O], g: &[f64; O]) -> (f64, f64) {
+    let (mut a, mut b) = (first, 0.0);
+    for (h, gj) in hist.iter().zip(g) {
+        a += h;
+        b += gj * h;
+    }
+    (a, b)
 }
 
 /// After an accepted step with correction `dvec`: `D_{order+2} = dvec - D_{order+1}`,
-/// `D_{order+1} = dvec`, then `D_j += D_{j+1}` from `j = order` down.
-pub fn accept(d: &mut [Vec<f64>], order: usize, dvec: &[f64]) {
+/// `D_{order+1} = dvec`, then `D_j += D_{j+1}` from `j = order` down; and the next step's
+/// predictor at the same order.
+pub fn accept(d: &mut [Vec<f64>], order: usize, dvec: &[f64], next: Prediction) {
     let mut r = rows(d);
     match order {
-        1 => accept_n::<1>(&mut r, dvec),
-        2 => accept_n::<2>(&mut r, dvec),
-        3 => accept_n::<3>(&mut r, dvec),
-        4 => accept_n::<4>(&mut r, dvec),
-        _ => accept_n::<MAX_ORDER>(&mut r, dvec),
+        1 => accept_n::<1>(&mut r, dvec, next),
+        2 => accept_n::<2>(&mut r, dvec, next),
+        3 => accept_n::<3>(&mut r, dvec, next),
+        4 => accept_n::<4>(&mut r, dvec, next),
+        _ => accept_n::<MAX_ORDER>(&mut r, dvec, next),
     }
 }
 
-fn accept_n<const O: usize>(r: &mut [&mut [f64]; MAX_ORDER + 3], dvec: &[f64]) {
+fn accept_n<const O: usize>(
+    r: &mut [&mut [f64]; MAX_ORDER + 3],
+    dvec: &[f64],
+    out: Prediction,
+) {
     let len = dvec.len();
     let (low, high) = r.split_at_mut(O + 1);
     let (first, hist) = low.split_first_mut().expect("O + 1 rows");
@@ -64,6 +88,8 @@ fn accept_n<const O: usize>(r: &mut [&mut [f64]; MAX_ORDER + 3], dvec: &[f64]) {
     };
     let (next, above) = high.split_at_mut(1);
     let (next, above) = (&mut next[0][..len], &mut above[0][..len]);
+    let g: [f64; O] = std::array::from_fn(|j| out.g[j + 1]);
+    let (pred, psi) = (&mut out.pred[..len], &mut out.psi[..len]);
     for (i, &v) in dvec.iter().enumerate() {
         above[i] = v - next[i];
         next[i] = v;
@@ -73,38 +99,52 @@ fn accept_n<const O: usize>(r: &mut [&mut [f64]; MAX_ORDER + 3], dvec: &[f64]) {
             carry = row[i];
         }
         first[i] += carry;
+        (pred[i], psi[i]) = predicted(first[i], std::array::from_fn(|j| hist[j][i]), &g);
     }
 }
 
 /// `D[..=order] = (R U)^T D[..=order]`: the differences for a step size times `factor`
-/// (scipy's `change_D`), with `ru` the matrix `R U`. The history is finite (a step with a
-/// non-finite error is never accepted), so a zero coefficient adds an exact zero.
-pub fn change(d: &mut [Vec<f64>], ru: &[[f64; MAX_ORDER + 1]; MAX_ORDER + 1], order: usize) {
+/// (scipy's `change_D`), with `ru` the matrix `R U`; and the predictor at `order`. The history
+/// is finite (a step with a non-finite error is never accepted), so a zero coefficient adds an
+/// exact zero.
+pub fn change(
+    d: &mut [Vec<f64>],
+    ru: &[[f64; MAX_ORDER + 1]; MAX_ORDER + 1],
+    order: usize,
+    next: Prediction,
+) {
     let mut r = rows(d);
     match order {
-        1 => change_n::<2>(&mut r, ru),
-        2 => change_n::<3>(&mut r, ru),
-        3 => change_n::<4>(&mut r, ru),
-        4 => change_n::<5>(&mut r, ru),
-        _ => change_n::<{ MAX_ORDER + 1 }>(&mut r, ru),
+        1 => change_n::<1, 2>(&mut r, ru, next),
+        2 => change_n::<2, 3>(&mut r, ru, next),
+        3 => change_n::<3, 4>(&mut r, ru, next),
+        4 => change_n::<4, 5>(&mut r, ru, next),
+        _ => change_n::<MAX_ORDER, { MAX_ORDER + 1 }>(&mut r, ru, next),
     }
 }
 
-fn change_n<const R: usize>(
+/// `O` the order, `R = O + 1` the rows it changes.
+fn change_n<const O: usize, const R: usize>(
     r: &mut [&mut [f64]; MAX_ORDER + 3],
     ru: &[[f64; MAX_ORDER + 1]; MAX_ORDER + 1],
+    out: Prediction,
 ) {
     let len = r[0].len();
     let mut it = r.iter_mut();
     let mut rows: [&mut [f64]; R] = std::array::from_fn(|_| &mut it.next().expect("R rows")[..len]);
+    let g: [f64; O] = std::array::from_fn(|j| out.g[j + 1]);
+    let (pred, psi) = (&mut out.pred[..len], &mut out.psi[..len]);
     for i in 0..len {
         let old: [f64; R] = std::array::from_fn(|k| rows[k][i]);
-        for (j, row) in rows.iter_mut().enumerate() {
+        let mut new = [0.0; R];
+        for (j, (row, n)) in rows.iter_mut().zip(&mut new).enumerate() {
             let mut v = 0.0;
             for (k, o) in old.iter().enumerate() {
                 v += ru[k][j] * o;
             }
             row[i] = v;
+            *n = v;
         }
+        (pred[i], psi[i]) = predicted(new[0], std::array::from_fn(|j| new[j + 1]), &g);
     }
 }
