@@ -51,29 +51,21 @@ pub trait Ode {
     fn param_scale(&self, k: usize) -> f64;
     /// The weight (inverse tolerance) of each error component for a state near `y`.
     fn weights(&self, y: &[f64], w: &mut Vec<f64>);
-    /// The weights of a sensitivity near `s`, scaled by its parameter's `scale`.
-    fn sens_weights(&self, s: &[f64], scale: f64, w: &mut Vec<f64>) {
-        let s: Vec<f64> = s.iter().map(|v| scale * v).collect();
-        self.weights(&s, w)
-    }
     /// The RMS of `scale e` with the weights `w` (1 is the tolerance).
     fn norm(&self, w: &[f64], e: &[f64], scale: f64) -> f64;
     /// The norms of `e`, `lo + e` and `e - hi` with the scales, each as [`Ode::norm`] gives
     /// it: a step's error and the neighbouring orders' estimates after it, in one pass.
-    fn norms3(
+    fn norms3(&self, w: &[f64], e: (&[f64], &[f64], &[f64]), scale: [f64; 3]) -> [f64; 3];
+    /// [`Ode::norm`] for a sensitivity near `s` of a parameter of typical magnitude `b`, with
+    /// the weights of the sensitivity `b s` formed on the fly.
+    fn sens_norm(&self, s: (&[f64], f64), e: &[f64], scale: f64) -> f64;
+    /// [`Ode::norms3`] for a sensitivity, as [`Ode::sens_norm`].
+    fn sens_norms3(
         &self,
-        w: &[f64],
-        (e, lo, hi): (&[f64], &[f64], &[f64]),
+        s: (&[f64], f64),
+        e: (&[f64], &[f64], &[f64]),
         scale: [f64; 3],
-    ) -> [f64; 3] {
-        let lo: Vec<f64> = lo.iter().zip(e).map(|(a, b)| a + b).collect();
-        let hi: Vec<f64> = e.iter().zip(hi).map(|(a, b)| a - b).collect();
-        [
-            self.norm(w, e, scale[0]),
-            self.norm(w, &lo, scale[1]),
-            self.norm(w, &hi, scale[2]),
-        ]
-    }
+    ) -> [f64; 3];
 }
 
 /// How the first step size is chosen.
@@ -173,8 +165,9 @@ pub struct Bdf {
     /// The order and step-size factor chosen after the last step, applied before the next
     /// (so the last step's interpolant stays valid in between).
     pending: Option<(usize, f64)>,
-    /// Tolerances of the state and of each sensitivity, fixed for a step.
-    tol: Vec<Vec<f64>>,
+    /// The state's error weights, fixed for a step (the sensitivities' are formed in their
+    /// norms, from the sensitivities at the step's start).
+    tol: Vec<f64>,
     pub stats: Stats,
     /// The state's derivative at the current point (the BDF's own, `(psi + d) / c`).
     slope: Vec<f64>,
@@ -235,7 +228,7 @@ impl Bdf {
             k: Coefficients::new(),
             newton_tol: (10.0 * f64::EPSILON / rtol).max(0.03f64.min(rtol.sqrt())),
             pending: None,
-            tol: vec![Vec::new(); 1 + p],
+            tol: Vec::new(),
             stats: Stats::default(),
             slope: vec![0.0; n],
             pred: vec![0.0; len],
@@ -259,7 +252,7 @@ impl Bdf {
             FirstStep::Given(h) => h,
             FirstStep::Auto { span } => {
                 // The slope's size against the tolerance: a first order step of error 0.01.
-                let d1 = ode.norm(&b.tol[0], &slope[..n], 1.0);
+                let d1 = ode.norm(&b.tol, &slope[..n], 1.0);
                 let h = if d1 < 1e-10 { 1e-6 * span } else { 0.01 / d1 };
                 h.clamp(1e-12 * span, 1e-3 * span)
             }
@@ -318,13 +311,7 @@ impl Bdf {
     }
 
     fn set_tolerances<O: Ode>(&mut self, ode: &O) {
-        let n = self.n;
-        let cur = &self.d[0];
-        ode.weights(&cur[..n], &mut self.tol[0]);
-        for k in 0..self.p {
-            let b = ode.param_scale(k);
-            ode.sens_weights(&cur[n * (1 + k)..n * (2 + k)], b, &mut self.tol[1 + k]);
-        }
+        ode.weights(&self.d[0][..self.n], &mut self.tol);
     }
 
     pub fn order(&self) -> usize {
@@ -537,7 +524,7 @@ impl Bdf {
             }
             ode.solve(&mut w.r);
             self.stats.solves += 1;
-            let dy_norm = ode.norm(&self.tol[0], &w.r, 1.0);
+            let dy_norm = ode.norm(&self.tol, &w.r, 1.0);
             let rate = old.map(|o| dy_norm / o);
             if let Some(rate) = rate {
                 let left = (NEWTON_MAXITER - k) as i32;
@@ -601,19 +588,24 @@ impl Bdf {
         let f = if b == 0 { 1.0 } else { ode.param_scale(b - 1) };
         let r = n * b..n * (b + 1);
         let e = &self.dvec[r.clone()];
+        let s = (&self.d[0][r.clone()], f);
         let ec = &self.k.error_const;
         if !ahead {
-            return [ode.norm(&self.tol[b], e, f * ec[order]), f64::NAN, f64::NAN];
+            let norm = match b {
+                0 => ode.norm(&self.tol, e, ec[order]),
+                _ => ode.sens_norm(s, e, f * ec[order]),
+            };
+            return [norm, f64::NAN, f64::NAN];
         }
         let lo = &self.d[order][r.clone()];
         let hi = &self.d[order + 1][r];
         // Order 1 has no order below; its estimate is computed and not used.
         let below = ec[order.max(2) - 1];
-        ode.norms3(
-            &self.tol[b],
-            (e, lo, hi),
-            [f * ec[order], f * below, f * ec[order + 1]],
-        )
+        let scale = [f * ec[order], f * below, f * ec[order + 1]];
+        match b {
+            0 => ode.norms3(&self.tol, (e, lo, hi), scale),
+            _ => ode.sens_norms3(s, (e, lo, hi), scale),
+        }
     }
 
     /// After an accepted step: the next order and step size (scipy's rule), once the step size

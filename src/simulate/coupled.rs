@@ -17,7 +17,7 @@ use super::carrier::{self, Carriers};
 use super::linear::Singular;
 use super::newton::{Linearization, Reduced};
 use super::supply;
-use super::tolerance::{self, ElementForces, Layout, Scales};
+use super::tolerance::{self, ElementForces, Layout, Scales, Weights};
 use crate::ad::Dual;
 use crate::assemble::loads::Loads;
 use crate::assemble::motor::{motor_matrices, MotorMatrices};
@@ -164,6 +164,8 @@ pub struct Coupled {
     pub sens: Vec<DesignId>,
     scale_b: Vec<f64>,
     pub scales: Scales,
+    /// The absolute part of each state component's tolerance.
+    floors: Vec<f64>,
     forces: ElementForces,
     pub(super) newton: Reduced,
     pub(super) linear: Linearization,
@@ -249,6 +251,7 @@ impl Coupled {
             carriers,
             sens,
             scale_b,
+            floors: tolerance::floors(&scales, Layout { ne, n }),
             scales,
             forces: ElementForces::new(sys),
             newton: Reduced::default(),
@@ -257,6 +260,16 @@ impl Coupled {
         };
         c.newton = Reduced::new(&c);
         Ok(c)
+    }
+
+    /// The weights of a sensitivity near `s`, scaled by its parameter's `b`.
+    fn sens_weights<'a>(&'a self, s: &'a [f64], b: f64) -> Weights<'a> {
+        Weights::Sensitivity {
+            scales: &self.scales,
+            floors: &self.floors,
+            y: s,
+            scale: b,
+        }
     }
 
     fn layout(&self) -> Layout {
@@ -522,19 +535,40 @@ impl Ode for Coupled {
     }
 
     fn weights(&self, y: &[f64], w: &mut Vec<f64>) {
-        tolerance::weights(&self.scales, self.layout(), &self.forces, (y, 1.0), true, w);
-    }
-
-    fn sens_weights(&self, s: &[f64], scale: f64, w: &mut Vec<f64>) {
         let (l, f) = (self.layout(), &self.forces);
-        tolerance::weights(&self.scales, l, f, (s, scale), false, w);
+        tolerance::weights(&self.scales, l, f, &self.floors, y, w);
     }
 
     fn norm(&self, w: &[f64], e: &[f64], scale: f64) -> f64 {
-        tolerance::norm(self.layout(), &self.forces, w, e, scale)
+        tolerance::norm(self.layout(), &self.forces, Weights::Given(w), e, scale)
+    }
+
+    fn sens_norm(&self, (s, b): (&[f64], f64), e: &[f64], scale: f64) -> f64 {
+        tolerance::norm(
+            self.layout(),
+            &self.forces,
+            self.sens_weights(s, b),
+            e,
+            scale,
+        )
+    }
+
+    fn sens_norms3(
+        &self,
+        (s, b): (&[f64], f64),
+        e: (&[f64], &[f64], &[f64]),
+        scale: [f64; 3],
+    ) -> [f64; 3] {
+        tolerance::norms3(
+            self.layout(),
+            &self.forces,
+            self.sens_weights(s, b),
+            e,
+            scale,
+        )
     }
 
     fn norms3(&self, w: &[f64], e: (&[f64], &[f64], &[f64]), scale: [f64; 3]) -> [f64; 3] {
-        tolerance::norms3(self.layout(), &self.forces, w, e, scale)
+        tolerance::norms3(self.layout(), &self.forces, Weights::Given(w), e, scale)
     }
 }

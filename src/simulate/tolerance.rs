@@ -169,33 +169,39 @@ impl ElementForces {
     /// Calls `f(element, largest |K_e x| component, largest |K_e| |x| component)` for each
     /// element in order; `bound` false skips the second (passed as 0).
     fn each(&self, x: impl Fn(usize) -> f64, bound: bool, mut f: impl FnMut(usize, f64, f64)) {
-        if let Some(pairs) = &self.pairs {
-            // A padding entry adds an exact zero, so the sums are those of the rows below.
-            for (e, p) in pairs.iter().enumerate() {
-                let (a, b) = (p.vals[0] * x(p.cols[0]), p.vals[1] * x(p.cols[1]));
-                let m = 0.0f64.max((a + b).abs());
-                f(e, m, if bound { a.abs() + b.abs() } else { 0.0 });
-            }
-            return;
-        }
-        for (e, w) in self.elem_ptr.windows(2).enumerate() {
-            let (mut m, mut b) = (0.0f64, 0.0f64);
-            for r in w[0]..w[1] {
-                let span = self.row_ptr[r]..self.row_ptr[r + 1];
-                let (cols, vals) = (&self.cols[span.clone()], &self.vals[span]);
-                let (mut v, mut a) = (0.0, 0.0);
-                for (&j, &k) in cols.iter().zip(vals) {
-                    let p = k * x(j);
-                    v += p;
-                    a += p.abs();
-                }
-                m = m.max(v.abs());
-                if bound {
-                    b = b.max(a);
-                }
-            }
+        for e in 0..self.len() {
+            let (m, b) = self.element(e, &x, bound);
             f(e, m, b);
         }
+    }
+
+    /// Element `e`'s largest `|K_e x|` component and, when `bound`, its largest `|K_e| |x|`
+    /// component (0 otherwise).
+    #[inline(always)]
+    fn element(&self, e: usize, x: &impl Fn(usize) -> f64, bound: bool) -> (f64, f64) {
+        if let Some(pairs) = &self.pairs {
+            // A padding entry adds an exact zero, so the sums are those of the rows below.
+            let p = &pairs[e];
+            let (a, b) = (p.vals[0] * x(p.cols[0]), p.vals[1] * x(p.cols[1]));
+            let m = 0.0f64.max((a + b).abs());
+            return (m, if bound { a.abs() + b.abs() } else { 0.0 });
+        }
+        let (mut m, mut b) = (0.0f64, 0.0f64);
+        for r in self.elem_ptr[e]..self.elem_ptr[e + 1] {
+            let span = self.row_ptr[r]..self.row_ptr[r + 1];
+            let (cols, vals) = (&self.cols[span.clone()], &self.vals[span]);
+            let (mut v, mut a) = (0.0, 0.0);
+            for (&j, &k) in cols.iter().zip(vals) {
+                let p = k * x(j);
+                v += p;
+                a += p.abs();
+            }
+            m = m.max(v.abs());
+            if bound {
+                b = b.max(a);
+            }
+        }
+        (m, b)
     }
 }
 
@@ -206,36 +212,38 @@ pub struct Layout {
     pub n: usize,
 }
 
-/// Error weights (inverse tolerances) for a state near `scale y`: one per state component,
-/// then one per element force.
-///
-/// `round_off` adds the force floor of absolute coordinates; sensitivities, which are solved
-/// directly rather than iterated, do without.
+/// The absolute part of each state component's tolerance, `atol` times its kind's
+/// reference magnitude.
+pub fn floors(s: &Scales, l: Layout) -> Vec<f64> {
+    let (iq, iv) = (l.ne, l.ne + l.n);
+    let mut f = vec![s.atol * s.speed; iv + l.n];
+    f[..iq].fill(s.atol * s.current);
+    f[iq..iv].fill(s.atol);
+    f
+}
+
+/// Error weights (inverse tolerances) for a state near `y`: one per state component, then
+/// one per element force, whose floor includes the round-off of the absolute coordinates.
 pub fn weights(
     s: &Scales,
     l: Layout,
     forces: &ElementForces,
-    (y, scale): (&[f64], f64),
-    round_off: bool,
+    floors: &[f64],
+    y: &[f64],
     tol: &mut Vec<f64>,
 ) {
-    let (iq, iv) = (l.ne, l.ne + l.n);
     tol.resize(y.len() + forces.len(), 0.0);
     let (states, elements) = tol.split_at_mut(y.len());
-    // Straight loops over each kind, so that they vectorize.
-    for (range, reference) in [(0..iq, s.current), (iq..iv, 1.0), (iv..y.len(), s.speed)] {
-        let floor = s.atol * reference;
-        for (w, v) in states[range.clone()].iter_mut().zip(&y[range]) {
-            *w = 1.0 / (s.rtol * (scale * v).abs() + floor);
-        }
+    for ((w, v), f) in states.iter_mut().zip(y).zip(floors) {
+        *w = state_weight(s.rtol, 1.0, *v, *f);
     }
     // The tolerances first, the divisions after: a division per element in the loop over
     // the elements' rows waited on each one in turn.
-    let q = &y[iq..iv];
+    let q = &y[l.ne..l.ne + l.n];
     let floor = s.atol * s.force;
     forces.each(
-        |j| scale * q[j],
-        round_off,
+        |j| q[j],
+        true,
         |e, f, bound| elements[e] = s.rtol * f + floor + 100.0 * f64::EPSILON * bound,
     );
     for w in elements.iter_mut() {
@@ -243,16 +251,31 @@ pub fn weights(
     }
 }
 
+/// The weight of a state component near `scale v`.
+#[inline(always)]
+fn state_weight(rtol: f64, scale: f64, v: f64, floor: f64) -> f64 {
+    1.0 / (rtol * (scale * v).abs() + floor)
+}
+
+/// Where a norm's weights come from.
+#[derive(Clone, Copy)]
+pub enum Weights<'a> {
+    /// Stored by [`weights`].
+    Given(&'a [f64]),
+    /// Formed on the fly for a sensitivity near `scale y`, without the round-off floor (it is
+    /// solved directly, not iterated). A sensitivity's weights serve one error test each, so
+    /// storing them cost a pass over the stacked vector to write them and one to read them.
+    Sensitivity {
+        scales: &'a Scales,
+        floors: &'a [f64],
+        y: &'a [f64],
+        scale: f64,
+    },
+}
+
 /// The RMS of `scale e` weighted by `w`, element forces included.
-pub fn norm(l: Layout, forces: &ElementForces, w: &[f64], e: &[f64], scale: f64) -> f64 {
-    let x = |i: usize| [e[i]];
-    norms(
-        l,
-        forces,
-        w,
-        (sum_of_squares(&w[..e.len()], [e], |[a]| [a]), x),
-        [scale],
-    )[0]
+pub fn norm(l: Layout, forces: &ElementForces, w: Weights, e: &[f64], scale: f64) -> f64 {
+    norms(l, forces, w, [e], |[a]| [a], [scale])[0]
 }
 
 /// The norms of `e`, `e + lo` and `e - hi` (the sums formed as the integrator forms them),
@@ -260,61 +283,156 @@ pub fn norm(l: Layout, forces: &ElementForces, w: &[f64], e: &[f64], scale: f64)
 pub fn norms3(
     l: Layout,
     forces: &ElementForces,
-    w: &[f64],
+    w: Weights,
     (e, lo, hi): (&[f64], &[f64], &[f64]),
     scale: [f64; 3],
 ) -> [f64; 3] {
     let (lo, hi) = (&lo[..e.len()], &hi[..e.len()]);
     let combine = |[e, lo, hi]: [f64; 3]| [e, lo + e, e - hi];
-    let states = sum_of_squares(&w[..e.len()], [e, lo, hi], combine);
-    let x = |i: usize| combine([e[i], lo[i], hi[i]]);
-    norms(l, forces, w, (states, x), scale)
+    norms(l, forces, w, [e, lo, hi], combine, scale)
 }
 
-/// The norms of `K` vectors of length `len = states.len()` from the sums of squares of their
-/// weighted state components and their components `x(i)`: the RMS of `scale_k x_k`
-/// weighted by `w`, element forces included.
-fn norms<const K: usize>(
+/// The norms of the `K` vectors that `combine` forms from the components of `xs`: the RMS of
+/// `scale_k x_k` weighted by `w`, element forces included.
+fn norms<const S: usize, const K: usize>(
     l: Layout,
     forces: &ElementForces,
-    w: &[f64],
-    (states, x): ([f64; K], impl Fn(usize) -> [f64; K]),
+    w: Weights,
+    xs: [&[f64]; S],
+    combine: impl Fn([f64; S]) -> [f64; K] + Copy,
     scale: [f64; K],
 ) -> [f64; K] {
-    let len = w.len() - forces.len();
-    let mut sum = states;
-    let mut fsum = [0.0; K];
-    forces.each_of(
-        |j| x(l.ne + j),
-        |k, f| {
-            for (s, f) in fsum.iter_mut().zip(f) {
-                *s += (f * w[len + k]).powi(2);
-            }
-        },
-    );
+    let len = xs[0].len();
+    let x = |i: usize| combine(std::array::from_fn(|s| xs[s][i]));
+    let (states, elements) = match w {
+        Weights::Given(w) => {
+            let states = sum_of_squares([&w[..len]], |[w]| w, xs, combine);
+            (
+                states,
+                element_sums(l, forces, ElementWeights::Given(&w[len..]), x),
+            )
+        }
+        Weights::Sensitivity {
+            scales,
+            floors,
+            y,
+            scale,
+        } => {
+            let weight = |[v, f]: [f64; 2]| state_weight(scales.rtol, scale, v, f);
+            let states = sum_of_squares([&y[..len], &floors[..len]], weight, xs, combine);
+            let weights = ElementWeights::Forces {
+                q: &y[l.ne..l.ne + l.n],
+                scale,
+                rtol: scales.rtol,
+                floor: scales.atol * scales.force,
+            };
+            (states, element_sums(l, forces, weights, x))
+        }
+    };
     let count = (len + forces.len()) as f64;
-    for ((s, f), c) in sum.iter_mut().zip(fsum).zip(scale) {
+    let mut sum = states;
+    for ((s, f), c) in sum.iter_mut().zip(elements).zip(scale) {
         *s += f;
         *s = c.abs() * (*s / count).sqrt();
     }
     sum
 }
 
+/// Where the element forces' weights come from.
+enum ElementWeights<'a> {
+    Given(&'a [f64]),
+    /// `1 / (rtol f_e(scale q) + floor)`.
+    Forces {
+        q: &'a [f64],
+        scale: f64,
+        rtol: f64,
+        floor: f64,
+    },
+}
+
+/// `sum (f_e(x_k) w_e)^2` over the elements for the `K` vectors whose components `x(i)`
+/// gives. Written out for the pairs of a torsional drive, where a call per element would
+/// cost more than its arithmetic.
+fn element_sums<const K: usize>(
+    l: Layout,
+    forces: &ElementForces,
+    w: ElementWeights,
+    x: impl Fn(usize) -> [f64; K],
+) -> [f64; K] {
+    let mut sum = [0.0; K];
+    let mut add = |f: [f64; K], w: f64| {
+        for (s, f) in sum.iter_mut().zip(f) {
+            *s += (f * w).powi(2);
+        }
+    };
+    let force = |q: &[f64], scale: f64, e: usize| {
+        let (f, _) = forces.element(e, &|j| scale * q[j], false);
+        f
+    };
+    let Some(pairs) = &forces.pairs else {
+        forces.each_of(
+            |j| x(l.ne + j),
+            |k, f| match w {
+                ElementWeights::Given(w) => add(f, w[k]),
+                ElementWeights::Forces {
+                    q,
+                    scale,
+                    rtol,
+                    floor,
+                } => add(f, 1.0 / (rtol * force(q, scale, k) + floor)),
+            },
+        );
+        return sum;
+    };
+    let of = |p: &Pair| -> [f64; K] {
+        let (a, b) = (x(l.ne + p.cols[0]), x(l.ne + p.cols[1]));
+        std::array::from_fn(|m| 0.0f64.max((p.vals[0] * a[m] + p.vals[1] * b[m]).abs()))
+    };
+    match w {
+        ElementWeights::Given(w) => {
+            for (p, w) in pairs.iter().zip(w) {
+                add(of(p), *w);
+            }
+        }
+        ElementWeights::Forces {
+            q,
+            scale,
+            rtol,
+            floor,
+        } => {
+            for p in pairs {
+                // As [`ElementForces::element`] forms it.
+                let (a, b) = (
+                    p.vals[0] * (scale * q[p.cols[0]]),
+                    p.vals[1] * (scale * q[p.cols[1]]),
+                );
+                let f = 0.0f64.max((a + b).abs());
+                add(of(p), 1.0 / (rtol * f + floor));
+            }
+        }
+    }
+    sum
+}
+
 /// `sum (x_i w_i)^2` for the `K` vectors that `combine` forms from the components of `xs`,
-/// with four partial sums, which lets the loop vectorize.
-fn sum_of_squares<const S: usize, const K: usize>(
-    w: &[f64],
+/// `w_i = weight(ws_i)`, with four partial sums, which lets the loop vectorize.
+fn sum_of_squares<const W: usize, const S: usize, const K: usize>(
+    ws: [&[f64]; W],
+    weight: impl Fn([f64; W]) -> f64,
     xs: [&[f64]; S],
     combine: impl Fn([f64; S]) -> [f64; K],
 ) -> [f64; K] {
-    let len = w.len();
+    let len = xs[0].len();
     let body = len - len % 4;
     let mut acc = [[0.0f64; 4]; K];
-    let mut chunks = xs.map(|x| x[..body].chunks_exact(4));
-    for wc in w[..body].chunks_exact(4) {
-        let xc: [&[f64]; S] = std::array::from_fn(|s| chunks[s].next().expect("as long as w"));
-        for (k, wk) in wc.iter().enumerate() {
-            let v = combine(std::array::from_fn(|s| xc[s][k]));
+    let mut xc = xs.map(|x| x[..body].chunks_exact(4));
+    let mut wc = ws.map(|w| w[..body].chunks_exact(4));
+    for _ in 0..body / 4 {
+        let x: [&[f64]; S] = std::array::from_fn(|s| xc[s].next().expect("body / 4 chunks"));
+        let w: [&[f64]; W] = std::array::from_fn(|s| wc[s].next().expect("body / 4 chunks"));
+        for k in 0..4 {
+            let wk = weight(std::array::from_fn(|s| w[s][k]));
+            let v = combine(std::array::from_fn(|s| x[s][k]));
             for (a, v) in acc.iter_mut().zip(v) {
                 let y = v * wk;
                 a[k] += y * y;
@@ -322,7 +440,8 @@ fn sum_of_squares<const S: usize, const K: usize>(
         }
     }
     let mut tail = [0.0f64; K];
-    for (i, wi) in w.iter().enumerate().skip(body) {
+    for i in body..len {
+        let wi = weight(std::array::from_fn(|s| ws[s][i]));
         let v = combine(std::array::from_fn(|s| xs[s][i]));
         for (t, v) in tail.iter_mut().zip(v) {
             *t += (v * wi) * (v * wi);

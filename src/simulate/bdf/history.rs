@@ -73,11 +73,7 @@ pub fn accept(d: &mut [Vec<f64>], order: usize, dvec: &[f64], next: Prediction) 
     }
 }
 
-fn accept_n<const O: usize>(
-    r: &mut [&mut [f64]; MAX_ORDER + 3],
-    dvec: &[f64],
-    out: Prediction,
-) {
+fn accept_n<const O: usize>(r: &mut [&mut [f64]; MAX_ORDER + 3], dvec: &[f64], out: Prediction) {
     let len = dvec.len();
     let (low, high) = r.split_at_mut(O + 1);
     let (first, hist) = low.split_first_mut().expect("O + 1 rows");
