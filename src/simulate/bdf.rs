@@ -172,12 +172,21 @@ pub struct Bdf {
     /// The state's derivative at the current point (the BDF's own, `(psi + d) / c`).
     slope: Vec<f64>,
     pred: Vec<f64>,
+    /// The history part of the derivative for the state, the predictor minus it for each
+    /// sensitivity (see [`history::Prediction`]).
     psi: Vec<f64>,
     /// Whether `pred` and `psi` are the predictor of the history as it stands, at the current
     /// order (the passes that change the history form it).
     predicted: bool,
     dvec: Vec<f64>,
     work: Work,
+}
+
+/// Whether every component is finite, without an exit per component, so that the test
+/// vectorizes (the exit per component made it a scalar loop of a few percent of the run).
+fn all_finite(x: &[f64]) -> bool {
+    x.chunks(256)
+        .all(|c| c.iter().fold(true, |ok, v| ok & v.is_finite()))
 }
 
 fn axpy(a: f64, x: &[f64], y: &mut [f64]) {
@@ -344,6 +353,7 @@ impl Bdf {
         let g = self.history_weights(order);
         let next = history::Prediction {
             g: &g,
+            state: self.n,
             pred: &mut self.pred,
             psi: &mut self.psi,
         };
@@ -416,6 +426,7 @@ impl Bdf {
                 let g = self.history_weights(order);
                 let out = history::Prediction {
                     g: &g,
+                    state: self.n,
                     pred: &mut self.pred,
                     psi: &mut self.psi,
                 };
@@ -492,6 +503,7 @@ impl Bdf {
             let g = self.history_weights(order);
             let next = history::Prediction {
                 g: &g,
+                state: self.n,
                 pred: &mut self.pred,
                 psi: &mut self.psi,
             };
@@ -512,7 +524,7 @@ impl Bdf {
         for k in 0..NEWTON_MAXITER {
             ode.rhs(t, &w.y, &mut w.f);
             self.stats.rhs_evaluations += 1;
-            if w.f.iter().any(|v| !v.is_finite()) {
+            if !all_finite(&w.f) {
                 return None;
             }
             for i in 0..n {
@@ -543,7 +555,8 @@ impl Bdf {
     }
 
     /// Solves every sensitivity on the Newton matrix factored at the new state (one solve
-    /// with all right-hand sides): `N s_k = B (s_pred - psi_s) + c f_k - B_k z`. Fills the
+    /// with all right-hand sides): `N s_k = B (s_pred - psi_s) + c f_k - B_k z`, with
+    /// `s_pred - psi_s` stored in `psi`. Fills the
     /// sensitivity parts of `dvec`.
     fn sensitivities<O: Ode>(
         &mut self,
@@ -558,16 +571,13 @@ impl Bdf {
         let w = &mut self.work;
         for (k, rhs) in all.chunks_exact_mut(n).enumerate() {
             let r = n * (1 + k)..n * (2 + k);
-            for (i, g) in r.enumerate() {
-                w.w[i] = self.pred[g] - self.psi[g];
-            }
-            ode.mass(y, &w.w, rhs);
+            ode.mass(y, &self.psi[r], rhs);
             ode.sens_rhs(k, t, y, z, c, &mut w.r);
             axpy(1.0, &w.r, rhs);
         }
         ode.solve(&mut all);
         self.stats.solves += self.p;
-        if all.iter().any(|v| !v.is_finite()) {
+        if !all_finite(&all) {
             return Err(Failure::NotFinite { t });
         }
         for (k, s) in all.chunks_exact(n).enumerate() {

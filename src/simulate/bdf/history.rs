@@ -17,11 +17,21 @@ fn rows(d: &mut [Vec<f64>]) -> [&mut [f64]; MAX_ORDER + 3] {
 }
 
 /// Where the fused passes leave the next step's predictor `sum_{j <= order} D_j` and the
-/// history part of its derivative `sum_{1 <= j <= order} g_j D_j`.
+/// history part of its derivative `psi = sum_{1 <= j <= order} g_j D_j`: `psi` itself for
+/// the first `state` components, `pred - psi` after them (the sensitivities' equations use
+/// only that difference, and forming it here saves a pass per sensitivity).
 pub struct Prediction<'a> {
     pub g: &'a [f64],
+    pub state: usize,
     pub pred: &'a mut [f64],
     pub psi: &'a mut [f64],
+}
+
+/// Stores component `i` of the predictor and of the history part as [`Prediction`] says.
+#[inline(always)]
+fn store(pred: &mut [f64], psi: &mut [f64], i: usize, difference: bool, (p, s): (f64, f64)) {
+    pred[i] = p;
+    psi[i] = if difference { p - s } else { s };
 }
 
 /// The predictor alone, for a history no fused pass has written.
@@ -41,10 +51,11 @@ fn predict_n<const O: usize>(r: &[&mut [f64]], out: Prediction) {
     let first: &[f64] = &r[0][..len];
     let hist: [&[f64]; O] = std::array::from_fn(|j| &r[j + 1][..len]);
     let g: [f64; O] = std::array::from_fn(|j| out.g[j + 1]);
-    for i in 0..len {
-        let (p, s) = predicted(first[i], std::array::from_fn(|j| hist[j][i]), &g);
-        out.pred[i] = p;
-        out.psi[i] = s;
+    for (range, difference) in [(0..out.state, false), (out.state..len, true)] {
+        for i in range {
+            let v = predicted(first[i], std::array::from_fn(|j| hist[j][i]), &g);
+            store(out.pred, out.psi, i, difference, v);
+        }
     }
 }
 
@@ -86,16 +97,20 @@ fn accept_n<const O: usize>(r: &mut [&mut [f64]; MAX_ORDER + 3], dvec: &[f64], o
     let (next, above) = (&mut next[0][..len], &mut above[0][..len]);
     let g: [f64; O] = std::array::from_fn(|j| out.g[j + 1]);
     let (pred, psi) = (&mut out.pred[..len], &mut out.psi[..len]);
-    for (i, &v) in dvec.iter().enumerate() {
-        above[i] = v - next[i];
-        next[i] = v;
-        let mut carry = v;
-        for row in hist.iter_mut().rev() {
-            row[i] += carry;
-            carry = row[i];
+    for (range, difference) in [(0..out.state, false), (out.state..len, true)] {
+        for i in range {
+            let v = dvec[i];
+            above[i] = v - next[i];
+            next[i] = v;
+            let mut carry = v;
+            for row in hist.iter_mut().rev() {
+                row[i] += carry;
+                carry = row[i];
+            }
+            first[i] += carry;
+            let v = predicted(first[i], std::array::from_fn(|j| hist[j][i]), &g);
+            store(pred, psi, i, difference, v);
         }
-        first[i] += carry;
-        (pred[i], psi[i]) = predicted(first[i], std::array::from_fn(|j| hist[j][i]), &g);
     }
 }
 
@@ -130,17 +145,20 @@ fn change_n<const O: usize, const R: usize>(
     let mut rows: [&mut [f64]; R] = std::array::from_fn(|_| &mut it.next().expect("R rows")[..len]);
     let g: [f64; O] = std::array::from_fn(|j| out.g[j + 1]);
     let (pred, psi) = (&mut out.pred[..len], &mut out.psi[..len]);
-    for i in 0..len {
-        let old: [f64; R] = std::array::from_fn(|k| rows[k][i]);
-        let mut new = [0.0; R];
-        for (j, (row, n)) in rows.iter_mut().zip(&mut new).enumerate() {
-            let mut v = 0.0;
-            for (k, o) in old.iter().enumerate() {
-                v += ru[k][j] * o;
+    for (range, difference) in [(0..out.state, false), (out.state..len, true)] {
+        for i in range {
+            let old: [f64; R] = std::array::from_fn(|k| rows[k][i]);
+            let mut new = [0.0; R];
+            for (j, (row, n)) in rows.iter_mut().zip(&mut new).enumerate() {
+                let mut v = 0.0;
+                for (k, o) in old.iter().enumerate() {
+                    v += ru[k][j] * o;
+                }
+                row[i] = v;
+                *n = v;
             }
-            row[i] = v;
-            *n = v;
+            let v = predicted(new[0], std::array::from_fn(|j| new[j + 1]), &g);
+            store(pred, psi, i, difference, v);
         }
-        (pred[i], psi[i]) = predicted(new[0], std::array::from_fn(|j| new[j + 1]), &g);
     }
 }
