@@ -3,7 +3,8 @@
 //! Environment: `UNTIL` (end time, s), `ONLY` (one design variable instead of the first P),
 //! `TIGHT` (rtol 1e-10, atol 1e-12: a reference for accuracy), `REF` (the peers'
 //! `reference_fd_N{N}.json`: prints the error of the peak sensitivities against it) and
-//! `TABLE` (with `REF`: prints each relative peak sensitivity).
+//! `TABLE` (with `REF`: prints each relative peak sensitivity) and `RTOL` (another rtol: a
+//! change of 1e-12 relative shows how far the step count moves with rounding alone).
 use drivec::model::{Analysis, DesignId};
 use drivec::simulate::{simulate, Settings};
 
@@ -45,7 +46,10 @@ fn main() {
     let tight = std::env::var("TIGHT").is_ok();
     let settings = Settings {
         sensitivities: Some(ids.clone()),
-        rtol: tight.then_some(1e-10),
+        rtol: match std::env::var("RTOL") {
+            Ok(r) => Some(r.parse().expect("RTOL a number")),
+            Err(_) => tight.then_some(1e-10),
+        },
         atol: tight.then_some(1e-12),
     };
     let t = std::time::Instant::now();

@@ -543,7 +543,8 @@ fn newton_matrix_matches_differences_of_the_residual() {
     }
 }
 
-/// With sensitivities, a model too large for the dense LU takes the bordered solve, whose
+/// With sensitivities, a model whose border (currents and the coordinates they touch) is at
+/// most half its unknowns takes the bordered solve, from the 18 unknowns of chain(8) up, whose
 /// interior goes to the band LU when it is narrow: the torsional chain's is tridiagonal, and a
 /// planar chain (lateral springs, masses and the mesh's line of action) gives a wider band.
 /// At two states with the same `c`, the second reusing the interior's factorization, the
@@ -565,7 +566,8 @@ fn bordered_solve_inverts_the_newton_matrix() {
         })
         .collect::<Vec<_>>()
         .join("\n");
-    for text in [drivec::generate::chain(64), planar] {
+    let small = drivec::generate::chain(8);
+    for text in [small, drivec::generate::chain(64), planar] {
         let m = model(&text);
         let sys = assemble::assemble(&m, m.dofs).unwrap();
         let sens = (0..m.designs.len()).map(DesignId).collect();

@@ -152,9 +152,11 @@ impl Bordered {
         let border: Vec<usize> = (0..size).filter(|&k| in_border[k]).collect();
         let interior: Vec<usize> = (0..size).filter(|&k| !in_border[k]).collect();
         let nb = border.len();
-        // The interior's LU must be sparse-sized for the split to save anything, and the
-        // border small enough that S's dense LU and the products with X stay cheap.
-        if size <= DENSE_MAX || nb > DENSE_MAX || 4 * nb > size {
+        // The border must be small enough that S's dense LU and the products with X stay
+        // cheap, and at most half the unknowns. Small systems gain too: at N = 8 (18
+        // unknowns, border 7) the split took 15 % off the run with 10 sensitivities against
+        // a dense LU of the whole matrix at every refactorization.
+        if nb > DENSE_MAX || 2 * nb > size {
             return None;
         }
         let mut place = vec![Place::Interior(0); size];
