@@ -360,6 +360,34 @@ fn solver_statistics_are_pinned() {
     assert_eq!(text, want, "solver statistics changed (BLESS=1 to accept)");
 }
 
+/// At rtol 1e-10 the round-off of elastic forces formed from absolute angles (hundreds of
+/// radians turned, micro-radians of twist) sits near the tolerances: the integrator must
+/// still reach the end, without Newton failing step after step. Before the round-off floors
+/// the N = 8 run with its sensitivities collapsed its step size at t = 1.03 s, and the N = 64
+/// run without them took 855k steps, failing Newton at 716k of them.
+#[test]
+fn tight_tolerances_reach_the_end() {
+    let tight = |sens: Vec<DesignId>| Settings {
+        sensitivities: Some(sens),
+        rtol: Some(1e-10),
+        atol: Some(1e-12),
+    };
+    let m8 = model(&std::fs::read_to_string("examples/chain_8.drive").unwrap());
+    let sim8 = first_simulation(&m8).clone();
+    let m64 = model(&drivec::generate::chain(64));
+    let sim64 = first_simulation(&m64).clone();
+    for (m, sim, sens) in [
+        (&m8, &sim8, sim8.sensitivities.clone()),
+        (&m64, &sim64, vec![]),
+    ] {
+        let run = simulate::simulate(m, sim, &tight(sens.clone())).unwrap();
+        let st = run.stats;
+        eprintln!("rtol 1e-10, {} sensitivities: {st:?}", sens.len());
+        assert!(st.steps < 100_000, "{st:?}");
+        assert!(st.newton_failures * 100 < st.steps, "{st:?}");
+    }
+}
+
 /// A planetary stage driven by a motor on the sun, in the planar DOF set, where the planets'
 /// positions turn with the carrier (K, C and M depend on the carrier angle). One planet, so
 /// that the sun and carrier bearings carry the rotating mesh forces (a balanced set would

@@ -182,6 +182,18 @@ pub struct Bdf {
     work: Work,
 }
 
+/// How far below the error test's tolerance the Newton iteration converges: scipy's
+/// `max(10 eps / rtol, min(0.03, sqrt(rtol)))`, but never below 1e-3. Below rtol 1e-6 scipy's
+/// rule asks for corrections the round-off of the elastic forces of absolute angles, over
+/// small inertias, does not allow: at rtol 1e-10 (N = 64) Newton failed at 716k of 855k
+/// steps, each failure halving the step. A thousandth of the tolerance leaves the Newton
+/// error far below the local error it serves (CVODES converges to about a tenth).
+fn newton_tol(rtol: f64) -> f64 {
+    (10.0 * f64::EPSILON / rtol)
+        .max(0.03f64.min(rtol.sqrt()))
+        .max(1e-3)
+}
+
 /// Whether every component is finite, without an exit per component, so that the test
 /// vectorizes (the exit per component made it a scalar loop of a few percent of the run).
 fn all_finite(x: &[f64]) -> bool {
@@ -235,7 +247,7 @@ impl Bdf {
             n_equal_steps: 0,
             lu_c: None,
             k: Coefficients::new(),
-            newton_tol: (10.0 * f64::EPSILON / rtol).max(0.03f64.min(rtol.sqrt())),
+            newton_tol: newton_tol(rtol),
             pending: None,
             tol: Vec::new(),
             stats: Stats::default(),

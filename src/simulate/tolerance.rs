@@ -244,11 +244,18 @@ pub fn weights(
     forces.each(
         |j| q[j],
         true,
-        |e, f, bound| elements[e] = s.rtol * f + floor + 100.0 * f64::EPSILON * bound,
+        |e, f, bound| elements[e] = element_tolerance(s.rtol, f, floor, bound),
     );
     for w in elements.iter_mut() {
         *w = 1.0 / *w;
     }
+}
+
+/// The tolerance of an element force `f` whose components sum to `bound` in size: never
+/// below the round-off of the coordinates it is formed from.
+#[inline(always)]
+fn element_tolerance(rtol: f64, f: f64, floor: f64, bound: f64) -> f64 {
+    rtol * f + floor + 100.0 * f64::EPSILON * bound
 }
 
 /// The weight of a state component near `scale v`.
@@ -262,9 +269,12 @@ fn state_weight(rtol: f64, scale: f64, v: f64, floor: f64) -> f64 {
 pub enum Weights<'a> {
     /// Stored by [`weights`].
     Given(&'a [f64]),
-    /// Formed on the fly for a sensitivity near `scale y`, without the round-off floor (it is
-    /// solved directly, not iterated). A sensitivity's weights serve one error test each, so
-    /// storing them cost a pass over the stacked vector to write them and one to read them.
+    /// Formed on the fly for a sensitivity near `scale y`. A sensitivity's weights serve one
+    /// error test each, so storing them cost a pass over the stacked vector to write them and
+    /// one to read them. Its element forces keep the round-off floor: a coordinate's
+    /// sensitivity grows with the angle turned, as the coordinate does, and without the floor
+    /// the run at rtol 1e-10 collapsed its step size on round-off (N = 8, ten sensitivities,
+    /// t = 0.49 s).
     Sensitivity {
         scales: &'a Scales,
         floors: &'a [f64],
@@ -341,7 +351,7 @@ fn norms<const S: usize, const K: usize>(
 /// Where the element forces' weights come from.
 enum ElementWeights<'a> {
     Given(&'a [f64]),
-    /// `1 / (rtol f_e(scale q) + floor)`.
+    /// The weights of the element forces of `scale q`, as [`weights`] forms them.
     Forces {
         q: &'a [f64],
         scale: f64,
@@ -365,10 +375,7 @@ fn element_sums<const K: usize>(
             *s += (f * w).powi(2);
         }
     };
-    let force = |q: &[f64], scale: f64, e: usize| {
-        let (f, _) = forces.element(e, &|j| scale * q[j], false);
-        f
-    };
+    let force = |q: &[f64], scale: f64, e: usize| forces.element(e, &|j| scale * q[j], true);
     let Some(pairs) = &forces.pairs else {
         forces.each_of(
             |j| x(l.ne + j),
@@ -379,7 +386,10 @@ fn element_sums<const K: usize>(
                     scale,
                     rtol,
                     floor,
-                } => add(f, 1.0 / (rtol * force(q, scale, k) + floor)),
+                } => {
+                    let (f_q, bound) = force(q, scale, k);
+                    add(f, 1.0 / element_tolerance(rtol, f_q, floor, bound))
+                }
             },
         );
         return sum;
@@ -407,7 +417,10 @@ fn element_sums<const K: usize>(
                     p.vals[1] * (scale * q[p.cols[1]]),
                 );
                 let f = 0.0f64.max((a + b).abs());
-                add(of(p), 1.0 / (rtol * f + floor));
+                add(
+                    of(p),
+                    1.0 / element_tolerance(rtol, f, floor, a.abs() + b.abs()),
+                );
             }
         }
     }
