@@ -3,8 +3,9 @@
 //! Environment: `UNTIL` (end time, s), `ONLY` (one design variable instead of the first P),
 //! `TIGHT` (rtol 1e-10, atol 1e-12: a reference for accuracy), `REF` (the peers'
 //! `reference_fd_N{N}.json`: prints the error of the peak sensitivities against it) and
-//! `TABLE` (with `REF`: prints each relative peak sensitivity) and `RTOL` (another rtol: a
-//! change of 1e-12 relative shows how far the step count moves with rounding alone).
+//! `TABLE` (with `REF`: prints each relative peak sensitivity), `RTOL` (another rtol: a
+//! change of 1e-12 relative shows how far the step count moves with rounding alone) and
+//! `ATOL`.
 use drivec::model::{Analysis, DesignId};
 use drivec::simulate::{simulate, Settings};
 
@@ -50,7 +51,10 @@ fn main() {
             Ok(r) => Some(r.parse().expect("RTOL a number")),
             Err(_) => tight.then_some(1e-10),
         },
-        atol: tight.then_some(1e-12),
+        atol: match std::env::var("ATOL") {
+            Ok(a) => Some(a.parse().expect("ATOL a number")),
+            Err(_) => tight.then_some(1e-12),
+        },
     };
     let t = std::time::Instant::now();
     let run = simulate(&m, &sim, &settings).expect("simulates");
