@@ -330,8 +330,13 @@ pub fn torque_gradient_into(mx: &MotorMatrices, i: &[f64], g: &mut [f64]) {
     g[1] += f * imx;
 }
 
-/// Reference magnitudes for `atol`: the locked-rotor current and torque of the first motor
-/// (its steady state at standstill), and its synchronous speed.
+/// Reference magnitudes for `atol`, from the first motor's steady state at standstill (the
+/// locked rotor): its torque, its synchronous speed, and for currents the current error whose
+/// air-gap torque there is that torque, `T_lr / |dM_el/di|`. Currents are thus weighed by the
+/// torque their error causes, as coordinates are by the elastic forces theirs cause. (The
+/// locked-rotor current itself, 140 times larger on the peers' motor, held the currents'
+/// sensitivities so loosely that the peak-torque sensitivities were about 1.3 times less
+/// accurate than with this reference, at N = 8 and 512 and at the same step count.)
 fn reference_scales(motors: &[MotorPart], rtol: f64, atol: f64) -> Scales {
     let mut s = Scales {
         rtol,
@@ -348,8 +353,15 @@ fn reference_scales(motors: &[MotorPart], rtol: f64, atol: f64) -> Scales {
     let mut b = vec![0.0; nm];
     b[0] = at.voltage;
     if let Some(i) = solve_dense(&mut a, &mut b) {
-        s.current = (i[0] * i[0] + i[1] * i[1]).sqrt().max(1e-12);
         s.force = mp.mx.torque(&i).abs().max(1e-12);
+        let g = torque_gradient(&mp.mx, &i);
+        let g = g.iter().map(|v| v * v).sum::<f64>().sqrt();
+        s.current = if g > 0.0 {
+            s.force / g
+        } else {
+            (i[0] * i[0] + i[1] * i[1]).sqrt()
+        }
+        .max(1e-12);
     }
     s.speed = (at.omega / mp.mx.pole_pairs).max(1e-12);
     s

@@ -1,7 +1,7 @@
 //! The error test's weights. `rtol` is relative to each quantity; `atol` is relative to a
-//! reference magnitude of its kind (the motor's locked-rotor current and torque, its
-//! synchronous speed, 1 rad or 1 m for coordinates), so it is a plain number as the language
-//! says.
+//! reference magnitude of its kind (the motor's locked-rotor torque, the current error whose
+//! air-gap torque is that torque, its synchronous speed, 1 rad or 1 m for coordinates), so it
+//! is a plain number as the language says.
 //!
 //! Coordinates are also weighed by the elastic forces their error causes, element by element:
 //! a drive turns through hundreds of radians while its shafts twist by micro-radians, and a
