@@ -150,13 +150,29 @@ impl Loads {
         }
     }
 
+    /// `f(dof, dQ_dof/db)` for design variable `d` at fixed speeds, for each coordinate of
+    /// [`Loads::dofs`] in order, the loads on one coordinate summed (the sensitivities' right-hand
+    /// side takes them without a state-length vector).
+    pub fn each_design_derivative(
+        &self,
+        t: f64,
+        v: &[f64],
+        d: DesignId,
+        mut f: impl FnMut(usize, f64),
+    ) {
+        for &dof in &self.dofs {
+            let mut sum = 0.0;
+            for x in self.terms.iter().filter(|x| x.dof == dof) {
+                let w = Dual::cst(v[dof]);
+                sum += torque(&x.load, t, w, &|p| Dual::new(p.value, p.derivative(d))).eps;
+            }
+            f(dof, sum);
+        }
+    }
+
     /// `out[dof] += dQ/db` for design variable `d`, at fixed speeds.
     pub fn add_design(&self, t: f64, v: &[f64], d: DesignId, out: &mut [f64]) {
-        for x in &self.terms {
-            let w = Dual::cst(v[x.dof]);
-            let r = torque(&x.load, t, w, &|p| Dual::new(p.value, p.derivative(d)));
-            out[x.dof] += r.eps;
-        }
+        self.each_design_derivative(t, v, d, |dof, x| out[dof] += x);
     }
 
     /// The coordinates loads act on, sorted, each once (the Jacobian's pattern).

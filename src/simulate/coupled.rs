@@ -484,7 +484,7 @@ impl Ode for Coupled {
         let d = self.sens[k];
         out.iter_mut().for_each(|v| *v = 0.0);
         let mut w = self.work.borrow_mut();
-        let Work { li, om, dq } = &mut *w;
+        let Work { li, om, .. } = &mut *w;
         for mp in &self.motors {
             let (o, nm) = (mp.offset, mp.mx.n);
             let (_, wx) = mp.voltage(t);
@@ -532,14 +532,8 @@ impl Ode for Coupled {
             carrier::mul_add(&p.dc[d.0], -c, v, ov);
             carrier::mul_add(&p.dm[d.0], -1.0, &z[iv..iv + n], ov);
         }
-        if !self.loads.is_empty() {
-            dq.clear();
-            dq.resize(n, 0.0);
-            self.loads.add_design(t, v, d, dq);
-            for (o, x) in ov.iter_mut().zip(dq.iter()) {
-                *o += c * x;
-            }
-        }
+        self.loads
+            .each_design_derivative(t, v, d, |dof, x| ov[dof] += c * x);
     }
 
     fn param_scale(&self, k: usize) -> f64 {
