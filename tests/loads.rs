@@ -63,3 +63,48 @@ fn load_design_derivatives_match_central_differences() {
     assert!(compared >= 8, "{compared} nonzero derivatives compared");
     assert_eq!(loads.events(), vec![0.5, 0.8]);
 }
+
+/// Two loads on one node share its coordinate: their design derivatives add there, each
+/// counted once.
+#[test]
+fn two_loads_on_one_node_add_their_derivatives() {
+    let drive = |tn: f64, t2: f64| {
+        format!(
+            "design tn = {tn} N*m in 1 N*m .. 1e5 N*m
+design t2 = {t2} N*m in 1 N*m .. 1e5 N*m
+drive d {{
+    rigid a {{ inertia = 2 kg*m^2 }}
+    rigid b {{ inertia = 5 kg*m^2 }}
+    spring s: a -- b {{ torsion = 1e5 N*m/rad }}
+    load fan on b {{ fan = tn at 30 rad/s, direction = positive }}
+    load brake on b {{ torque = t2, direction = positive }}
+}}"
+        )
+    };
+    let torque = |m: &Model, v: &[f64]| {
+        let l = Loads::new(m, &DofMap::new(m, DofSet::Torsional)).unwrap();
+        let (mut q, mut dq) = (vec![0.0; 2], vec![0.0; 2]);
+        l.add(0.1, v, &mut q, &mut dq);
+        q[1]
+    };
+    let (tn, t2) = (800.0, 300.0);
+    let m = model(&drive(tn, t2));
+    let loads = Loads::new(&m, &DofMap::new(&m, DofSet::Torsional)).unwrap();
+    assert_eq!(loads.dofs(), &[1]);
+    let v = [0.0, 21.0];
+    for (d, h) in [(0, 1e-3 * tn), (1, 1e-3 * t2)] {
+        let mut exact = vec![0.0; 2];
+        loads.add_design(0.1, &v, DesignId(d), &mut exact);
+        let (p, q) = match d {
+            0 => (model(&drive(tn + h, t2)), model(&drive(tn - h, t2))),
+            _ => (model(&drive(tn, t2 + h)), model(&drive(tn, t2 - h))),
+        };
+        let fd = (torque(&p, &v) - torque(&q, &v)) / (2.0 * h);
+        assert!(fd.abs() > 0.1, "design {d}: {fd}");
+        assert!(
+            (exact[1] - fd).abs() < 1e-8 * fd.abs(),
+            "design {d}: {} vs {fd}",
+            exact[1]
+        );
+    }
+}
