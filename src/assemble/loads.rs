@@ -137,37 +137,39 @@ impl Loads {
         }
     }
 
-    /// `f(dof, dQ_dof/dq'_dof)` for each coordinate of [`Loads::dofs`] in order, the loads on
-    /// one coordinate summed, without the state-length vectors of [`Loads::add`].
-    pub fn each_speed_derivative(&self, t: f64, v: &[f64], mut f: impl FnMut(usize, f64)) {
-        for &d in &self.dofs {
-            let mut sum = 0.0;
-            for x in self.terms.iter().filter(|x| x.dof == d) {
-                let w = Dual::new(v[d], 1.0);
-                sum += torque(&x.load, t, w, &|p| Dual::cst(p.value)).eps;
-            }
-            f(d, sum);
+    /// `f(dof, sum of part(load, speed))` over the loads on each coordinate of
+    /// [`Loads::dofs`], in order: a derivative per coordinate without a state-length vector.
+    fn each_summed(
+        &self,
+        v: &[f64],
+        part: impl Fn(&Load, f64) -> f64,
+        mut f: impl FnMut(usize, f64),
+    ) {
+        for &dof in &self.dofs {
+            let on = self.terms.iter().filter(|x| x.dof == dof);
+            f(dof, on.fold(0.0, |s, x| s + part(&x.load, v[dof])));
         }
     }
 
+    /// `f(dof, dQ_dof/dq'_dof)` for each coordinate of [`Loads::dofs`] in order, the loads on
+    /// one coordinate summed.
+    pub fn each_speed_derivative(&self, t: f64, v: &[f64], f: impl FnMut(usize, f64)) {
+        let part = |l: &Load, w: f64| torque(l, t, Dual::new(w, 1.0), &|p| Dual::cst(p.value)).eps;
+        self.each_summed(v, part, f);
+    }
+
     /// `f(dof, dQ_dof/db)` for design variable `d` at fixed speeds, for each coordinate of
-    /// [`Loads::dofs`] in order, the loads on one coordinate summed (the sensitivities' right-hand
-    /// side takes them without a state-length vector).
+    /// [`Loads::dofs`] in order, the loads on one coordinate summed.
     pub fn each_design_derivative(
         &self,
         t: f64,
         v: &[f64],
         d: DesignId,
-        mut f: impl FnMut(usize, f64),
+        f: impl FnMut(usize, f64),
     ) {
-        for &dof in &self.dofs {
-            let mut sum = 0.0;
-            for x in self.terms.iter().filter(|x| x.dof == dof) {
-                let w = Dual::cst(v[dof]);
-                sum += torque(&x.load, t, w, &|p| Dual::new(p.value, p.derivative(d))).eps;
-            }
-            f(dof, sum);
-        }
+        let seed = |p: &Param| Dual::new(p.value, p.derivative(d));
+        let part = |l: &Load, w: f64| torque(l, t, Dual::cst(w), &seed).eps;
+        self.each_summed(v, part, f);
     }
 
     /// `out[dof] += dQ/db` for design variable `d`, at fixed speeds.

@@ -194,6 +194,26 @@ fn newton_tol(rtol: f64) -> f64 {
         .max(1e-3)
 }
 
+/// Where a history pass leaves the predictor at `order` for a state of length `state`, with
+/// the weights `g_j = gamma_j / alpha_order` of its history part.
+fn prediction<'a>(
+    k: &Coefficients,
+    order: usize,
+    state: usize,
+    (pred, psi): (&'a mut [f64], &'a mut [f64]),
+) -> history::Prediction<'a> {
+    let mut g = [0.0; MAX_ORDER + 1];
+    for (j, g) in g.iter_mut().enumerate().take(order + 1).skip(1) {
+        *g = k.gamma[j] / k.alpha[order];
+    }
+    history::Prediction {
+        g,
+        state,
+        pred,
+        psi,
+    }
+}
+
 /// Whether every component is finite, without an exit per component, so that the test
 /// vectorizes (the exit per component made it a scalar loop of a few percent of the run).
 fn all_finite(x: &[f64]) -> bool {
@@ -343,15 +363,6 @@ impl Bdf {
         self.h
     }
 
-    /// The weights `g_j = gamma_j / alpha_order` of the history part of the derivative.
-    fn history_weights(&self, order: usize) -> [f64; MAX_ORDER + 1] {
-        let mut g = [0.0; MAX_ORDER + 1];
-        for (j, g) in g.iter_mut().enumerate().take(order + 1).skip(1) {
-            *g = self.k.gamma[j] / self.k.alpha[order];
-        }
-        g
-    }
-
     fn change_d(&mut self, factor: f64) {
         let order = self.order;
         let r = compute_r(order, factor);
@@ -362,13 +373,7 @@ impl Bdf {
                 *v = (0..=order).map(|k| r[i][k] * u[k][j]).sum();
             }
         }
-        let g = self.history_weights(order);
-        let next = history::Prediction {
-            g: &g,
-            state: self.n,
-            pred: &mut self.pred,
-            psi: &mut self.psi,
-        };
+        let next = prediction(&self.k, order, self.n, (&mut self.pred, &mut self.psi));
         history::change(&mut self.d, &ru, order, next);
         self.predicted = true;
         self.h *= factor;
@@ -435,13 +440,7 @@ impl Bdf {
             let h = t_new - t;
             let order = self.order;
             if !self.predicted {
-                let g = self.history_weights(order);
-                let out = history::Prediction {
-                    g: &g,
-                    state: self.n,
-                    pred: &mut self.pred,
-                    psi: &mut self.psi,
-                };
+                let out = prediction(&self.k, order, self.n, (&mut self.pred, &mut self.psi));
                 history::predict(&mut self.d, order, out);
                 self.predicted = true;
             }
@@ -512,13 +511,7 @@ impl Bdf {
             for i in 0..n {
                 self.slope[i] = (self.psi[i] + self.dvec[i]) / c;
             }
-            let g = self.history_weights(order);
-            let next = history::Prediction {
-                g: &g,
-                state: self.n,
-                pred: &mut self.pred,
-                psi: &mut self.psi,
-            };
+            let next = prediction(&self.k, order, self.n, (&mut self.pred, &mut self.psi));
             history::accept(&mut self.d, order, &self.dvec, next);
             self.choose_next(safety, norms);
             return Ok(());
@@ -568,8 +561,7 @@ impl Bdf {
 
     /// Solves every sensitivity on the Newton matrix factored at the new state (one solve
     /// with all right-hand sides): `N s_k = B (s_pred - psi_s) + c f_k - B_k z`, with
-    /// `s_pred - psi_s` stored in `psi`. Fills the
-    /// sensitivity parts of `dvec`.
+    /// `s_pred - psi_s` stored in `psi`. Fills the sensitivity parts of `dvec`.
     fn sensitivities<O: Ode>(
         &mut self,
         ode: &mut O,

@@ -296,12 +296,12 @@ impl Coupled {
         self.carriers.as_ref().map(|c| c.coordinates.clone())
     }
 
-    /// The reference scales of the error test.
     /// Whether the last Newton matrix was factored by the bordered solve (for tests).
     pub fn bordered_in_use(&self) -> bool {
         self.newton.bordered_in_use()
     }
 
+    /// The reference scales of the error test.
     pub fn scales(&self) -> &Scales {
         &self.scales
     }

@@ -307,13 +307,8 @@ impl Jacobian {
                 }
             }
         }
-        if !cs.loads.is_empty() {
-            let (mut f, mut dq) = (vec![0.0; n], vec![0.0; n]);
-            cs.loads.add(t, v, &mut f, &mut dq);
-            for &d in cs.loads.dofs() {
-                e.push((rf + d, iv + d, dq[d]));
-            }
-        }
+        cs.loads
+            .each_speed_derivative(t, v, |d, dq| e.push((rf + d, iv + d, dq)));
         let r = cs.motors[0].rotor;
         e.push((rk + r, il, 1.0));
         e.push((il, iq + r, 1.0));

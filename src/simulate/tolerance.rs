@@ -44,6 +44,19 @@ struct Pair {
     vals: [f64; 2],
 }
 
+impl Pair {
+    /// `|K_e x|` and `|K_e| |x|` of this one-row element. A padding entry adds an exact zero,
+    /// so the sums are those of the general rows.
+    #[inline(always)]
+    fn force(&self, x: &impl Fn(usize) -> f64) -> (f64, f64) {
+        let (a, b) = (
+            self.vals[0] * x(self.cols[0]),
+            self.vals[1] * x(self.cols[1]),
+        );
+        (0.0f64.max((a + b).abs()), a.abs() + b.abs())
+    }
+}
+
 /// Whether `a` is `f b` with `|f| <= 1` (same columns, sorted).
 fn dominated(a: &[(usize, f64)], b: &[(usize, f64)]) -> bool {
     if a.len() != b.len() || a.is_empty() {
@@ -180,11 +193,8 @@ impl ElementForces {
     #[inline(always)]
     fn element(&self, e: usize, x: &impl Fn(usize) -> f64, bound: bool) -> (f64, f64) {
         if let Some(pairs) = &self.pairs {
-            // A padding entry adds an exact zero, so the sums are those of the rows below.
-            let p = &pairs[e];
-            let (a, b) = (p.vals[0] * x(p.cols[0]), p.vals[1] * x(p.cols[1]));
-            let m = 0.0f64.max((a + b).abs());
-            return (m, if bound { a.abs() + b.abs() } else { 0.0 });
+            let (m, b) = pairs[e].force(x);
+            return (m, if bound { b } else { 0.0 });
         }
         let (mut m, mut b) = (0.0f64, 0.0f64);
         for r in self.elem_ptr[e]..self.elem_ptr[e + 1] {
@@ -411,16 +421,8 @@ fn element_sums<const K: usize>(
             floor,
         } => {
             for p in pairs {
-                // As [`ElementForces::element`] forms it.
-                let (a, b) = (
-                    p.vals[0] * (scale * q[p.cols[0]]),
-                    p.vals[1] * (scale * q[p.cols[1]]),
-                );
-                let f = 0.0f64.max((a + b).abs());
-                add(
-                    of(p),
-                    1.0 / element_tolerance(rtol, f, floor, a.abs() + b.abs()),
-                );
+                let (f, bound) = p.force(&|j| scale * q[j]);
+                add(of(p), 1.0 / element_tolerance(rtol, f, floor, bound));
             }
         }
     }

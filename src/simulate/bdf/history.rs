@@ -21,7 +21,8 @@ fn rows(d: &mut [Vec<f64>]) -> [&mut [f64]; MAX_ORDER + 3] {
 /// the first `state` components, `pred - psi` after them (the sensitivities' equations use
 /// only that difference, and forming it here saves a pass per sensitivity).
 pub struct Prediction<'a> {
-    pub g: &'a [f64],
+    /// `g_j = gamma_j / alpha_order`, from `j = 1`.
+    pub g: [f64; MAX_ORDER + 1],
     pub state: usize,
     pub pred: &'a mut [f64],
     pub psi: &'a mut [f64],
