@@ -40,6 +40,8 @@ fn load_design_derivatives_match_central_differences() {
         l.add(t, v, &mut q, &mut dq);
         q[1]
     };
+    // Each design is one of the load's parameters (the fan's two, a table point, a step).
+    assert!((0..nominal.len()).all(|d| loads.depends_on(DesignId(d))));
     let mut compared = 0;
     for (t, w) in [(0.2, 12.0), (0.6, 27.0), (0.9, -4.0)] {
         let v = [0.0, w];
@@ -107,4 +109,23 @@ drive d {{
             exact[1]
         );
     }
+}
+
+/// A design that no load uses gives no load derivative: the sensitivities skip the loads for
+/// it (simulate::coupled), so `depends_on` must say no for it and yes for the load's.
+#[test]
+fn loads_depend_only_on_their_designs() {
+    let m = model(
+        "design tn = 800 N*m in 1 N*m .. 1e5 N*m
+design k = 1e5 N*m/rad in 1e4 N*m/rad .. 1e6 N*m/rad
+drive d {
+    rigid a { inertia = 2 kg*m^2 }
+    rigid b { inertia = 5 kg*m^2 }
+    spring s: a -- b { torsion = k }
+    load fan on b { fan = tn at 30 rad/s }
+}",
+    );
+    let loads = Loads::new(&m, &DofMap::new(&m, DofSet::Torsional)).unwrap();
+    assert!(loads.depends_on(DesignId(0)));
+    assert!(!loads.depends_on(DesignId(1)));
 }

@@ -562,6 +562,41 @@ fn carrier_angle_rates_match_central_differences() {
     }
 }
 
+/// In the torsional set a planet's position angle enters no matrix: the simulation assembles
+/// the planetary part once (simulate::carrier) on this. At turned carrier angles K, M and C
+/// agree to the round-off, and their rates are zero.
+#[test]
+fn torsional_planetary_matrices_do_not_turn() {
+    let text = planetary_set(3, &[6.0, 1e9, 1e9, 5.0, 20.0]).replace(
+        "\n}",
+        "\n    damping rayleigh { alpha = 0.5 1/s, beta = 1e-5 s }\n}",
+    );
+    let m = model(&text);
+    let s0 = assemble::assemble_at(&m, DofSet::Torsional, &[0.0]).unwrap();
+    for phi in [0.3, 1.7, -2.9] {
+        let s = assemble::assemble_at(&m, DofSet::Torsional, &[phi]).unwrap();
+        let n = s.len();
+        for (name, a, b, rate) in [
+            ("K", &s0.k, &s.k, &s.dk_dcarrier[0]),
+            ("M", &s0.m, &s.m, &s.dm_dcarrier[0]),
+            ("C", &s0.c, &s.c, &s.dc_dcarrier[0]),
+        ] {
+            let (a, b) = (dense(n, a), dense(n, b));
+            let size = a.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+            assert!(size > 0.0, "{name} is empty");
+            for (ra, rb) in a.iter().zip(&b) {
+                for (x, y) in ra.iter().zip(rb) {
+                    assert!((x - y).abs() <= 1e-14 * size, "{name} at {phi}: {x} vs {y}");
+                }
+            }
+            assert!(
+                rate.0.iter().all(|e| e.2 == 0.0),
+                "d{name}/dphi is not zero"
+            );
+        }
+    }
+}
+
 /// `exact` against `(p - q) / (2 h)` entry by entry; returns how many entries are not zero.
 fn matches_central_difference(
     what: &str,

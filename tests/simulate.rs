@@ -395,6 +395,21 @@ fn tight_tolerances_reach_the_end() {
 /// the motor's Lm against extrapolated central differences of whole runs.
 #[test]
 fn planetary_sensitivities_match_central_differences() {
+    planetary_against_differences(
+        "planar",
+        "speed(c), torque(m), force(bs, y), force(bc, z)",
+        40,
+    );
+}
+
+/// The same stage in the torsional DOF set, where nothing turns with the carrier and the
+/// planetary part is assembled once with the rest (the planet bearing does not enter).
+#[test]
+fn torsional_planetary_sensitivities_match_central_differences() {
+    planetary_against_differences("torsional", "speed(c), torque(m), speed(s)", 60);
+}
+
+fn planetary_against_differences(dofs: &str, outputs: &str, at_least: usize) {
     let drive = |b: &[f64]| {
         format!(
             "design ks = {} N/m in 1e8 N/m .. 1e10 N/m
@@ -402,7 +417,7 @@ design mp = {} kg in 1 kg .. 20 kg
 design kb = {} N/m in 1e8 N/m .. 1e10 N/m
 design Lm = {} mH in 20 mH .. 100 mH
 drive d {{
-    dofs = planar
+    dofs = {dofs}
     rigid s {{ inertia = 0.05 kg*m^2, mass = 8 kg }}
     rigid c {{ inertia = 0.9 kg*m^2, mass = 30 kg }}
     bearing bs on s {{ radial = 5e8 N/m }}
@@ -420,7 +435,7 @@ drive d {{
         supply {{ voltage = 400 V, frequency = 50 Hz, connection = star }} }}
     damping rayleigh {{ alpha = 0 1/s, beta = 2e-5 s }}
 }}
-simulate run {{ until = 0.15 s, grid = 5 ms, outputs = [speed(c), torque(m), force(bs, y), force(bc, z)] }}",
+simulate run {{ until = 0.15 s, grid = 5 ms, outputs = [{outputs}] }}",
             b[0], b[1], b[2], b[3]
         )
     };
@@ -434,7 +449,7 @@ simulate run {{ until = 0.15 s, grid = 5 ms, outputs = [speed(c), torque(m), for
         sensitivities: Some(sens),
     };
     let run = simulate::simulate(&m, &sim, &settings(ids)).unwrap();
-    eprintln!("planar planetary: {:?}", run.stats);
+    eprintln!("{dofs} planetary: {:?}", run.stats);
     let h = 1e-3;
     let (mut worst, mut compared) = (0.0f64, 0);
     for k in 0..4 {
@@ -468,9 +483,9 @@ simulate run {{ until = 0.15 s, grid = 5 ms, outputs = [speed(c), torque(m), for
         }
     }
     eprintln!(
-        "planetary sensitivities: largest deviation {worst:.1e} of the scale, {compared} compared"
+        "{dofs} planetary sensitivities: largest deviation {worst:.1e} of the scale, {compared} compared"
     );
-    assert!(compared > 40, "{compared}");
+    assert!(compared > at_least, "{compared}");
 }
 
 /// The exact Newton matrix `B(y) + (dB/dy) z - c df/dy` against central differences of

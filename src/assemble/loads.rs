@@ -172,6 +172,25 @@ impl Loads {
         self.each_summed(v, part, f);
     }
 
+    /// Whether any load's torque depends on design variable `d`: most designs are not the
+    /// loads', and their zero derivative cost a dual evaluation per load, sensitivity and step.
+    pub fn depends_on(&self, d: DesignId) -> bool {
+        let on = |p: &Param| p.derivative(d) != 0.0;
+        self.terms.iter().any(|x| {
+            let l = &x.load;
+            l.torque.as_ref().is_some_and(on)
+                || l.fan
+                    .as_ref()
+                    .is_some_and(|f| on(&f.torque) || on(&f.speed))
+                || l.table.iter().any(|(s, q)| on(s) || on(q))
+                || l.steps.iter().any(|s| match s {
+                    LoadStep::Relative { change: p, .. } | LoadStep::Absolute { torque: p, .. } => {
+                        on(p)
+                    }
+                })
+        })
+    }
+
     /// `out[dof] += dQ/db` for design variable `d`, at fixed speeds.
     pub fn add_design(&self, t: f64, v: &[f64], d: DesignId, out: &mut [f64]) {
         self.each_design_derivative(t, v, d, |dof, x| out[dof] += x);

@@ -19,14 +19,17 @@ pub struct Carriers {
 }
 
 impl Carriers {
-    /// `None` when the model has no planetary set.
+    /// `None` when nothing turns: no planetary set, or the torsional DOF set, where a planet's
+    /// position angle enters no matrix (it sets only the directions of transverse
+    /// coordinates, which that set does not have). Re-assembling the paper's study at every
+    /// evaluation for matrices equal to the round-off took 80 % of its simulation.
     pub fn new(
         model: &Model,
         set: DofSet,
         dofs: &assemble::DofMap,
         sens: &[DesignId],
     ) -> Result<Option<Carriers>, AssembleError> {
-        if model.planetaries.is_empty() {
+        if model.planetaries.is_empty() || set == DofSet::Torsional {
             return Ok(None);
         }
         let coordinates = model

@@ -77,7 +77,11 @@ impl MotorPart {
 
     /// The speed of the motor's frame at `t`.
     pub fn frame_speed(&self, t: f64) -> f64 {
-        self.voltage(t).1
+        // The stationary frame stands still: no supply evaluation, sine or cosine.
+        match self.synchronous {
+            true => supply::at(&self.supply, t, &|p| p.value).omega,
+            false => 0.0,
+        }
     }
 
     /// d/db of the voltage vector and of the frame speed.
@@ -158,6 +162,8 @@ pub struct Coupled {
     pub(super) dk: Vec<Triplets>,
     dc: Vec<Triplets>,
     pub(super) loads: Loads,
+    /// Whether the loads depend on each sensitivity's design variable.
+    loads_depend: Vec<bool>,
     /// The part of M, C, K that turns with planetary carriers.
     pub(super) carriers: Option<Carriers>,
     /// The design variables of the sensitivities, and their nominal magnitudes.
@@ -247,6 +253,7 @@ impl Coupled {
             dm: pick(&fixed.dm),
             dk: pick(&fixed.dk),
             dc: pick(&fixed.dc),
+            loads_depend: sens.iter().map(|d| loads.depends_on(*d)).collect(),
             loads,
             carriers,
             sens,
@@ -487,7 +494,7 @@ impl Ode for Coupled {
         let Work { li, om, .. } = &mut *w;
         for mp in &self.motors {
             let (o, nm) = (mp.offset, mp.mx.n);
-            let (_, wx) = mp.voltage(t);
+            let wx = mp.frame_speed(t);
             let (du, dwx) = mp.voltage_derivative(t, d);
             let w1 = mp.mx.pole_pairs * y[iv + mp.rotor];
             let i = &y[o..o + nm];
@@ -532,8 +539,10 @@ impl Ode for Coupled {
             carrier::mul_add(&p.dc[d.0], -c, v, ov);
             carrier::mul_add(&p.dm[d.0], -1.0, &z[iv..iv + n], ov);
         }
-        self.loads
-            .each_design_derivative(t, v, d, |dof, x| ov[dof] += c * x);
+        if self.loads_depend[k] {
+            self.loads
+                .each_design_derivative(t, v, d, |dof, x| ov[dof] += c * x);
+        }
     }
 
     fn param_scale(&self, k: usize) -> f64 {
