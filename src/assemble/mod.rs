@@ -72,6 +72,7 @@ pub struct Part {
 }
 
 /// The assembled mechanical system in one DOF set.
+#[derive(Clone)]
 pub struct System {
     pub dofs: DofMap,
     pub m: Entries,

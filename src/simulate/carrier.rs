@@ -5,6 +5,8 @@
 //! rates d/d(phi_carrier) for the Jacobian and their design derivatives for the
 //! sensitivities. Zero entries are kept, so the pattern does not change with the angle.
 
+mod fit;
+
 use crate::assemble::{self, AssembleError, Entries, Scope, System, Which};
 use crate::model::*;
 use std::cell::RefCell;
@@ -15,6 +17,8 @@ pub struct Carriers {
     sens: Vec<DesignId>,
     /// The torsion coordinate of each set's carrier.
     pub coordinates: Vec<usize>,
+    /// The matrices as trigonometric polynomials of the angles, when that form is confirmed.
+    fit: Option<fit::Fit>,
     cache: RefCell<Option<(Vec<f64>, std::rc::Rc<System>)>>,
 }
 
@@ -42,11 +46,13 @@ impl Carriers {
                     })
             })
             .collect::<Result<Vec<usize>, AssembleError>>()?;
+        let fit = fit::Fit::new(model, set, sens, coordinates.len());
         Ok(Some(Carriers {
             model: model.clone(),
             set,
             sens: sens.to_vec(),
             coordinates,
+            fit,
             cache: RefCell::new(None),
         }))
     }
@@ -64,10 +70,11 @@ impl Carriers {
             keep_zeros: true,
             designs: Some(&self.sens),
         };
-        let sys = std::rc::Rc::new(
-            assemble::assemble_scoped(&self.model, self.set, &angles, scope)
+        let sys = std::rc::Rc::new(match &self.fit {
+            Some(fit) => fit.at(&angles, &self.sens),
+            None => assemble::assemble_scoped(&self.model, self.set, &angles, scope)
                 .expect("assembled once at construction, with the same model"),
-        );
+        });
         *self.cache.borrow_mut() = Some((angles, sys.clone()));
         sys
     }
