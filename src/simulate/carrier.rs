@@ -60,22 +60,36 @@ impl Carriers {
     /// The turning part at the carrier angles of the coordinates `q`.
     pub fn at(&self, q: &[f64]) -> std::rc::Rc<System> {
         let angles: Vec<f64> = self.coordinates.iter().map(|&c| q[c]).collect();
-        if let Some((a, sys)) = &*self.cache.borrow() {
+        let mut cache = self.cache.borrow_mut();
+        if let Some((a, sys)) = &*cache {
             if *a == angles {
                 return sys.clone();
             }
+        }
+        if let Some(fit) = &self.fit {
+            // The previous angles' matrices are rewritten in place when nothing else holds
+            // them (the Newton matrix keeps those of its factorization).
+            let mut old = cache.take().map(|(_, sys)| sys);
+            let sys = match old.as_mut().and_then(std::rc::Rc::get_mut) {
+                Some(sys) => {
+                    fit.update(&angles, &self.sens, sys);
+                    old.expect("just rewritten")
+                }
+                None => std::rc::Rc::new(fit.at(&angles, &self.sens)),
+            };
+            *cache = Some((angles, sys.clone()));
+            return sys;
         }
         let scope = Scope {
             which: Which::OnlyPlanetary,
             keep_zeros: true,
             designs: Some(&self.sens),
         };
-        let sys = std::rc::Rc::new(match &self.fit {
-            Some(fit) => fit.at(&angles, &self.sens),
-            None => assemble::assemble_scoped(&self.model, self.set, &angles, scope)
+        let sys = std::rc::Rc::new(
+            assemble::assemble_scoped(&self.model, self.set, &angles, scope)
                 .expect("assembled once at construction, with the same model"),
-        });
-        *self.cache.borrow_mut() = Some((angles, sys.clone()));
+        );
+        *cache = Some((angles, sys.clone()));
         sys
     }
 

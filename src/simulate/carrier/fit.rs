@@ -192,37 +192,51 @@ impl Fit {
     /// The matrices and their carrier rates at `angles` (one per set).
     pub fn at(&self, angles: &[f64], sens: &[DesignId]) -> System {
         let mut sys = self.base.clone();
-        let turns: Vec<([f64; 4], [f64; 4])> = angles.iter().map(|&p| basis(p)).collect();
-        for (k, slot) in slots_mut(&mut sys, sens).into_iter().enumerate() {
-            for (e, x) in slot.0.iter_mut().enumerate() {
-                for (s, (b, _)) in turns.iter().enumerate() {
-                    let c = &self.coefficients[s][k][e];
-                    x.2 += c[0] * (b[0] - 1.0) + c[1] * b[1] + c[2] * (b[2] - 1.0) + c[3] * b[3];
-                }
-            }
-        }
-        for (s, (_, db)) in turns.iter().enumerate() {
-            let rate = |k: usize, base: &Entries| {
+        for turning in &self.turning {
+            let rates = |k: usize, base: &Entries| {
                 Entries(
-                    self.turning[s][k]
+                    turning[k]
                         .iter()
-                        .map(|&e| {
-                            let c = &self.coefficients[s][k][e];
-                            let (i, j, _) = base.0[e];
-                            (
-                                i,
-                                j,
-                                c[0] * db[0] + c[1] * db[1] + c[2] * db[2] + c[3] * db[3],
-                            )
-                        })
+                        .map(|&e| (base.0[e].0, base.0[e].1, 0.0))
                         .collect(),
                 )
             };
-            sys.dm_dcarrier.push(rate(0, &self.base.m));
-            sys.dk_dcarrier.push(rate(1, &self.base.k));
-            sys.dc_dcarrier.push(rate(2, &self.base.c));
+            sys.dm_dcarrier.push(rates(0, &self.base.m));
+            sys.dk_dcarrier.push(rates(1, &self.base.k));
+            sys.dc_dcarrier.push(rates(2, &self.base.c));
         }
+        self.update(angles, sens, &mut sys);
         sys
+    }
+
+    /// Overwrites the values and rates of `sys`, made by [`Fit::at`] for the same `sens`,
+    /// with those at `angles`: no allocation.
+    pub fn update(&self, angles: &[f64], sens: &[DesignId], sys: &mut System) {
+        let turns: Vec<([f64; 4], [f64; 4])> = angles.iter().map(|&p| basis(p)).collect();
+        let base = slots(&self.base, sens);
+        for (k, (slot, base)) in slots_mut(sys, sens).into_iter().zip(base).enumerate() {
+            for (e, (x, b0)) in slot.0.iter_mut().zip(&base.0).enumerate() {
+                let mut v = b0.2;
+                for (s, (b, _)) in turns.iter().enumerate() {
+                    let c = &self.coefficients[s][k][e];
+                    v += c[0] * (b[0] - 1.0) + c[1] * b[1] + c[2] * (b[2] - 1.0) + c[3] * b[3];
+                }
+                x.2 = v;
+            }
+        }
+        for (s, (_, db)) in turns.iter().enumerate() {
+            let rates = [
+                &mut sys.dm_dcarrier[s],
+                &mut sys.dk_dcarrier[s],
+                &mut sys.dc_dcarrier[s],
+            ];
+            for (k, rate) in rates.into_iter().enumerate() {
+                for (x, &e) in rate.0.iter_mut().zip(&self.turning[s][k]) {
+                    let c = &self.coefficients[s][k][e];
+                    x.2 = c[0] * db[0] + c[1] * db[1] + c[2] * db[2] + c[3] * db[3];
+                }
+            }
+        }
     }
 }
 
@@ -243,6 +257,20 @@ fn transform(v: &[f64], size: f64) -> [f64; 4] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every slot and rate of `sys`, summed.
+    fn summed_all(sys: &System, sens: &[DesignId]) -> Vec<BTreeMap<(usize, usize), f64>> {
+        let rates = sys
+            .dm_dcarrier
+            .iter()
+            .chain(&sys.dk_dcarrier)
+            .chain(&sys.dc_dcarrier);
+        slots(sys, sens)
+            .into_iter()
+            .chain(rates)
+            .map(summed)
+            .collect()
+    }
 
     fn model(text: &str) -> Model {
         let mut db = crate::source::SourceDb::new();
@@ -299,9 +327,13 @@ drive d {{
                 keep_zeros: true,
                 designs: Some(&sens),
             };
+            // Rewritten in place from angle to angle, as the simulation does.
+            let mut reused = fit.at(&[0.0, 0.0], &sens);
             for angles in [[0.9, -1.3], [2.2, 3.0], [-0.4, 0.05]] {
                 let exact = assemble::assemble_scoped(&m, dofs, &angles, scope).unwrap();
                 let fitted = fit.at(&angles, &sens);
+                fit.update(&angles, &sens, &mut reused);
+                assert_eq!(summed_all(&fitted, &sens), summed_all(&reused, &sens));
                 let (e, f) = (slots(&exact, &sens), slots(&fitted, &sens));
                 assert_eq!(e.len(), 12);
                 for (k, (e, f)) in e.iter().zip(&f).enumerate() {
