@@ -92,6 +92,7 @@ fn agree(a: &Entries, b: &Entries, tol: f64) -> bool {
     close(&a, &b) && close(&b, &a)
 }
 
+/// The largest entry of a slot in size.
 fn largest(e: &Entries) -> f64 {
     e.0.iter().fold(0.0f64, |m, x| m.max(x.2.abs()))
 }
@@ -112,41 +113,21 @@ impl Fit {
         if distinct.len() != sens.len() {
             return None;
         }
-        let zero = vec![0.0; sets];
-        let mut base = at(&zero)?;
+        let mut base = at(&vec![0.0; sets])?;
+        let size: Vec<f64> = slots(&base, sens).iter().map(|e| largest(e)).collect();
         let mut coefficients = Vec::with_capacity(sets);
         let mut turning = Vec::with_capacity(sets);
-        let size: Vec<f64> = slots(&base, sens).iter().map(|e| largest(e)).collect();
         for s in 0..sets {
-            let mut values: Vec<Vec<Vec<f64>>> = slots(&base, sens)
-                .iter()
-                .map(|e| e.0.iter().map(|x| vec![x.2]).collect())
-                .collect();
-            for &phi in &samples()[1..] {
-                let mut angles = zero.clone();
+            let per_slot = set_coefficients(&base, sens, &size, |phi| {
+                let mut angles = vec![0.0; sets];
                 angles[s] = phi;
-                let sys = at(&angles)?;
-                for ((v, a), b) in values
-                    .iter_mut()
-                    .zip(slots(&base, sens))
-                    .zip(slots(&sys, sens))
-                {
-                    if !aligned(a, b) {
-                        return None;
-                    }
-                    for (v, x) in v.iter_mut().zip(&b.0) {
-                        v.push(x.2);
-                    }
-                }
-            }
-            let per_slot: Vec<Vec<[f64; 4]>> = values
-                .iter()
-                .zip(&size)
-                .map(|(slot, &size)| slot.iter().map(|v| transform(v, size)).collect())
-                .collect();
+                at(&angles)
+            })?;
             let moving = |k: usize| -> Vec<usize> {
-                (0..per_slot[k].len())
-                    .filter(|&e| per_slot[k][e].iter().any(|c| *c != 0.0))
+                let entries = per_slot[k].iter().enumerate();
+                entries
+                    .filter(|(_, c)| c.iter().any(|c| *c != 0.0))
+                    .map(|(e, _)| e)
                     .collect()
             };
             turning.push([moving(0), moving(1), moving(2)]);
@@ -166,27 +147,29 @@ impl Fit {
         // Confirmed at angles that are none of the samples, each set at its own.
         for trial in [[0.37, 1.9], [-2.3, 0.81]] {
             let angles: Vec<f64> = (0..sets).map(|s| trial[0] + trial[1] * s as f64).collect();
-            let (fitted, exact) = (fit.at(&angles, sens), at(&angles)?);
-            let (f, e) = (slots(&fitted, sens), slots(&exact, sens));
-            let values_agree = f
-                .iter()
-                .zip(&e)
-                .zip(&size)
-                .all(|((f, e), &size)| agree(f, e, 1e-11 * size));
-            let rates_agree = (0..sets).all(|s| {
-                [
-                    (&fitted.dm_dcarrier[s], &exact.dm_dcarrier[s], size[0]),
-                    (&fitted.dk_dcarrier[s], &exact.dk_dcarrier[s], size[1]),
-                    (&fitted.dc_dcarrier[s], &exact.dc_dcarrier[s], size[2]),
-                ]
-                .iter()
-                .all(|(f, e, size)| agree(f, e, 1e-11 * size))
-            });
-            if !(values_agree && rates_agree) {
+            if !fit.matches(&at(&angles)?, &angles, sens, &size) {
                 return None;
             }
         }
         Some(fit)
+    }
+
+    /// Whether the fit at `angles` agrees with the assembly `exact` there, values and rates,
+    /// to 1e-11 of each slot's largest entry `size`.
+    fn matches(&self, exact: &System, angles: &[f64], sens: &[DesignId], size: &[f64]) -> bool {
+        let fitted = self.at(angles, sens);
+        let (f, e) = (slots(&fitted, sens), slots(exact, sens));
+        let values = (f.iter().zip(&e).zip(size)).all(|((f, e), &size)| agree(f, e, 1e-11 * size));
+        let rates = (0..angles.len()).all(|s| {
+            [
+                (&fitted.dm_dcarrier[s], &exact.dm_dcarrier[s], size[0]),
+                (&fitted.dk_dcarrier[s], &exact.dk_dcarrier[s], size[1]),
+                (&fitted.dc_dcarrier[s], &exact.dc_dcarrier[s], size[2]),
+            ]
+            .iter()
+            .all(|(f, e, size)| agree(f, e, 1e-11 * size))
+        });
+        values && rates
     }
 
     /// The matrices and their carrier rates at `angles` (one per set).
@@ -238,6 +221,39 @@ impl Fit {
             }
         }
     }
+}
+
+/// One set's coefficients per slot and entry, from `base` (all angles zero) and the
+/// assemblies `at(phi)` with that set's carrier at the other sample angles; `None` when an
+/// assembly fails or changes the pattern.
+fn set_coefficients(
+    base: &System,
+    sens: &[DesignId],
+    size: &[f64],
+    at: impl Fn(f64) -> Option<System>,
+) -> Option<Vec<Vec<[f64; 4]>>> {
+    let mut values: Vec<Vec<Vec<f64>>> = slots(base, sens)
+        .iter()
+        .map(|e| e.0.iter().map(|x| vec![x.2]).collect())
+        .collect();
+    for &phi in &samples()[1..] {
+        let sys = at(phi)?;
+        for ((v, a), b) in values
+            .iter_mut()
+            .zip(slots(base, sens))
+            .zip(slots(&sys, sens))
+        {
+            if !aligned(a, b) {
+                return None;
+            }
+            for (v, x) in v.iter_mut().zip(&b.0) {
+                v.push(x.2);
+            }
+        }
+    }
+    let fit =
+        |(slot, &size): (&Vec<Vec<f64>>, &f64)| slot.iter().map(|v| transform(v, size)).collect();
+    Some(values.iter().zip(size).map(fit).collect())
 }
 
 /// The coefficients of `cos - 1, sin, cos 2 - 1, sin 2` from the values at the sample angles
