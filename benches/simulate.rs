@@ -47,3 +47,37 @@ fn dol_start(bencher: divan::Bencher, (n, p): (usize, usize)) {
         divan::black_box(run.stats.steps)
     });
 }
+
+/// The shipped paper study (a planetary stage among parallel-axis stages): its `startup`
+/// simulation in the torsional set and, with the same drive, in the planar set, where the
+/// planetary matrices turn with the carrier; with and without the block's three
+/// sensitivities.
+#[divan::bench(args = [("torsional", false), ("torsional", true), ("planar", false), ("planar", true)], sample_count = 3, sample_size = 1)]
+fn paper_study(bencher: divan::Bencher, (dofs, sens): (&str, bool)) {
+    let text = include_str!("../examples/paper_study.drive").replace(
+        "grid = 1 ms\n    dofs = torsional",
+        &format!("grid = 1 ms\n    dofs = {dofs}"),
+    );
+    let mut db = drivec::source::SourceDb::new();
+    let id = db.add("paper_study.drive", text);
+    let m = drivec::elab::check(&mut db, id, &Default::default())
+        .model
+        .expect("the paper study checks clean");
+    let sim = m
+        .analyses
+        .iter()
+        .find_map(|a| match a {
+            Analysis::Simulate(s) if s.name == "startup" => Some(s.clone()),
+            _ => None,
+        })
+        .expect("the startup block");
+    assert_eq!(format!("{:?}", sim.dofs).to_lowercase(), dofs);
+    let settings = Settings {
+        sensitivities: (!sens).then(Vec::new),
+        ..Settings::default()
+    };
+    bencher.bench(|| {
+        let run = simulate(&m, &sim, &settings).expect("simulates");
+        divan::black_box(run.stats.steps)
+    });
+}

@@ -589,9 +589,10 @@ fn newton_matrix_matches_differences_of_the_residual() {
 /// With sensitivities, a model whose border (currents and the coordinates they touch) is at
 /// most half its unknowns takes the bordered solve, from the 18 unknowns of chain(8) up, whose
 /// interior goes to the band LU when it is narrow: the torsional chain's is tridiagonal, and a
-/// planar chain (lateral springs, masses and the mesh's line of action) gives a wider band.
-/// At two states with the same `c`, the second reusing the interior's factorization, the
-/// solve inverts the exact Newton matrix.
+/// planar chain (lateral springs, masses and the mesh's line of action) gives a wider band; a
+/// turning planetary stage puts its coordinates in the border. At two states with the same
+/// `c`, the second reusing the interior's factorization, the solve inverts the exact Newton
+/// matrix.
 #[test]
 fn bordered_solve_inverts_the_newton_matrix() {
     use drivec::simulate::bdf::Ode;
@@ -610,7 +611,11 @@ fn bordered_solve_inverts_the_newton_matrix() {
         .collect::<Vec<_>>()
         .join("\n");
     let small = drivec::generate::chain(8);
-    for text in [small, drivec::generate::chain(64), planar] {
+    // The planar paper study: its planetary stage turns with the carrier, so all the stage's
+    // coordinates join the border (27 of 170 unknowns).
+    let study =
+        include_str!("../examples/paper_study.drive").replace("dofs = torsional", "dofs = planar");
+    for text in [small, drivec::generate::chain(64), planar, study] {
         let m = model(&text);
         let sys = assemble::assemble(&m, m.dofs).unwrap();
         let sens = (0..m.designs.len()).map(DesignId).collect();

@@ -15,8 +15,14 @@
 //! faer's sparse LU otherwise.
 
 use super::banded::Banded;
-use super::linear::{DenseLu, Newton, Singular, DENSE_MAX};
+use super::linear::{DenseLu, Newton, Singular};
 use crate::assemble::pattern::Pattern;
+
+/// The largest border. A planar planetary stage puts all its coordinates there (their
+/// matrices turn with the carrier): the paper study in the planar set has a border of 27 of
+/// 170 unknowns, and with three sensitivities the split took it from 2.3 to 1.55 s against
+/// faer's sparse LU at every refactorization.
+const BORDER_MAX: usize = 32;
 
 /// Where one reduced unknown lives.
 #[derive(Clone, Copy)]
@@ -156,7 +162,7 @@ impl Bordered {
         // cheap, and at most half the unknowns. Small systems gain too: at N = 8 (18
         // unknowns, border 7) the split took 15 % off the run with 10 sensitivities against
         // a dense LU of the whole matrix at every refactorization.
-        if nb > DENSE_MAX || 2 * nb > size {
+        if nb > BORDER_MAX || 2 * nb > size {
             return None;
         }
         let mut place = vec![Place::Interior(0); size];

@@ -175,7 +175,8 @@ impl Reduced {
         // The split pays only when the same `c` is refactored at new states, which the
         // sensitivities do after every step; without them each factorization is at a new
         // `c` (measured at N = 512, P = 0: 7 % more instructions per step with the split).
-        let bordered = if cp.carriers.is_none() && !cp.sens.is_empty() {
+        // The turning planetary part is state-dependent, so its coordinates join the border.
+        let bordered = if !cp.sens.is_empty() {
             Bordered::new(size, &fixed, &state).map(Box::new)
         } else {
             None
