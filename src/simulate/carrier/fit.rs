@@ -33,6 +33,8 @@ pub struct Fit {
     /// Per set and per matrix (M, K, C: the first three slots): the entries that turn with
     /// that set's carrier.
     turning: Vec<[Vec<usize>; 3]>,
+    /// Per slot: the entries that turn with any carrier, the only ones an update rewrites.
+    moving: Vec<Vec<usize>>,
 }
 
 /// The matrices the simulation reads, in a fixed order: M, K, C, then dM, dK, dC of each
@@ -139,10 +141,21 @@ impl Fit {
         base.dk_dcarrier_db.clear();
         base.dm_dcarrier_db.clear();
         base.stiffness_parts.clear();
+        let moving = (0..size.len())
+            .map(|k| {
+                let turns = |e: &usize| {
+                    coefficients
+                        .iter()
+                        .any(|c: &Vec<Vec<[f64; 4]>>| c[k][*e] != [0.0; 4])
+                };
+                (0..slots(&base, sens)[k].0.len()).filter(turns).collect()
+            })
+            .collect();
         let fit = Fit {
             base,
             coefficients,
             turning,
+            moving,
         };
         // Confirmed at angles that are none of the samples, each set at its own.
         for trial in [[0.37, 1.9], [-2.3, 0.81]] {
@@ -193,18 +206,19 @@ impl Fit {
     }
 
     /// Overwrites the values and rates of `sys`, made by [`Fit::at`] for the same `sens`,
-    /// with those at `angles`: no allocation.
+    /// with those at `angles`: no allocation, and the entries that do not turn keep the
+    /// values `at` gave them.
     pub fn update(&self, angles: &[f64], sens: &[DesignId], sys: &mut System) {
         let turns: Vec<([f64; 4], [f64; 4])> = angles.iter().map(|&p| basis(p)).collect();
         let base = slots(&self.base, sens);
         for (k, (slot, base)) in slots_mut(sys, sens).into_iter().zip(base).enumerate() {
-            for (e, (x, b0)) in slot.0.iter_mut().zip(&base.0).enumerate() {
-                let mut v = b0.2;
+            for &e in &self.moving[k] {
+                let mut v = base.0[e].2;
                 for (s, (b, _)) in turns.iter().enumerate() {
                     let c = &self.coefficients[s][k][e];
                     v += c[0] * (b[0] - 1.0) + c[1] * b[1] + c[2] * (b[2] - 1.0) + c[3] * b[3];
                 }
-                x.2 = v;
+                slot.0[e].2 = v;
             }
         }
         for (s, (_, db)) in turns.iter().enumerate() {
