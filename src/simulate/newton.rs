@@ -44,6 +44,33 @@ impl Turning {
         })
     }
 
+    /// `b_v -= N_vq x_q` for the turning part, for every right-hand side: `x_q` at `iq` in
+    /// each `full`-long block of `r`, `b_v` at `ne` in each `red`-long block of `rhs`. Each
+    /// entry is read once for all right-hand sides, as the fixed K's pass does.
+    fn sub_q_many(
+        &self,
+        cp: &Coupled,
+        c: f64,
+        (r, full, iq): (&[f64], usize, usize),
+        (rhs, red, ne): (&mut [f64], usize, usize),
+    ) {
+        for &(i, j, v) in &self.part.k.0 {
+            let f = c * v;
+            for (x, b) in r.chunks_exact(full).zip(rhs.chunks_exact_mut(red)) {
+                b[ne + i] -= f * x[iq + j];
+            }
+        }
+        let cr = cp.carriers.as_ref().expect("turning");
+        for (s, g) in self.columns.iter().enumerate() {
+            let col = iq + cr.coordinates[s];
+            for &row in &self.rows[s] {
+                for (x, b) in r.chunks_exact(full).zip(rhs.chunks_exact_mut(red)) {
+                    b[ne + row] -= g[row] * x[col];
+                }
+            }
+        }
+    }
+
     /// `out += N_vq x_q` for the turning part: `c K_p x_q + sum_s g_s x_q[carrier_s]`.
     fn mul_add_q(&self, cp: &Coupled, c: f64, xq: &[f64], out: &mut [f64]) {
         carrier::mul_add(&self.part.k, c, xq, out);
@@ -276,14 +303,7 @@ impl Reduced {
             }
         }
         if let Some(turning) = &self.turning {
-            let mut nq = vec![0.0; n];
-            for (x, b) in r.chunks_exact(full).zip(rhs.chunks_exact_mut(red)) {
-                nq.fill(0.0);
-                turning.mul_add_q(cp, c, &x[iq..iv], &mut nq);
-                for (b, v) in b[ne..].iter_mut().zip(&nq) {
-                    *b -= v;
-                }
-            }
+            turning.sub_q_many(cp, c, (r, full, iq), (rhs, red, ne));
         }
         match &mut self.bordered {
             Some(b) if self.use_bordered => b.solve_many(rhs, count),
