@@ -1,9 +1,10 @@
 //! The part of M, C and K that turns with the carriers of planetary sets (MODEL.md section 3):
 //! the planets' position angles are `gamma_k0 + phi_carrier`, with `phi_carrier` the carrier's
-//! torsion coordinate, so these matrices depend on the state. They are re-assembled at the
-//! carrier angles of each evaluation (cached while the angles stay the same), with their exact
-//! rates d/d(phi_carrier) for the Jacobian and their design derivatives for the
-//! sensitivities. Zero entries are kept, so the pattern does not change with the angle.
+//! torsion coordinate, so these matrices depend on the state. They follow the carrier angles
+//! of each evaluation (cached while the angles stay the same), with their exact rates
+//! d/d(phi_carrier) for the Jacobian and their design derivatives for the sensitivities:
+//! from their trigonometric fit (`carrier/fit.rs`) when it is confirmed, re-assembled otherwise. Zero
+//! entries are kept, so the pattern does not change with the angle.
 
 mod fit;
 
@@ -26,7 +27,7 @@ impl Carriers {
     /// `None` when nothing turns: no planetary set, or the torsional DOF set, where a planet's
     /// position angle enters no matrix (it sets only the directions of transverse
     /// coordinates, which that set does not have). Re-assembling the paper's study at every
-    /// evaluation for matrices equal to the round-off took 80 % of its simulation.
+    /// evaluation for matrices equal to the round-off took 90 % of its simulation.
     pub fn new(
         model: &Model,
         set: DofSet,
