@@ -3,8 +3,8 @@
 //! torsion coordinate, so these matrices depend on the state. They follow the carrier angles
 //! of each evaluation (cached while the angles stay the same), with their exact rates
 //! d/d(phi_carrier) for the Jacobian and their design derivatives for the sensitivities:
-//! from their trigonometric fit (`carrier/fit.rs`) when it is confirmed, re-assembled otherwise. Zero
-//! entries are kept, so the pattern does not change with the angle.
+//! from their trigonometric fit (`carrier/fit.rs`) when it is confirmed, re-assembled
+//! otherwise. Zero entries are kept, so the pattern does not change with the angle.
 
 mod fit;
 
