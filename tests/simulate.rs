@@ -78,6 +78,25 @@ fn trajectory_sensitivities_match_central_differences() {
     eprintln!("largest deviation {worst:.2e} of the outputs' scales, {compared} compared");
 }
 
+/// The paper study in the planar set, where its planetary stage turns with the carrier (the
+/// fitted matrices, and the bordered solve with the stage in the border): sensitivities of its
+/// outputs along the first 0.2 s against extrapolated central differences of whole runs, for
+/// the safety shaft, the motor, the planetary mesh and the carrier's inertia.
+#[test]
+fn planar_paper_study_sensitivities_match_central_differences() {
+    let text = std::fs::read_to_string("examples/paper_study.drive")
+        .unwrap()
+        .replace("dofs = torsional", "dofs = planar");
+    let m = model(&text);
+    let mut sim = first_simulation(&m).clone();
+    assert_eq!(sim.dofs, drivec::model::DofSet::Planar);
+    sim.until = 0.2;
+    sim.grid = Some(0.005);
+    let names = ["k_safety", "Lm", "k_planet", "J_carrier"];
+    let (worst, compared) = common::trajectory_differences(&text, &sim, &names);
+    eprintln!("planar study: largest deviation {worst:.2e} of the scales, {compared} compared");
+}
+
 /// The three largest peaks of the safety torque (the largest local maxima of T_s^2), located
 /// on the interpolant, and their sensitivities: against the reference's peaks and its central
 /// differences (h = 1e-3 of each parameter), and against extrapolated central differences of
