@@ -94,11 +94,6 @@ fn agree(a: &Entries, b: &Entries, tol: f64) -> bool {
     close(&a, &b) && close(&b, &a)
 }
 
-/// The largest entry of a slot in size.
-fn largest(e: &Entries) -> f64 {
-    e.0.iter().fold(0.0f64, |m, x| m.max(x.2.abs()))
-}
-
 impl Fit {
     /// The fit of the planetary part of `model` in `set`, or `None` when the assemblies do
     /// not keep one pattern or the form is not confirmed.
@@ -116,15 +111,29 @@ impl Fit {
             return None;
         }
         let mut base = at(&vec![0.0; sets])?;
-        let size: Vec<f64> = slots(&base, sens).iter().map(|e| largest(e)).collect();
+        let samples = (0..sets)
+            .map(|s| {
+                set_samples(&base, sens, |phi| {
+                    let mut angles = vec![0.0; sets];
+                    angles[s] = phi;
+                    at(&angles)
+                })
+            })
+            .collect::<Option<Vec<_>>>()?;
+        // Each slot's largest entry at any sample: the scale of its round-off.
+        let size: Vec<f64> = (0..slots(&base, sens).len())
+            .map(|k| {
+                let values = samples.iter().flat_map(|set| set[k].iter().flatten());
+                values.fold(0.0f64, |m, v| m.max(v.abs()))
+            })
+            .collect();
         let mut coefficients = Vec::with_capacity(sets);
         let mut turning = Vec::with_capacity(sets);
-        for s in 0..sets {
-            let per_slot = set_coefficients(&base, sens, &size, |phi| {
-                let mut angles = vec![0.0; sets];
-                angles[s] = phi;
-                at(&angles)
-            })?;
+        for values in &samples {
+            let fit = |(slot, &size): (&Vec<Vec<f64>>, &f64)| -> Vec<[f64; 4]> {
+                slot.iter().map(|v| transform(v, size)).collect()
+            };
+            let per_slot: Vec<Vec<[f64; 4]>> = values.iter().zip(&size).map(fit).collect();
             let moving = |k: usize| -> Vec<usize> {
                 let entries = per_slot[k].iter().enumerate();
                 entries
@@ -168,7 +177,7 @@ impl Fit {
     }
 
     /// Whether the fit at `angles` agrees with the assembly `exact` there, values and rates,
-    /// to 1e-11 of each slot's largest entry `size`.
+    /// to 1e-11 of each slot's largest sampled entry `size`.
     fn matches(&self, exact: &System, angles: &[f64], sens: &[DesignId], size: &[f64]) -> bool {
         let fitted = self.at(angles, sens);
         let (f, e) = (slots(&fitted, sens), slots(exact, sens));
@@ -237,15 +246,14 @@ impl Fit {
     }
 }
 
-/// One set's coefficients per slot and entry, from `base` (all angles zero) and the
-/// assemblies `at(phi)` with that set's carrier at the other sample angles; `None` when an
-/// assembly fails or changes the pattern.
-fn set_coefficients(
+/// One set's values at the sample angles, per slot and entry, from `base` (all angles zero)
+/// and the assemblies `at(phi)` with that set's carrier at the other sample angles; `None`
+/// when an assembly fails or changes the pattern.
+fn set_samples(
     base: &System,
     sens: &[DesignId],
-    size: &[f64],
     at: impl Fn(f64) -> Option<System>,
-) -> Option<Vec<Vec<[f64; 4]>>> {
+) -> Option<Vec<Vec<Vec<f64>>>> {
     let mut values: Vec<Vec<Vec<f64>>> = slots(base, sens)
         .iter()
         .map(|e| e.0.iter().map(|x| vec![x.2]).collect())
@@ -265,9 +273,7 @@ fn set_coefficients(
             }
         }
     }
-    let fit =
-        |(slot, &size): (&Vec<Vec<f64>>, &f64)| slot.iter().map(|v| transform(v, size)).collect();
-    Some(values.iter().zip(size).map(fit).collect())
+    Some(values)
 }
 
 /// The coefficients of `cos - 1, sin, cos 2 - 1, sin 2` from the values at the sample angles
@@ -287,6 +293,11 @@ fn transform(v: &[f64], size: f64) -> [f64; 4] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The largest entry of a slot in size.
+    fn largest(e: &Entries) -> f64 {
+        e.0.iter().fold(0.0f64, |m, x| m.max(x.2.abs()))
+    }
 
     /// Every slot and rate of `sys`, summed.
     fn summed_all(sys: &System, sens: &[DesignId]) -> Vec<BTreeMap<(usize, usize), f64>> {
