@@ -20,6 +20,9 @@ pub struct Carriers {
     pub coordinates: Vec<usize>,
     /// The matrices as trigonometric polynomials of the angles, when that form is confirmed.
     fit: Option<fit::Fit>,
+    /// Per set, the rows of its rates ([`rate_rows`]): the pattern does not turn, so they are
+    /// found once instead of sorted at every factorization.
+    pub rows: std::rc::Rc<Vec<Vec<usize>>>,
     cache: RefCell<Option<(Vec<f64>, std::rc::Rc<System>)>>,
 }
 
@@ -48,14 +51,21 @@ impl Carriers {
             })
             .collect::<Result<Vec<usize>, AssembleError>>()?;
         let fit = fit::Fit::new(model, set, sens, coordinates.len());
-        Ok(Some(Carriers {
+        let mut carriers = Carriers {
             model: model.clone(),
             set,
             sens: sens.to_vec(),
             coordinates,
             fit,
+            rows: Default::default(),
             cache: RefCell::new(None),
-        }))
+        };
+        let part = carriers.at(&vec![0.0; dofs.len()]);
+        let rows = (0..carriers.coordinates.len())
+            .map(|s| rate_rows(&part, s))
+            .collect();
+        carriers.rows = std::rc::Rc::new(rows);
+        Ok(Some(carriers))
     }
 
     /// The turning part at the carrier angles of the coordinates `q`.

@@ -22,7 +22,7 @@ use crate::assemble::pattern::Pattern;
 pub struct Turning {
     part: std::rc::Rc<crate::assemble::System>,
     columns: Vec<Vec<f64>>,
-    rows: Vec<Vec<usize>>,
+    rows: std::rc::Rc<Vec<Vec<usize>>>,
 }
 
 impl Turning {
@@ -36,11 +36,10 @@ impl Turning {
         let columns = (0..sets)
             .map(|s| carrier::column(&part, s, c, q, v, zv))
             .collect();
-        let rows = (0..sets).map(|s| carrier::rate_rows(&part, s)).collect();
         Some(Turning {
             part,
             columns,
-            rows,
+            rows: cr.rows.clone(),
         })
     }
 
