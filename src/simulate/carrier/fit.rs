@@ -35,6 +35,9 @@ pub struct Fit {
     turning: Vec<[Vec<usize>; 3]>,
     /// Per slot: the entries that turn with any carrier, the only ones an update rewrites.
     moving: Vec<Vec<usize>>,
+    /// Per slot: the coefficients of its moving entries, entry by entry, each entry's sets
+    /// side by side (the update's loop reads them in order).
+    moving_coefficients: Vec<Vec<[f64; 4]>>,
 }
 
 /// The matrices the simulation reads, in a fixed order: M, K, C, then dM, dK, dC of each
@@ -150,7 +153,7 @@ impl Fit {
         base.dk_dcarrier_db.clear();
         base.dm_dcarrier_db.clear();
         base.stiffness_parts.clear();
-        let moving = (0..size.len())
+        let moving: Vec<Vec<usize>> = (0..size.len())
             .map(|k| {
                 let turns = |e: &usize| {
                     coefficients
@@ -160,11 +163,20 @@ impl Fit {
                 (0..slots(&base, sens)[k].0.len()).filter(turns).collect()
             })
             .collect();
+        let moving_coefficients = moving
+            .iter()
+            .enumerate()
+            .map(|(k, entries): (usize, &Vec<usize>)| {
+                let of_entry = |&e: &usize| coefficients.iter().map(move |c| c[k][e]);
+                entries.iter().flat_map(of_entry).collect()
+            })
+            .collect();
         let fit = Fit {
             base,
             coefficients,
             turning,
             moving,
+            moving_coefficients,
         };
         // Confirmed at angles that are none of the samples, each set at its own.
         for trial in [[0.37, 1.9], [-2.3, 0.81]] {
@@ -219,13 +231,18 @@ impl Fit {
     /// values `at` gave them.
     pub fn update(&self, angles: &[f64], sens: &[DesignId], sys: &mut System) {
         let turns: Vec<([f64; 4], [f64; 4])> = angles.iter().map(|&p| basis(p)).collect();
+        // Against the values at angle zero: `cos - 1` for the cosines.
+        let terms: Vec<[f64; 4]> = turns
+            .iter()
+            .map(|(b, _)| [b[0] - 1.0, b[1], b[2] - 1.0, b[3]])
+            .collect();
         let base = slots(&self.base, sens);
         for (k, (slot, base)) in slots_mut(sys, sens).into_iter().zip(base).enumerate() {
-            for &e in &self.moving[k] {
+            let coefficients = self.moving_coefficients[k].chunks_exact(terms.len());
+            for (&e, cs) in self.moving[k].iter().zip(coefficients) {
                 let mut v = base.0[e].2;
-                for (s, (b, _)) in turns.iter().enumerate() {
-                    let c = &self.coefficients[s][k][e];
-                    v += c[0] * (b[0] - 1.0) + c[1] * b[1] + c[2] * (b[2] - 1.0) + c[3] * b[3];
+                for (c, t) in cs.iter().zip(&terms) {
+                    v += c[0] * t[0] + c[1] * t[1] + c[2] * t[2] + c[3] * t[3];
                 }
                 slot.0[e].2 = v;
             }
