@@ -14,20 +14,26 @@ const ORDER: [&str; 10] = [
     "Lm", "Rr", "k_s", "Ls", "Rs", "J0", "k_z", "beta", "Rp", "Lp",
 ];
 
-fn setup(n: usize, p: usize) -> (Model, Simulate, Settings) {
+/// The model of `text`, which must check clean, and its `simulate` block `name`.
+fn model_and_block(text: String, name: &str) -> (Model, Simulate) {
     let mut db = drivec::source::SourceDb::new();
-    let id = db.add("chain.drive", drivec::generate::chain(n));
+    let id = db.add("bench.drive", text);
     let m = drivec::elab::check(&mut db, id, &Default::default())
         .model
-        .expect("the generated chain checks clean");
+        .expect("the drive checks clean");
     let sim = m
         .analyses
         .iter()
         .find_map(|a| match a {
-            Analysis::Simulate(s) => Some(s.clone()),
+            Analysis::Simulate(s) if s.name == name => Some(s.clone()),
             _ => None,
         })
-        .expect("a simulate block");
+        .expect("the simulate block");
+    (m, sim)
+}
+
+fn setup(n: usize, p: usize) -> (Model, Simulate, Settings) {
+    let (m, sim) = model_and_block(drivec::generate::chain(n), "startup");
     let ids = ORDER[..p]
         .iter()
         .map(|name| DesignId(m.designs.iter().position(|d| d.name == *name).unwrap()))
@@ -58,19 +64,7 @@ fn paper_study(bencher: divan::Bencher, (dofs, sens): (&str, bool)) {
         "grid = 1 ms\n    dofs = torsional",
         &format!("grid = 1 ms\n    dofs = {dofs}"),
     );
-    let mut db = drivec::source::SourceDb::new();
-    let id = db.add("paper_study.drive", text);
-    let m = drivec::elab::check(&mut db, id, &Default::default())
-        .model
-        .expect("the paper study checks clean");
-    let sim = m
-        .analyses
-        .iter()
-        .find_map(|a| match a {
-            Analysis::Simulate(s) if s.name == "startup" => Some(s.clone()),
-            _ => None,
-        })
-        .expect("the startup block");
+    let (m, sim) = model_and_block(text, "startup");
     assert_eq!(format!("{:?}", sim.dofs).to_lowercase(), dofs);
     let settings = Settings {
         sensitivities: (!sens).then(Vec::new),

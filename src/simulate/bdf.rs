@@ -173,11 +173,10 @@ pub struct Bdf {
     slope: Vec<f64>,
     pred: Vec<f64>,
     /// The history part of the derivative for the state, the predictor minus it for each
-    /// sensitivity (see [`history::Prediction`]).
+    /// sensitivity (see [`history::Prediction`]). Both always hold the predictor of the
+    /// history as it stands, at the current order: every pass that changes the history forms
+    /// them.
     psi: Vec<f64>,
-    /// Whether `pred` and `psi` are the predictor of the history as it stands, at the current
-    /// order (the passes that change the history form it).
-    predicted: bool,
     dvec: Vec<f64>,
     work: Work,
 }
@@ -274,7 +273,6 @@ impl Bdf {
             slope: vec![0.0; n],
             pred: vec![0.0; len],
             psi: vec![0.0; len],
-            predicted: false,
             dvec: vec![0.0; len],
             work: Work {
                 y: vec![0.0; n],
@@ -303,6 +301,8 @@ impl Bdf {
         for (d, s) in b.d[1].iter_mut().zip(&slope) {
             *d = h0 * s;
         }
+        let out = prediction(&b.k, b.order, n, (&mut b.pred, &mut b.psi));
+        history::predict(&mut b.d, b.order, out);
         Ok(b)
     }
 
@@ -375,7 +375,6 @@ impl Bdf {
         }
         let next = prediction(&self.k, order, self.n, (&mut self.pred, &mut self.psi));
         history::change(&mut self.d, &ru, order, next);
-        self.predicted = true;
         self.h *= factor;
         self.n_equal_steps = 0;
     }
@@ -439,11 +438,6 @@ impl Bdf {
             }
             let h = t_new - t;
             let order = self.order;
-            if !self.predicted {
-                let out = prediction(&self.k, order, self.n, (&mut self.pred, &mut self.psi));
-                history::predict(&mut self.d, order, out);
-                self.predicted = true;
-            }
             let c = h / self.k.alpha[order];
             let mut fresh = false;
             let iterations = loop {

@@ -77,29 +77,27 @@ impl Carriers {
                 return sys.clone();
             }
         }
-        if let Some(fit) = &self.fit {
+        let sys = match &self.fit {
             // The previous angles' matrices are rewritten in place when nothing else holds
             // them (the Newton matrix keeps those of its factorization).
-            let mut old = cache.take().map(|(_, sys)| sys);
-            let sys = match old.as_mut().and_then(std::rc::Rc::get_mut) {
-                Some(sys) => {
-                    fit.update(&angles, &self.sens, sys);
-                    old.expect("just rewritten")
+            Some(fit) => {
+                let mut old = cache.take().map(|(_, sys)| sys);
+                match old.as_mut().and_then(std::rc::Rc::get_mut) {
+                    Some(sys) => {
+                        fit.update(&angles, &self.sens, sys);
+                        old.expect("just rewritten")
+                    }
+                    None => std::rc::Rc::new(fit.at(&angles, &self.sens)),
                 }
-                None => std::rc::Rc::new(fit.at(&angles, &self.sens)),
-            };
-            *cache = Some((angles, sys.clone()));
-            return sys;
-        }
-        let scope = Scope {
-            which: Which::OnlyPlanetary,
-            keep_zeros: true,
-            designs: Some(&self.sens),
+            }
+            None => {
+                let scope = turning_scope(&self.sens);
+                std::rc::Rc::new(
+                    assemble::assemble_scoped(&self.model, self.set, &angles, scope)
+                        .expect("assembled once at construction, with the same model"),
+                )
+            }
         };
-        let sys = std::rc::Rc::new(
-            assemble::assemble_scoped(&self.model, self.set, &angles, scope)
-                .expect("assembled once at construction, with the same model"),
-        );
         *cache = Some((angles, sys.clone()));
         sys
     }
@@ -107,6 +105,16 @@ impl Carriers {
     /// The design derivatives of sensitivity `k`'s variable, in the order of `sens`.
     pub fn design(&self, k: usize) -> DesignId {
         self.sens[k]
+    }
+}
+
+/// What the turning part's assemblies compute: the planetary sets alone, zeros kept (so the
+/// pattern does not change with the angle), the derivatives of the sensitivities' designs.
+fn turning_scope(sens: &[DesignId]) -> Scope<'_> {
+    Scope {
+        which: Which::OnlyPlanetary,
+        keep_zeros: true,
+        designs: Some(sens),
     }
 }
 

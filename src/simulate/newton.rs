@@ -43,9 +43,23 @@ impl Turning {
         })
     }
 
-    /// `b_v -= N_vq x_q` for the turning part, for every right-hand side: `x_q` at `iq` in
-    /// each `full`-long block of `r`, `b_v` at `ne` in each `red`-long block of `rhs`. Each
-    /// entry is read once for all right-hand sides, as the fixed K's pass does.
+    /// `f(row, column, value)` for each entry of the turning part's `N_vq`: `c K_p` and, per
+    /// set, the carrier column `g_s` (columns are coordinates).
+    fn each_q_entry(&self, cp: &Coupled, c: f64, mut f: impl FnMut(usize, usize, f64)) {
+        for &(i, j, v) in &self.part.k.0 {
+            f(i, j, c * v);
+        }
+        let cr = cp.carriers.as_ref().expect("turning");
+        for (s, g) in self.columns.iter().enumerate() {
+            for &row in &self.rows[s] {
+                f(row, cr.coordinates[s], g[row]);
+            }
+        }
+    }
+
+    /// `b_v -= N_vq x_q` for every right-hand side: `x_q` at `iq` in each `full`-long block of
+    /// `r`, `b_v` at `ne` in each `red`-long block of `rhs`. Each entry is read once for all
+    /// right-hand sides, as the fixed K's pass does.
     fn sub_q_many(
         &self,
         cp: &Coupled,
@@ -53,33 +67,16 @@ impl Turning {
         (r, full, iq): (&[f64], usize, usize),
         (rhs, red, ne): (&mut [f64], usize, usize),
     ) {
-        for &(i, j, v) in &self.part.k.0 {
-            let f = c * v;
+        self.each_q_entry(cp, c, |i, j, a| {
             for (x, b) in r.chunks_exact(full).zip(rhs.chunks_exact_mut(red)) {
-                b[ne + i] -= f * x[iq + j];
+                b[ne + i] -= a * x[iq + j];
             }
-        }
-        let cr = cp.carriers.as_ref().expect("turning");
-        for (s, g) in self.columns.iter().enumerate() {
-            let col = iq + cr.coordinates[s];
-            for &row in &self.rows[s] {
-                for (x, b) in r.chunks_exact(full).zip(rhs.chunks_exact_mut(red)) {
-                    b[ne + row] -= g[row] * x[col];
-                }
-            }
-        }
+        });
     }
 
-    /// `out += N_vq x_q` for the turning part: `c K_p x_q + sum_s g_s x_q[carrier_s]`.
+    /// `out += N_vq x_q`.
     fn mul_add_q(&self, cp: &Coupled, c: f64, xq: &[f64], out: &mut [f64]) {
-        carrier::mul_add(&self.part.k, c, xq, out);
-        let cr = cp.carriers.as_ref().expect("turning");
-        for (s, g) in self.columns.iter().enumerate() {
-            let x = xq[cr.coordinates[s]];
-            for &row in &self.rows[s] {
-                out[row] += g[row] * x;
-            }
-        }
+        self.each_q_entry(cp, c, |i, j, a| out[i] += a * xq[j]);
     }
 }
 

@@ -55,6 +55,13 @@ impl Pair {
         );
         (0.0f64.max((a + b).abs()), a.abs() + b.abs())
     }
+
+    /// `|K_e x_m|` for the `K` vectors whose components `x(j)` gives.
+    #[inline(always)]
+    fn forces<const K: usize>(&self, x: &impl Fn(usize) -> [f64; K]) -> [f64; K] {
+        let (a, b) = (x(self.cols[0]), x(self.cols[1]));
+        std::array::from_fn(|m| 0.0f64.max((self.vals[0] * a[m] + self.vals[1] * b[m]).abs()))
+    }
 }
 
 /// Whether `a` is `f b` with `|f| <= 1` (same columns, sorted).
@@ -143,13 +150,7 @@ impl ElementForces {
     ) {
         if let Some(pairs) = &self.pairs {
             for (e, p) in pairs.iter().enumerate() {
-                let (a, b) = (x(p.cols[0]), x(p.cols[1]));
-                f(
-                    e,
-                    std::array::from_fn(|m| {
-                        0.0f64.max((p.vals[0] * a[m] + p.vals[1] * b[m]).abs())
-                    }),
-                );
+                f(e, p.forces(&x));
             }
             return;
         }
@@ -404,10 +405,8 @@ fn element_sums<const K: usize>(
         );
         return sum;
     };
-    let of = |p: &Pair| -> [f64; K] {
-        let (a, b) = (x(l.ne + p.cols[0]), x(l.ne + p.cols[1]));
-        std::array::from_fn(|m| 0.0f64.max((p.vals[0] * a[m] + p.vals[1] * b[m]).abs()))
-    };
+    let xq = |j: usize| x(l.ne + j);
+    let of = |p: &Pair| p.forces(&xq);
     match w {
         ElementWeights::Given(w) => {
             for (p, w) in pairs.iter().zip(w) {

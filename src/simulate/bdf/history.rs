@@ -6,7 +6,7 @@
 //! Every step starts with the predictor, and the differences it reads were last written by
 //! the previous step's acceptance or by a change of step size. Both therefore form the
 //! predictor for the next step in the same pass ([`Prediction`]); a separate pass is needed only
-//! for the first step.
+//! for the starting history.
 
 use super::MAX_ORDER;
 
@@ -35,7 +35,7 @@ fn store(pred: &mut [f64], psi: &mut [f64], i: usize, difference: bool, (p, s): 
     psi[i] = if difference { p - s } else { s };
 }
 
-/// The predictor alone, for a history no fused pass has written.
+/// The predictor alone, for the starting history.
 pub fn predict(d: &mut [Vec<f64>], order: usize, out: Prediction) {
     let r = rows(d);
     match order {

@@ -6,7 +6,7 @@
 //! the form; an evaluation is then a few multiply-adds per entry instead of an assembly with
 //! dual numbers. When the confirmation fails, the caller assembles at every angle.
 
-use crate::assemble::{self, Entries, Scope, System};
+use crate::assemble::{self, Entries, System};
 use crate::model::*;
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
@@ -27,17 +27,16 @@ pub struct Fit {
     /// The matrices at all carrier angles zero; its rates and their design derivatives,
     /// which the simulation does not use, are left empty.
     base: System,
-    /// Per set, per slot (see [`slots`]): the four coefficients of each entry of the slot,
-    /// taken against the value at angle zero (`cos - 1` for the cosines).
-    coefficients: Vec<Vec<Vec<[f64; 4]>>>,
-    /// Per set and per matrix (M, K, C: the first three slots): the entries that turn with
-    /// that set's carrier.
-    turning: Vec<[Vec<usize>; 3]>,
-    /// Per slot: the entries that turn with any carrier, the only ones an update rewrites.
+    /// Per slot (see [`slots`]): the entries that turn with any carrier, the only ones an
+    /// update rewrites.
     moving: Vec<Vec<usize>>,
-    /// Per slot: the coefficients of its moving entries, entry by entry, each entry's sets
-    /// side by side (the update's loop reads them in order).
+    /// Per slot: the four coefficients of each moving entry, taken against the value at angle
+    /// zero (`cos - 1` for the cosines), entry by entry, each entry's sets side by side (the
+    /// update's loop reads them in order).
     moving_coefficients: Vec<Vec<[f64; 4]>>,
+    /// Per set and per matrix (M, K, C: the first three slots): the positions among the
+    /// moving entries of those that turn with that set's carrier, the entries of its rates.
+    turning: Vec<[Vec<usize>; 3]>,
 }
 
 /// The matrices the simulation reads, in a fixed order: M, K, C, then dM, dK, dC of each
@@ -101,11 +100,7 @@ impl Fit {
     /// The fit of the planetary part of `model` in `set`, or `None` when the assemblies do
     /// not keep one pattern or the form is not confirmed.
     pub fn new(model: &Model, set: DofSet, sens: &[DesignId], sets: usize) -> Option<Fit> {
-        let scope = Scope {
-            which: assemble::Which::OnlyPlanetary,
-            keep_zeros: true,
-            designs: Some(sens),
-        };
+        let scope = super::turning_scope(sens);
         let at = |angles: &[f64]| assemble::assemble_scoped(model, set, angles, scope).ok();
         let mut distinct = sens.to_vec();
         distinct.sort_by_key(|d| d.0);
@@ -130,53 +125,43 @@ impl Fit {
                 values.fold(0.0f64, |m, v| m.max(v.abs()))
             })
             .collect();
-        let mut coefficients = Vec::with_capacity(sets);
-        let mut turning = Vec::with_capacity(sets);
-        for values in &samples {
-            let fit = |(slot, &size): (&Vec<Vec<f64>>, &f64)| -> Vec<[f64; 4]> {
-                slot.iter().map(|v| transform(v, size)).collect()
-            };
-            let per_slot: Vec<Vec<[f64; 4]>> = values.iter().zip(&size).map(fit).collect();
-            let moving = |k: usize| -> Vec<usize> {
-                let entries = per_slot[k].iter().enumerate();
-                entries
-                    .filter(|(_, c)| c.iter().any(|c| *c != 0.0))
-                    .map(|(e, _)| e)
-                    .collect()
-            };
-            turning.push([moving(0), moving(1), moving(2)]);
-            coefficients.push(per_slot);
+        // Per set, slot and entry: the four coefficients.
+        let coefficients: Vec<Vec<Vec<[f64; 4]>>> = samples
+            .iter()
+            .map(|values| {
+                let fit = |(slot, &size): (&Vec<Vec<f64>>, &f64)| -> Vec<[f64; 4]> {
+                    slot.iter().map(|v| transform(v, size)).collect()
+                };
+                values.iter().zip(&size).map(fit).collect()
+            })
+            .collect();
+        let (mut moving, mut moving_coefficients) = (Vec::new(), Vec::new());
+        for (k, slot) in slots(&base, sens).iter().enumerate() {
+            let turns = |e: &usize| coefficients.iter().any(|c| c[k][*e] != [0.0; 4]);
+            let entries: Vec<usize> = (0..slot.0.len()).filter(turns).collect();
+            let of_entry = |&e: &usize| coefficients.iter().map(move |c| c[k][e]);
+            moving_coefficients.push(entries.iter().flat_map(of_entry).collect::<Vec<_>>());
+            moving.push(entries);
         }
+        let turning = (0..sets)
+            .map(|s| {
+                std::array::from_fn(|k| {
+                    let turns = |p: &usize| moving_coefficients[k][p * sets + s] != [0.0; 4];
+                    (0..moving[k].len()).filter(turns).collect()
+                })
+            })
+            .collect();
         base.dk_dcarrier.clear();
         base.dm_dcarrier.clear();
         base.dc_dcarrier.clear();
         base.dk_dcarrier_db.clear();
         base.dm_dcarrier_db.clear();
         base.stiffness_parts.clear();
-        let moving: Vec<Vec<usize>> = (0..size.len())
-            .map(|k| {
-                let turns = |e: &usize| {
-                    coefficients
-                        .iter()
-                        .any(|c: &Vec<Vec<[f64; 4]>>| c[k][*e] != [0.0; 4])
-                };
-                (0..slots(&base, sens)[k].0.len()).filter(turns).collect()
-            })
-            .collect();
-        let moving_coefficients = moving
-            .iter()
-            .enumerate()
-            .map(|(k, entries): (usize, &Vec<usize>)| {
-                let of_entry = |&e: &usize| coefficients.iter().map(move |c| c[k][e]);
-                entries.iter().flat_map(of_entry).collect()
-            })
-            .collect();
         let fit = Fit {
             base,
-            coefficients,
-            turning,
             moving,
             moving_coefficients,
+            turning,
         };
         // Confirmed at angles that are none of the samples, each set at its own.
         for trial in [[0.37, 1.9], [-2.3, 0.81]] {
@@ -211,12 +196,11 @@ impl Fit {
         let mut sys = self.base.clone();
         for turning in &self.turning {
             let rates = |k: usize, base: &Entries| {
-                Entries(
-                    turning[k]
-                        .iter()
-                        .map(|&e| (base.0[e].0, base.0[e].1, 0.0))
-                        .collect(),
-                )
+                let entry = |&p: &usize| {
+                    let (i, j, _) = base.0[self.moving[k][p]];
+                    (i, j, 0.0)
+                };
+                Entries(turning[k].iter().map(entry).collect())
             };
             sys.dm_dcarrier.push(rates(0, &self.base.m));
             sys.dk_dcarrier.push(rates(1, &self.base.k));
@@ -247,6 +231,7 @@ impl Fit {
                 slot.0[e].2 = v;
             }
         }
+        let sets = turns.len();
         for (s, (_, db)) in turns.iter().enumerate() {
             let rates = [
                 &mut sys.dm_dcarrier[s],
@@ -254,8 +239,8 @@ impl Fit {
                 &mut sys.dc_dcarrier[s],
             ];
             for (k, rate) in rates.into_iter().enumerate() {
-                for (x, &e) in rate.0.iter_mut().zip(&self.turning[s][k]) {
-                    let c = &self.coefficients[s][k][e];
+                for (x, &p) in rate.0.iter_mut().zip(&self.turning[s][k]) {
+                    let c = &self.moving_coefficients[k][p * sets + s];
                     x.2 = c[0] * db[0] + c[1] * db[1] + c[2] * db[2] + c[3] * db[3];
                 }
             }
@@ -380,11 +365,7 @@ drive d {{
         let sens: Vec<DesignId> = (0..3).map(DesignId).collect();
         for dofs in [DofSet::Planar, DofSet::Spatial] {
             let fit = Fit::new(&m, dofs, &sens, 2).expect("the form holds");
-            let scope = Scope {
-                which: assemble::Which::OnlyPlanetary,
-                keep_zeros: true,
-                designs: Some(&sens),
-            };
+            let scope = super::super::turning_scope(&sens);
             // Rewritten in place from angle to angle, as the simulation does.
             let mut reused = fit.at(&[0.0, 0.0], &sens);
             for angles in [[0.9, -1.3], [2.2, 3.0], [-0.4, 0.05]] {
