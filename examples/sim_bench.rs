@@ -68,8 +68,8 @@ fn main() {
             (h ^ v.to_bits()).wrapping_mul(0x100_0000_01b3)
         });
     println!(
-        "N = {n}, P = {p}: {elapsed:.3} s, {:?}, state {print:016x}",
-        run.stats
+        "N = {n}, P = {p}: {elapsed:.3} s, {:?}, state {print:016x}, largest error (state, sensitivities) {:?}",
+        run.stats, run.leading_errors
     );
     // With REF (the peers' `reference_fd_N{N}.json`): the largest error of the relative
     // sensitivities (b / T) dT/db of the three largest safety-torque peaks, the peers' own

@@ -298,6 +298,12 @@ fn simulate_command_writes_outputs_and_sensitivities() {
         table.contains("relative sensitivities (b/P) dP/db"),
         "{table}"
     );
+    // Which error set the step size, in the shares the pinned statistics give (tests/snapshots).
+    let last = table.lines().last().unwrap();
+    assert_eq!(
+        last,
+        "which error set the step size (share of the accepted steps): the state 38 %, d/dLm 4 %, d/dRr 42 %, d/dk_s 16 %"
+    );
     let csv = std::fs::read_to_string(dir.join("startup.csv")).unwrap();
     let header = csv.lines().next().unwrap();
     assert_eq!(
@@ -312,6 +318,10 @@ fn simulate_command_writes_outputs_and_sensitivities() {
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("startup.json")).unwrap()).unwrap();
     assert_eq!(json["designs"], serde_json::json!(["Lm", "Rr", "k_s"]));
+    let leading = json["leading_errors"].as_array().unwrap();
+    assert_eq!(leading.len(), 1 + 3, "the state and 3 sensitivities");
+    let led: u64 = leading.iter().map(|n| n.as_u64().unwrap()).sum();
+    assert_eq!(led, json["stats"]["steps"].as_u64().unwrap());
     assert!(json["peaks"][0].as_array().unwrap().len() > 10);
     let plot = std::fs::read_to_string(&svg).unwrap();
     assert_eq!(plot.matches("<polyline").count(), 4);

@@ -359,16 +359,21 @@ fn solver_statistics_are_pinned() {
             sensitivities: Some(sens.clone()),
             ..Settings::default()
         };
-        let st = simulate::simulate(&m, &sim, &settings).unwrap().stats;
+        let run = simulate::simulate(&m, &sim, &settings).unwrap();
+        let st = run.stats;
+        // Every accepted step has one largest error: the state's or a sensitivity's.
+        assert_eq!(run.leading_errors.len(), 1 + sens.len());
+        assert_eq!(run.leading_errors.iter().sum::<usize>(), st.steps);
         text.push_str(&format!(
-            "{} sensitivities: {} steps, {} rejected, {} Newton failures, {} right-hand sides, {} factorizations, {} solves\n",
+            "{} sensitivities: {} steps, {} rejected, {} Newton failures, {} right-hand sides, {} factorizations, {} solves; largest error of a step (state, sensitivities): {:?}\n",
             sens.len(),
             st.steps,
             st.rejected_steps,
             st.newton_failures,
             st.rhs_evaluations,
             st.factorizations,
-            st.solves
+            st.solves,
+            run.leading_errors
         ));
     }
     let path = "tests/snapshots/chain_8_stats.txt";

@@ -138,5 +138,26 @@ pub fn summary(model: &Model, run: &Run, out: &mut dyn Write) -> io::Result<()> 
         out,
         "{} steps ({} rejected), {} right-hand sides, {} factorizations, {} solves",
         st.steps, st.rejected_steps, st.rhs_evaluations, st.factorizations, st.solves
+    )?;
+    if !run.designs.is_empty() {
+        writeln!(out, "{}", leading_errors(run))?;
+    }
+    Ok(())
+}
+
+/// Which error set the step size, in shares of the accepted steps: with sensitivities in
+/// the error test, one of them often takes several times the steps the state alone would,
+/// and the engineer can then decide whether that variable is worth its cost.
+fn leading_errors(run: &Run) -> String {
+    let steps = run.leading_errors.iter().sum::<usize>().max(1);
+    let names = std::iter::once("the state".to_string())
+        .chain(run.designs.iter().map(|d| format!("d/d{d}")));
+    let shares: Vec<String> = names
+        .zip(&run.leading_errors)
+        .map(|(name, &n)| format!("{name} {:.0} %", 100.0 * n as f64 / steps as f64))
+        .collect();
+    format!(
+        "which error set the step size (share of the accepted steps): {}",
+        shares.join(", ")
     )
 }

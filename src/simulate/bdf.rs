@@ -169,6 +169,9 @@ pub struct Bdf {
     /// norms, from the sensitivities at the step's start).
     tol: Vec<f64>,
     pub stats: Stats,
+    /// For the state and then each sensitivity, the accepted steps whose error was the
+    /// largest: which of them set the step size.
+    pub leading: Vec<usize>,
     /// The state's derivative at the current point (the BDF's own, `(psi + d) / c`).
     slope: Vec<f64>,
     pred: Vec<f64>,
@@ -270,6 +273,7 @@ impl Bdf {
             pending: None,
             tol: Vec::new(),
             stats: Stats::default(),
+            leading: vec![0; 1 + p],
             slope: vec![0.0; n],
             pred: vec![0.0; len],
             psi: vec![0.0; len],
@@ -468,6 +472,7 @@ impl Bdf {
             // estimates come from the same pass over the weights.
             let ahead = self.n_equal_steps >= order;
             let mut norms = self.block_norms(ode, 0, ahead);
+            let mut lead = 0;
             if self.p > 0 {
                 for i in 0..n {
                     self.work.z[i] = self.psi[i] + self.dvec[i];
@@ -486,6 +491,9 @@ impl Bdf {
                 ok?;
                 for k in 0..self.p {
                     let b = self.block_norms(ode, 1 + k, ahead);
+                    if b[0] > norms[0] {
+                        lead = 1 + k;
+                    }
                     for (m, b) in norms.iter_mut().zip(b) {
                         *m = m.max(b);
                     }
@@ -500,6 +508,7 @@ impl Bdf {
             }
             // Accepted: update the differences.
             self.stats.steps += 1;
+            self.leading[lead] += 1;
             self.n_equal_steps += 1;
             self.t = t_new;
             for i in 0..n {

@@ -87,6 +87,10 @@ pub struct Run {
     /// The design variables of the sensitivities, by name.
     pub designs: Vec<String>,
     pub stats: Stats,
+    /// For the state and then each sensitivity, the accepted steps whose error was the
+    /// largest of them: which one set the step size (a sensitivity's often does, and then
+    /// it, not the state, sets the run's cost).
+    pub leading_errors: Vec<usize>,
     /// Per output, every local maximum of P^2 in the run, in time order.
     pub peaks: Vec<Vec<Peak>>,
     /// The stacked final state `[y; s_1; ..]`, in the coupled system's order.
@@ -191,6 +195,7 @@ pub fn simulate_with(
             .map(|d| model.designs[d.0].name.clone())
             .collect(),
         stats: Stats::default(),
+        leading_errors: vec![0; 1 + p],
         peaks: vec![Vec::new(); probes.len()],
         final_state: Vec::new(),
     };
@@ -270,6 +275,9 @@ pub fn simulate_with(
             }
         }
         run.stats = integ.stats;
+        for (all, here) in run.leading_errors.iter_mut().zip(&integ.leading) {
+            *all += here;
+        }
         h = Some(integ.step_size());
         t = stop;
         y.copy_from_slice(integ.current());
