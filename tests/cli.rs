@@ -482,3 +482,24 @@ fn optimize_command_writes_an_overlay_that_simulate_applies() {
     assert!(err.contains("E0418") && err.contains("bad.drive"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The summary lists peaks an engineer can use: in the paper study the last shaft's speed has
+/// one maximum, and before the drive moves it wobbles at round-off (1e-45 rad/s), local
+/// maxima too that the summary leaves out.
+#[test]
+fn simulate_summary_leaves_out_round_off_peaks() {
+    let out = drivec(&["simulate", "examples/paper_study.drive"]);
+    assert_eq!(out.status.code(), Some(0));
+    let table = String::from_utf8(out.stdout).unwrap();
+    let line = table
+        .lines()
+        .find(|l| l.starts_with("speed(n31)"))
+        .unwrap_or_else(|| panic!("{table}"));
+    assert_eq!(line.matches(" at ").count(), 1, "{line}");
+    // Outputs with three real peaks keep them.
+    let safety = table
+        .lines()
+        .find(|l| l.starts_with("torque(safety)"))
+        .unwrap();
+    assert_eq!(safety.matches(" at ").count(), 3, "{safety}");
+}

@@ -10,6 +10,11 @@ use std::io::{self, Write};
 /// How many peaks the summary lists per output.
 pub const SUMMARY_PEAKS: usize = 3;
 
+/// A peak this much smaller than the output's largest is round-off (a speed that wobbles by
+/// 1e-45 rad/s before the drive moves), not a peak to show an engineer: far below any
+/// tolerance, so nothing the integration resolved.
+const ROUND_OFF_PEAK: f64 = 1e-9;
+
 /// `t [s],label [unit],...` and one row per output time.
 pub fn csv(run: &Run, out: &mut dyn Write) -> io::Result<()> {
     write!(out, "t [s]")?;
@@ -87,8 +92,10 @@ pub fn summary(model: &Model, run: &Run, out: &mut dyn Write) -> io::Result<()> 
         let (lo, hi) = range(&s.values);
         let last = s.values.last().copied().unwrap_or(f64::NAN);
         let top = peaks::largest(&run.peaks[o], SUMMARY_PEAKS, (t0, t1));
+        let largest = top.first().map_or(0.0, |p| p.value.abs());
         let list: Vec<String> = top
             .iter()
+            .filter(|p| p.value.abs() >= ROUND_OFF_PEAK * largest)
             .map(|p| format!("{:.6e} at {:.6} s", p.value, p.t))
             .collect();
         writeln!(
