@@ -181,7 +181,8 @@ stiffness, resistance and inductance must be positive; damping, Lw and Rw cannot
         "value out of range",
         "A parameter lies outside its range: the pressure angle must be
 in (0, 45) deg, the helix angle in [0, 90) deg, a shaft's bore below its diameter, a plot's mode
-number within the mode count, an output window within the simulated time, `until` after `start`.",
+number within the mode count, an output window within the simulated time, `until` after `start`,
+at most ten million output times on a simulation's `grid`.",
     ),
     c(
         "E0403",

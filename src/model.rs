@@ -532,6 +532,10 @@ pub enum Start {
     Steady,
 }
 
+/// Ten million steps: over ten times what a minute of a drive's start-up takes at the default
+/// tolerances (the peers' chain: 15k-30k steps for 2 s), and reached within minutes.
+pub const DEFAULT_MAX_STEPS: usize = 10_000_000;
+
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Simulate {
     pub name: String,
@@ -546,6 +550,9 @@ pub struct Simulate {
     pub outputs: Vec<Output>,
     /// Design variables whose sensitivities are computed.
     pub sensitivities: Vec<DesignId>,
+    /// The accepted steps the run may take: a time scale far below the run's (a supply at
+    /// 1 GHz) would otherwise keep it going for days, filling memory with its outputs.
+    pub max_steps: usize,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]

@@ -274,6 +274,35 @@ fn locked_slip_reproduces_the_equivalent_circuit() {
     }
 }
 
+/// A run that would go on for days stops at its `max_steps` with a typed error saying when
+/// and at what step size: here a supply at 1 GHz (a unit slip for 50 Hz), whose currents need
+/// steps of about 1e-11 s. Without the limit it ran for over 15 minutes and took 1.4 GB.
+#[test]
+fn a_run_stops_at_its_step_budget() {
+    let text = std::fs::read_to_string("examples/two_inertia.drive").unwrap();
+    let m = model(&text);
+    assert_eq!(first_simulation(&m).max_steps, DEFAULT_MAX_STEPS);
+    let fast = text.replace("frequency = 50 Hz", "frequency = 1e9 Hz");
+    let m = model(&fast.replace("grid = 1 ms", "grid = 1 ms, max_steps = 2000"));
+    let sim = first_simulation(&m).clone();
+    assert_eq!(sim.max_steps, 2000);
+    let err = simulate::simulate(&m, &sim, &Settings::default()).unwrap_err();
+    match &err {
+        simulate::SimError::Integration {
+            failure: simulate::bdf::Failure::TooManySteps { t, steps, h },
+            ..
+        } => {
+            assert_eq!(*steps, 2000);
+            assert!(*t > 0.0 && *t < 1e-6, "{t}");
+            assert!(*h < 1e-10, "{h}");
+        }
+        other => panic!("{other:?}"),
+    }
+    let message = err.to_string();
+    assert!(message.contains("`max_steps`"), "{message}");
+    assert!(simulate::hint(&err).contains("raise `max_steps`"));
+}
+
 /// The motor's equations in a stationary frame (sinusoidal voltages) and in the synchronous
 /// frame (constant voltages) give the same torques and speeds.
 #[test]

@@ -10,6 +10,10 @@ use crate::syntax::ast;
 use crate::units::Dim;
 use std::collections::HashMap;
 
+/// Ten million output times (each holding every output and its sensitivities) is far beyond
+/// a plot's or a CSV's use; a grid finer than that is a slip of its unit.
+const MAX_OUTPUT_TIMES: usize = 10_000_000;
+
 const SIMULATE_KEYS: &[Key] = &[
     key("until", "the end time, in s"),
     key("start", "the start time, in s"),
@@ -18,6 +22,7 @@ const SIMULATE_KEYS: &[Key] = &[
     key("grid", "the output interval, in s"),
     key("dofs", "`torsional`, `planar` or `spatial`"),
     key("initial", "`rest` or `steady`"),
+    key("max_steps", "the most steps the run may take"),
     key(
         "outputs",
         "a list of outputs such as [torque(safety), speed(n1)]",
@@ -192,6 +197,10 @@ impl<'a> Elab<'a> {
             Got::Absent => Some(None),
             Got::Bad => None,
         };
+        let max_steps = match self.int(&mut p, "max_steps", 1) {
+            Got::Absent => Some(DEFAULT_MAX_STEPS),
+            g => g.ok().map(|n| n as usize),
+        };
         let initial = match self.choice(&mut p, "initial", &["rest", "steady"]) {
             Got::Ok("steady") => Some(Start::Steady),
             Got::Bad => None,
@@ -213,6 +222,25 @@ impl<'a> Elab<'a> {
                 self.finish(p);
                 return None;
             }
+            if let Some(Some(g)) = grid {
+                let times = (u - s) / g;
+                if times > MAX_OUTPUT_TIMES as f64 {
+                    let span = p.find("grid").map_or(p.span, |(_, v, _)| v.span);
+                    self.err(
+                        Diagnostic::error(
+                            "E0402",
+                            format!("the output grid of {} has too many times", p.owner),
+                        )
+                        .primary(span, format!("{times:.3e} output times from {s} s to {u} s"))
+                        .help(format!(
+                            "give a `grid` of at least {:.3e} s (at most {MAX_OUTPUT_TIMES} output times), or leave it out to report every step",
+                            (u - s) / MAX_OUTPUT_TIMES as f64
+                        )),
+                    );
+                    self.finish(p);
+                    return None;
+                }
+            }
         }
         self.finish(p);
         Some(Simulate {
@@ -226,6 +254,7 @@ impl<'a> Elab<'a> {
             initial: initial?,
             outputs: outputs?,
             sensitivities: vary?,
+            max_steps: max_steps?,
         })
     }
 

@@ -87,6 +87,9 @@ pub enum Failure {
     Singular { t: f64, index: usize },
     /// The right-hand side is not finite.
     NotFinite { t: f64 },
+    /// The run took its `max_steps` accepted steps before its end.
+    /// (`h` the step size it had come to.)
+    TooManySteps { t: f64, steps: usize, h: f64 },
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]

@@ -49,16 +49,31 @@ impl fmt::Display for SimError {
             SimError::Integration { failure, cause } => match failure {
                 Failure::StepTooSmall { t, h } => write!(
                     f,
-                    "the step size collapsed to {h:.3e} s at t = {t:.6} s: {cause}"
+                    "the step size collapsed to {h:.3e} s at t = {} s: {cause}",
+                    seconds(*t)
                 ),
                 Failure::Singular { t, .. } => {
-                    write!(f, "the Newton matrix is singular at t = {t:.6} s: {cause}")
+                    write!(f, "the Newton matrix is singular at t = {} s: {cause}", seconds(*t))
                 }
                 Failure::NotFinite { t } => {
-                    write!(f, "the state is not finite at t = {t:.6} s: {cause}")
+                    write!(f, "the state is not finite at t = {} s: {cause}", seconds(*t))
                 }
+                Failure::TooManySteps { t, steps, h } => write!(
+                    f,
+                    "the run took its {steps} steps (`max_steps`) by t = {} s, at a step size of {h:.3e} s: {cause}",
+                    seconds(*t)
+                ),
             },
         }
+    }
+}
+
+/// A time for a message: microseconds after the start must not read as 0.000000 s.
+fn seconds(t: f64) -> String {
+    if t != 0.0 && t.abs() < 1e-3 {
+        format!("{t:.3e}")
+    } else {
+        format!("{t:.6}")
     }
 }
 
@@ -264,6 +279,17 @@ pub fn simulate_with(
                 &mut run.peaks,
             );
             progress(integ.t);
+            if integ.stats.steps >= sim.max_steps && integ.t < sim.until {
+                let f = Failure::TooManySteps {
+                    t: integ.t,
+                    steps: integ.stats.steps,
+                    h: integ.step_size(),
+                };
+                return Err(SimError::Integration {
+                    cause: cause(&c, &f),
+                    failure: f,
+                });
+            }
             if sim.grid.is_none() {
                 record(&mut run, &c, integ.t, integ.current());
             }
@@ -304,6 +330,9 @@ pub fn hint(e: &SimError) -> String {
             }
             Failure::NotFinite { .. } => {
                 "help: the model diverges: check signs of stiffness and damping, and that loads brake"
+            }
+            Failure::TooManySteps { .. } => {
+                "help: check the model's frequencies and stiffnesses against their units; if the run is meant to be this long, raise `max_steps` in the simulate block"
             }
         },
     };
@@ -379,5 +408,8 @@ fn describe(model: &Model, sys: &assemble::System, c: &Coupled, f: &Failure) -> 
                 .into()
         }
         Failure::NotFinite { .. } => "the motion diverges (an unstable model?)".into(),
+        Failure::TooManySteps { .. } => "something in the model moves far faster than the \
+             run is long (a supply frequency, a stiff part without damping)"
+            .into(),
     }
 }
