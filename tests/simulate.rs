@@ -275,8 +275,9 @@ fn locked_slip_reproduces_the_equivalent_circuit() {
 }
 
 /// A run that would go on for days stops at its `max_steps` with a typed error saying when
-/// and at what step size: here a supply at 1 GHz (a unit slip for 50 Hz), whose currents need
-/// steps of about 1e-11 s. Without the limit it ran for over 15 minutes and took 1.4 GB.
+/// and at what step size: here a supply at 1 GHz (a slip of the unit for 50 Hz), whose
+/// currents need steps of about 2e-11 s: 200,000 of them reach 3.3e-6 s, so the first 20 ms
+/// alone would take 1.2e9 steps, half an hour.
 #[test]
 fn a_run_stops_at_its_step_budget() {
     let text = std::fs::read_to_string("examples/two_inertia.drive").unwrap();
@@ -301,6 +302,24 @@ fn a_run_stops_at_its_step_budget() {
     let message = err.to_string();
     assert!(message.contains("`max_steps`"), "{message}");
     assert!(simulate::hint(&err).contains("raise `max_steps`"));
+}
+
+/// A start whose derivative the Newton matrix cannot give (Lm = 1e30 H beside Ls: singular to
+/// rounding, so an infinite slope) fails at the start with its time, found by the property
+/// test in tests/simulate_no_panic.rs: it used to take a NaN first step and report t = NaN.
+#[test]
+fn a_start_without_a_finite_slope_fails_at_the_start() {
+    let text = std::fs::read_to_string("examples/paper_study.drive").unwrap();
+    let lm = "design Lm = 0.014335558887631342 H";
+    assert!(text.contains(lm));
+    let m = model(&text.replace(lm, "design Lm = 1e30 H"));
+    let sim = first_simulation(&m).clone();
+    let err = simulate::simulate(&m, &sim, &Settings::default()).unwrap_err();
+    let simulate::SimError::Integration { failure, .. } = &err else {
+        panic!("{err:?}");
+    };
+    assert_eq!(failure.t(), sim.start, "{failure:?}");
+    assert!(!err.to_string().contains("NaN"), "{err}");
 }
 
 /// The motor's equations in a stationary frame (sinusoidal voltages) and in the synchronous

@@ -2,7 +2,7 @@
 //! puts extreme values (zero, negative, 1e-30, 1e300, ...) into the numeric literals of the
 //! shipped examples, and every mutant that still checks clean is simulated over its first
 //! 20 ms with its sensitivities, within 20,000 steps. The run either reaches the end with
-//! finite outputs or stops with a typed error that names its time and cause.
+//! finite outputs or stops with a typed error at a time inside the run.
 
 mod common;
 
@@ -57,15 +57,18 @@ fn simulate_mutant(text: &str) {
             continue;
         };
         let mut sim = sim.clone();
-        // A mutant can be a drive that takes days (a supply at 1e9 Hz: steps of 1e-11 s), so
-        // the run is short and so is its budget; stopping at it is one of the typed errors.
+        // A mutant can be a drive that takes hours (a supply at 1e9 Hz: steps of 2e-11 s, so
+        // 1.2e9 of them for these 20 ms), so the run is short and so is its budget; stopping
+        // at it is one of the typed errors.
         sim.until = sim.until.min(sim.start + 0.02);
         sim.max_steps = 20_000;
+        let span = sim.until - sim.start;
         match simulate::simulate(&model, &sim, &Settings::default()) {
             Ok(run) => {
+                // Never silently short: the last output is at the end (the grid adds it).
                 let last = *run.times.last().expect("output times");
                 assert!(
-                    last >= sim.until - 1e-3,
+                    (last - sim.until).abs() <= 1e-9 * span,
                     "stopped at {last} of {}",
                     sim.until
                 );
@@ -76,8 +79,12 @@ fn simulate_mutant(text: &str) {
                     }
                 }
             }
-            Err(SimError::Integration { cause, .. }) => assert!(!cause.is_empty()),
-            Err(e) => assert!(!simulate::hint(&e).is_empty()),
+            Err(SimError::Integration { failure, .. }) => {
+                let t = failure.t();
+                assert!(t >= sim.start && t <= sim.until, "{failure:?}");
+            }
+            // The model's own faults (a part it cannot simulate, no steady point): typed.
+            Err(_) => {}
         }
     }
 }

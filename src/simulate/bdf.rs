@@ -87,9 +87,20 @@ pub enum Failure {
     Singular { t: f64, index: usize },
     /// The right-hand side is not finite.
     NotFinite { t: f64 },
-    /// The run took its `max_steps` accepted steps before its end.
-    /// (`h` the step size it had come to.)
+    /// The run took its `max_steps` accepted steps before its end, at step size `h`.
     TooManySteps { t: f64, steps: usize, h: f64 },
+}
+
+impl Failure {
+    /// When the integration stopped.
+    pub fn t(&self) -> f64 {
+        match *self {
+            Failure::StepTooSmall { t, .. }
+            | Failure::Singular { t, .. }
+            | Failure::NotFinite { t }
+            | Failure::TooManySteps { t, .. } => t,
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
@@ -324,9 +335,6 @@ impl Bdf {
         self.lu_c = None;
         ode.rhs(t, y, &mut out[..n]);
         self.stats.rhs_evaluations += 1;
-        if out[..n].iter().any(|v| !v.is_finite()) {
-            return Err(Failure::NotFinite { t });
-        }
         ode.solve(&mut out[..n]);
         let yp = out[..n].to_vec();
         ode.linearize(t, y, &yp, 1.0);
@@ -341,6 +349,12 @@ impl Bdf {
             }
             ode.solve(&mut r);
             out[n * (1 + k)..n * (2 + k)].copy_from_slice(&r);
+        }
+        // Checked after the solves: a finite right-hand side on a matrix singular to
+        // rounding (Lm = 1e30 H beside Ls) gave an infinite slope, a NaN first step, and a
+        // failure reported at t = NaN.
+        if !all_finite(&out) {
+            return Err(Failure::NotFinite { t });
         }
         Ok(out)
     }

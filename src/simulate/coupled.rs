@@ -78,9 +78,10 @@ impl MotorPart {
     /// The speed of the motor's frame at `t`.
     pub fn frame_speed(&self, t: f64) -> f64 {
         // The stationary frame stands still: no supply evaluation, sine or cosine.
-        match self.synchronous {
-            true => supply::at(&self.supply, t, &|p| p.value).omega,
-            false => 0.0,
+        if self.synchronous {
+            supply::at(&self.supply, t, &|p| p.value).omega
+        } else {
+            0.0
         }
     }
 
