@@ -1,6 +1,7 @@
 //! Every diagnostic code, with its title and the explanation `drivec explain CODE` prints.
-//! Codes by phase: E01xx syntax, E02xx names, E03xx units, E04xx model; W04xx warnings.
-//! E05xx (simulation) and E06xx (optimization) are reserved for the back end.
+//! Codes by phase: E01xx syntax, E02xx names, E03xx units, E04xx model; W04xx warnings
+//! (`CODES`, the checks'). The commands that compute have theirs in `RUN_CODES`: E045x modes,
+//! E046x assembly, E05xx simulation, E06xx optimization, W06xx their warnings.
 
 pub struct CodeInfo {
     pub code: &'static str,
@@ -130,7 +131,8 @@ directly or through other constants:
     c(
         "E0211",
         "reserved name",
-        "`ground` (the fixed frame) and `pi` cannot be declared.",
+        "`ground` (the fixed frame) and `pi` cannot be declared: every file means the same by
+them. Choose another name, such as `ground_frame` or `pi_value`.",
     ),
     c(
         "E0301",
@@ -257,7 +259,7 @@ cannot bind them. A design variable's nominal and bounds are constants too.",
         "E0413",
         "element joins a node to itself",
         "A spring, shaft or mesh has the same node at
-both ends.",
+both ends, so it can carry nothing. Name the two nodes it joins: `spring c: n1 -- n2`.",
     ),
     c(
         "E0414",
@@ -338,7 +340,122 @@ of a helical gear is z m_n / (2 cos beta).",
     ),
 ];
 
+/// The codes of failures of the commands that compute (`modes`, `simulate`, `sensitivity`,
+/// `optimize`, `matrices`): a whole analysis fails, so they carry no source position.
+pub const RUN_CODES: &[CodeInfo] = &[
+    c(
+        "E0450",
+        "singular mass matrix",
+        "The mass matrix of the modal problem is not positive definite: some coordinate has no
+mass or inertia. The message names the node and its coordinate. Give it its inertia (and mass in
+planar and spatial models).",
+    ),
+    c(
+        "E0451",
+        "too large for the dense eigensolver",
+        "The modal problem is solved densely when a third or more of its modes are asked for, and
+that is limited in size. Ask for fewer modes (`count`, `--count`) so the sparse solver is used.",
+    ),
+    c(
+        "E0452",
+        "eigensolver failed",
+        "The eigensolver did not converge on the model's stiffness and mass matrices. Check the
+values against their units: stiffnesses or inertias many orders of magnitude apart make the
+problem ill-conditioned.",
+    ),
+    c(
+        "E0460",
+        "cannot be assembled yet",
+        "The model checks, but a part of it is something this version cannot assemble into
+matrices for the analysis asked for (the message names it). Leave that part out of the model,
+or run the analysis in another DOF set.",
+    ),
+    c(
+        "E0461",
+        "sparse matrix construction failed",
+        "The sparse matrix library refused the assembled entries. This cannot happen for a model
+that checks; report it with the file that gives it.",
+    ),
+    c(
+        "E0501",
+        "cannot be simulated yet",
+        "The model checks, but the simulation asks for something this version cannot simulate
+(the message names it), such as a sensitivity to the time of an event. Leave the design
+variable out of `vary`, or simulate without `--sens`.",
+    ),
+    c(
+        "E0502",
+        "no steady operating point",
+        "`initial = steady` starts the simulation from the drive's steady operating point: every
+motor switched on and turning at the speed where its air-gap torque carries the loads. It has
+none when the loads exceed what the motors can give (above the breakdown torque), when a motor
+is not switched on at the start, or when the drive does not turn as one body. The message says
+which; otherwise start from rest with `initial = rest`.",
+    ),
+    c(
+        "E0503",
+        "step size collapsed",
+        "The integrator had to shrink its step below the round-off of the time to meet the
+tolerances. The model has a discontinuity there that is not an event (a load law with a kink,
+a value that jumps), or it runs away (a load that does not brake, a motor without supply), or
+the tolerances are tighter than the arithmetic allows. Loosen `rtol` and `atol`, or look at
+the model at the time the message gives.",
+    ),
+    c(
+        "E0504",
+        "singular Newton matrix",
+        "The integrator's Newton matrix is singular: some coordinate has neither mass nor
+inertia nor stiffness to fix it, or a motor's inductance matrix is singular. The message names
+the node or the motor. Give every node its inertia (and mass in planar and spatial models), and
+every motor positive inductances.",
+    ),
+    c(
+        "E0505",
+        "state not finite",
+        "The simulated state became infinite or not a number: the model diverges. Check the
+signs of stiffnesses and damping, that loads brake against the motion, and that the values
+have the units they should (a stiffness a thousand times too large makes a model stiff, not
+unstable; a negative one makes it unstable).",
+    ),
+    c(
+        "E0506",
+        "step budget used up",
+        "The simulation took `max_steps` accepted steps (ten million by default) before reaching
+`until`. Something in the model moves far faster than the run is long: a supply frequency in
+GHz, a stiffness in the wrong unit, a part without damping. Check the model's frequencies with
+`drivec modes`; if the run is meant to be this long, raise `max_steps` in the simulate block.",
+    ),
+    c(
+        "E0601",
+        "the model does not check at a trial point",
+        "The optimization elaborates the model again at every trial point. At one inside the
+design bounds the model has an error (a radius that becomes negative, a bound that a derived
+value breaks). Narrow the design bounds to the values the model accepts.",
+    ),
+    c(
+        "E0602",
+        "no peak in the objective's window",
+        "The objective's outputs have no local maximum of their square inside the objective's
+window at the start values, so there is nothing to minimize. Usually the window ends before
+anything happens: the motors are switched on after it. Move or widen the window, or check with
+`drivec simulate` that the outputs move in it.",
+    ),
+    c(
+        "W0601",
+        "optimization stopped on an LP failure",
+        "An optimization step's linear program could not be solved (infeasible, unbounded or a
+numerical failure of the solver). The result is the best point found before it, and it is
+reported, but it is not an optimum. Rerun with a smaller `move_limit`, or check that the design
+variables' nominal values and bounds have sensible scales.",
+    ),
+];
+
+/// Every code, those of the checks first.
+pub fn all() -> impl Iterator<Item = &'static CodeInfo> {
+    CODES.iter().chain(RUN_CODES)
+}
+
 pub fn lookup(code: &str) -> Option<&'static CodeInfo> {
     let up = code.to_ascii_uppercase();
-    CODES.iter().find(|c| c.code == up)
+    all().find(|c| c.code == up)
 }

@@ -37,6 +37,16 @@ impl fmt::Display for AssembleError {
 
 impl std::error::Error for AssembleError {}
 
+impl AssembleError {
+    /// The diagnostic code `drivec explain` knows.
+    pub fn code(&self) -> &'static str {
+        match self {
+            AssembleError::NotYet { .. } => "E0460",
+            AssembleError::Sparse(_) => "E0461",
+        }
+    }
+}
+
 /// Entries of one matrix, as triplets; duplicates add up.
 #[derive(Clone, Debug, Default)]
 pub struct Entries(pub Vec<(usize, usize, f64)>);

@@ -15,23 +15,92 @@ use std::fmt;
 pub enum OptError {
     /// The source with trial values does not check (rendered diagnostics).
     Model(String),
-    /// A simulation failed at the trial values.
-    Simulation { values: Vec<f64>, error: SimError },
-    /// The start has no peak in the objective's window.
-    NoPeaks,
+    /// A simulation failed, at the start values or at a trial point (`point`: each varied
+    /// variable's name, value and unit).
+    Simulation {
+        point: Vec<(String, f64, String)>,
+        start: bool,
+        error: SimError,
+    },
+    /// The start has no peak in the objective's window; `switch_on` is the earliest time a
+    /// motor is switched on, when that is not before the window's end.
+    NoPeaks {
+        window: (f64, f64),
+        switch_on: Option<f64>,
+    },
 }
 
 impl fmt::Display for OptError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             OptError::Model(d) => write!(f, "the model does not check at the trial values:\n{d}"),
-            OptError::Simulation { values, error } => {
+            OptError::Simulation {
+                point,
+                start,
+                error,
+            } => {
+                let values: Vec<String> = point
+                    .iter()
+                    .map(|(name, v, unit)| format!("{name} = {v:e} {unit}").trim_end().to_string())
+                    .collect();
+                let at = if *start {
+                    "at the start values"
+                } else {
+                    "at the trial point"
+                };
                 write!(
                     f,
-                    "the simulation failed at the trial values {values:?}: {error}"
+                    "the simulation failed {at} {}: {error}",
+                    values.join(", ")
                 )
             }
-            OptError::NoPeaks => write!(f, "the objective has no peak in its window"),
+            OptError::NoPeaks { window, .. } => write!(
+                f,
+                "the objective has no peak in its window {} s .. {} s",
+                window.0, window.1
+            ),
+        }
+    }
+}
+
+impl OptError {
+    /// The diagnostic code `drivec explain` knows: a failed simulation keeps its own.
+    pub fn code(&self) -> &'static str {
+        match self {
+            OptError::Model(_) => "E0601",
+            OptError::Simulation { error, .. } => error.code(),
+            OptError::NoPeaks { .. } => "E0602",
+        }
+    }
+
+    /// What to do about it, for the actual cause.
+    pub fn hint(&self) -> String {
+        match self {
+            OptError::Model(_) => "every value within the design bounds must give a valid model: \
+                 narrow the bounds to the values the model accepts"
+                .into(),
+            OptError::Simulation {
+                start: true, error, ..
+            } => format!(
+                "{} (the start values fail, so `drivec simulate` on the file fails the same way)",
+                simulate::hint(error)
+            ),
+            OptError::Simulation { error, .. } => format!(
+                "the start values simulate, this trial point does not: narrow the design bounds \
+                 around the start, or: {}",
+                simulate::hint(error)
+            ),
+            OptError::NoPeaks {
+                window,
+                switch_on: Some(t),
+            } => format!(
+                "the motors are switched on at {t} s, not before the window ends at {} s: \
+                 move the window after the switch-on",
+                window.1
+            ),
+            OptError::NoPeaks { .. } => "the objective's outputs have no local maximum in the \
+                 window: widen it, or check with `drivec simulate` that they move in it"
+                .into(),
         }
     }
 }
@@ -76,6 +145,8 @@ pub struct OptimizationResult {
     pub worst_after: f64,
     pub steps: Vec<Step>,
     pub termination: String,
+    /// A warning code when the run ended on a failure of an LP (see `Termination::code`).
+    pub termination_code: Option<&'static str>,
     /// Whether the run ended at a (first-order) optimum rather than at a limit.
     pub converged: bool,
     pub evaluations: usize,
@@ -171,7 +242,17 @@ impl Objective for Drive<'_> {
             .min(obj.window.1 + 0.02 * (obj.window.1 - obj.window.0));
         let run = simulate::simulate_with(&model, &sim, &Default::default(), self.progress)
             .map_err(|error| OptError::Simulation {
-                values: b.to_vec(),
+                point: self
+                    .block
+                    .vary
+                    .iter()
+                    .zip(b)
+                    .map(|(d, v)| {
+                        let dv = &self.base.designs[d.0];
+                        (dv.name.clone(), *v, dv.unit.clone())
+                    })
+                    .collect(),
+                start: self.evaluations.is_empty(),
                 error,
             })?;
         let peaks = objective::peaks(&run, obj, &index);
@@ -255,7 +336,14 @@ pub fn optimize(
         steps.push(step);
     })?;
     if outcome.peaks_start.is_empty() {
-        return Err(OptError::NoPeaks);
+        let window = block.objective.window;
+        let switch_on = model
+            .motors
+            .iter()
+            .map(|m| m.supply.switch_on.value)
+            .reduce(f64::min)
+            .filter(|&t| t >= window.1);
+        return Err(OptError::NoPeaks { window, switch_on });
     }
     let mut evaluations = std::mem::take(&mut drive.evaluations);
     let (start, best) = (&outcome.start, &outcome.best);
@@ -297,6 +385,7 @@ pub fn optimize(
         steps,
         converged: matches!(outcome.termination, Termination::Converged),
         termination: outcome.termination.to_string(),
+        termination_code: outcome.termination.code(),
         evaluations: outcome.evaluations,
         run_before: Some(before.run),
         run_after: Some(after.run),

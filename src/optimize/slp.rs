@@ -115,6 +115,19 @@ impl fmt::Display for Termination {
     }
 }
 
+impl Termination {
+    /// A warning code when the run ended on a failure of an LP instead of at an optimum or a
+    /// limit: the result is the best point found before it.
+    pub fn code(&self) -> Option<&'static str> {
+        match self {
+            Termination::LpInfeasible | Termination::LpUnbounded | Termination::LpFailed(_) => {
+                Some("W0601")
+            }
+            _ => None,
+        }
+    }
+}
+
 /// One trial step: the point tried, what the linearization promised and what it gave.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Iteration {

@@ -79,6 +79,23 @@ fn seconds(t: f64) -> String {
 
 impl std::error::Error for SimError {}
 
+impl SimError {
+    /// The diagnostic code `drivec explain` knows.
+    pub fn code(&self) -> &'static str {
+        match self {
+            SimError::Assemble(e) => e.code(),
+            SimError::NotYet(_) => "E0501",
+            SimError::Steady(_) => "E0502",
+            SimError::Integration { failure, .. } => match failure {
+                Failure::StepTooSmall { .. } => "E0503",
+                Failure::Singular { .. } => "E0504",
+                Failure::NotFinite { .. } => "E0505",
+                Failure::TooManySteps { .. } => "E0506",
+            },
+        }
+    }
+}
+
 impl From<AssembleError> for SimError {
     fn from(e: AssembleError) -> SimError {
         SimError::Assemble(e)
@@ -316,23 +333,23 @@ pub fn simulate_with(
 pub fn hint(e: &SimError) -> String {
     let h = match e {
         SimError::Steady(_) => {
-            "help: a steady start needs a drive that turns freely as one body, with motors switched on at the start that can carry the load; otherwise use `initial = rest`"
+            "a steady start needs a drive that turns freely as one body, with motors switched on at the start that can carry the load; otherwise use `initial = rest`"
         }
         SimError::Assemble(_) | SimError::NotYet(_) => {
-            "help: this part of the model cannot be simulated by this version; simulate a model without it, or use `drivec modes` for its modal view"
+            "this part of the model cannot be simulated by this version; simulate a model without it, or use `drivec modes` for its modal view"
         }
         SimError::Integration { failure, .. } => match failure {
             Failure::StepTooSmall { .. } => {
-                "help: loosen `rtol`/`atol`, or look for a discontinuity or a runaway at that time (an unbraked load, a motor without supply)"
+                "loosen `rtol`/`atol`, or look for a discontinuity or a runaway at that time (an unbraked load, a motor without supply)"
             }
             Failure::Singular { .. } => {
-                "help: every coordinate needs mass or inertia and every motor positive inductances; check the node named"
+                "every coordinate needs mass or inertia, and every motor positive inductances: check the part named above"
             }
             Failure::NotFinite { .. } => {
-                "help: the model diverges: check signs of stiffness and damping, and that loads brake"
+                "the model diverges: check signs of stiffness and damping, and that loads brake"
             }
             Failure::TooManySteps { .. } => {
-                "help: check the model's frequencies and stiffnesses against their units; if the run is meant to be this long, raise `max_steps` in the simulate block"
+                "check the model's frequencies and stiffnesses against their units; if the run is meant to be this long, raise `max_steps` in the simulate block"
             }
         },
     };
