@@ -78,7 +78,7 @@ fn json_lines() {
 
 #[test]
 fn explain_every_code() {
-    for c in drivec::codes::CODES {
+    for c in drivec::codes::all() {
         let out = drivec(&["explain", c.code]);
         assert_eq!(out.status.code(), Some(0));
         let text = String::from_utf8(out.stdout).unwrap();
@@ -89,7 +89,7 @@ fn explain_every_code() {
     let list = drivec(&["explain", "--list"]);
     assert_eq!(
         String::from_utf8(list.stdout).unwrap().lines().count(),
-        drivec::codes::CODES.len()
+        drivec::codes::all().count()
     );
 }
 

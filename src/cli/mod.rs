@@ -1,21 +1,176 @@
-//! The commands of the sensitivity study and the optimization (the rest is in `main.rs`).
+//! The commands of the `drivec` binary, one module each; `io` reads inputs and writes outputs
+//! so that no run loses a file, `failure` renders the back end's typed failures as coded
+//! diagnostics.
 
+/// Prints a line on stderr. A stderr that cannot take it has nothing left to tell, so its
+/// failure is ignored (`eprintln!` would panic).
+macro_rules! say {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($t)*);
+    }};
+}
+
+pub mod check;
+pub mod explain;
+pub mod failure;
+pub mod io;
+pub mod matrices;
+pub mod modes;
 pub mod optimize;
+pub mod progress;
 pub mod sensitivity;
+pub mod simulate;
 
-use drivec::model::{Analysis, Model};
-use std::process::ExitCode;
+use clap::ValueEnum;
+use drivec::diag;
+use drivec::elab::{self, Options};
+use drivec::model::{Analysis, DofSet, Model};
+use drivec::source::SourceDb;
+use std::io::IsTerminal;
+use std::path::Path;
+
+/// Why a command ended before its report: the exit code, its message already printed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Stop(pub u8);
+
+impl Stop {
+    /// The input has errors, or the computation failed.
+    pub const ERRORS: Stop = Stop(1);
+    /// Usage or I/O.
+    pub const USAGE: Stop = Stop(2);
+    /// Standard output was closed by its reader: nothing more to say.
+    pub const QUIET: Stop = Stop(0);
+}
+
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq, Debug)]
+pub enum Format {
+    Human,
+    Json,
+}
+
+#[derive(Clone, Copy, ValueEnum, Debug)]
+pub enum Color {
+    Auto,
+    Always,
+    Never,
+}
+
+#[derive(Clone, Copy, ValueEnum, Debug)]
+pub enum Dofs {
+    Torsional,
+    Planar,
+    Spatial,
+}
+
+impl Dofs {
+    pub fn set(self) -> DofSet {
+        match self {
+            Dofs::Torsional => DofSet::Torsional,
+            Dofs::Planar => DofSet::Planar,
+            Dofs::Spatial => DofSet::Spatial,
+        }
+    }
+}
+
+/// How diagnostics are shown: on stderr, for people or as JSON lines.
+#[derive(Clone, Copy, Debug)]
+pub struct Output {
+    pub format: Format,
+    pub color: bool,
+}
+
+impl Output {
+    pub fn new(format: Format, color: Color) -> Output {
+        let color = match color {
+            Color::Always => true,
+            Color::Never => false,
+            Color::Auto => {
+                std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none()
+            }
+        };
+        Output { format, color }
+    }
+
+    /// Prints diagnostics on stderr. Nothing is left to do when stderr itself fails.
+    pub fn diagnostics(&self, db: &SourceDb, diags: &[diag::Diagnostic]) {
+        let mut err = std::io::stderr().lock();
+        let _ = match self.format {
+            Format::Human => diag::render_to(db, diags, self.color, &mut err),
+            Format::Json => {
+                std::io::Write::write_all(&mut err, diag::render_json_lines(db, diags).as_bytes())
+            }
+        };
+    }
+}
+
+/// A model read and checked, with the inputs it came from (which no output may replace).
+pub struct Checked {
+    pub model: Model,
+    pub inputs: Vec<io::Input>,
+    /// The model's text, as checked.
+    pub source: String,
+}
+
+impl Checked {
+    pub fn inputs(&self) -> Vec<&io::Input> {
+        self.inputs.iter().collect()
+    }
+}
+
+/// Reads the model at `path` (with the overlay at `overlay`, if any) and checks it, printing
+/// its diagnostics; exit 1 on errors, 2 when a file cannot be read.
+pub fn checked_model(
+    path: &Path,
+    overlay: Option<&Path>,
+    dofs: Option<DofSet>,
+    out: Output,
+) -> Result<Checked, Stop> {
+    let (input, bytes) = io::read_input(path, "the model")?;
+    let mut inputs = vec![input];
+    let mut opts = Options {
+        dofs,
+        ..Default::default()
+    };
+    if let Some(o) = overlay {
+        let (input, bytes) = io::read_input(o, "the overlay")?;
+        inputs.push(input);
+        let text = String::from_utf8(bytes).map_err(|e| {
+            say!(
+                "error: cannot read the overlay {}: byte {} is not UTF-8",
+                o.display(),
+                e.utf8_error().valid_up_to()
+            );
+            Stop::USAGE
+        })?;
+        opts.overlay = Some(elab::Overlay {
+            name: o.display().to_string(),
+            text,
+        });
+    }
+    let mut db = SourceDb::new();
+    let checked = elab::check_bytes(&mut db, &path.display().to_string(), &bytes, &opts);
+    out.diagnostics(&db, &checked.diagnostics);
+    match checked.model {
+        Some(model) => Ok(Checked {
+            model,
+            inputs,
+            source: String::from_utf8_lossy(&bytes).into_owned(),
+        }),
+        None => Err(Stop::ERRORS),
+    }
+}
 
 /// The analysis block of kind `kind` named `name` (the first without a name), or the usage
 /// error that lists what the file has.
 pub fn pick<'m, T>(
     model: &'m Model,
-    path: &std::path::Path,
+    path: &Path,
     kind: &str,
     name: Option<&str>,
     of: impl Fn(&'m Analysis) -> Option<&'m T>,
     name_of: impl Fn(&T) -> &str,
-) -> Result<&'m T, ExitCode> {
+) -> Result<&'m T, Stop> {
     let blocks: Vec<&T> = model.analyses.iter().filter_map(of).collect();
     let found = match name {
         Some(n) => blocks.iter().find(|b| name_of(b) == n).copied(),
@@ -23,7 +178,7 @@ pub fn pick<'m, T>(
     };
     found.ok_or_else(|| {
         let names: Vec<&str> = blocks.iter().map(|b| name_of(b)).collect();
-        eprintln!(
+        say!(
             "error: no `{kind}{}` block in {}; it has: {}",
             name.map_or(String::new(), |n| format!(" {n}")),
             path.display(),
@@ -33,6 +188,15 @@ pub fn pick<'m, T>(
                 names.join(", ")
             }
         );
-        ExitCode::from(2)
+        Stop::USAGE
     })
+}
+
+/// The simulate block an analysis runs (the elaborator points every sensitivity and optimize
+/// block at one).
+pub fn simulation_of(model: &Model, index: usize) -> &drivec::model::Simulate {
+    match &model.analyses[index] {
+        Analysis::Simulate(s) => s,
+        _ => unreachable!("the elaborator points analyses at simulate blocks"),
+    }
 }

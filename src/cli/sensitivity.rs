@@ -1,30 +1,34 @@
 //! `drivec sensitivity FILE`: which parameters drive the peaks.
 
-use crate::{checked_model, overlay_options, use_color, Color, Format, Progress};
+use super::progress::Progress;
+use super::{checked_model, failure, io, pick, simulation_of, Format, Output, Stop};
 use drivec::model::Analysis;
 use drivec::report::sensitivity as report;
 use std::io::Write;
-use std::path::{Path, PathBuf};
-use std::process::ExitCode;
+use std::path::PathBuf;
 
 pub struct Args {
+    pub file: PathBuf,
     pub analysis: Option<String>,
     pub out: Option<PathBuf>,
-    pub format: Format,
     pub svg: Option<PathBuf>,
     pub overlay: Option<PathBuf>,
 }
 
-pub fn run(path: &Path, args: &Args, color: Color) -> ExitCode {
-    let model = match overlay_options(args.overlay.as_deref())
-        .and_then(|opts| checked_model(path, &opts, use_color(color)))
-    {
-        Ok(m) => m,
-        Err(code) => return code,
-    };
-    let block = match super::pick(
-        &model,
-        path,
+/// The files a study writes.
+#[derive(Clone, Copy)]
+enum Part {
+    Csv,
+    Json,
+    Bars,
+}
+
+pub fn run(args: &Args, out: Output) -> Result<(), Stop> {
+    let checked = checked_model(&args.file, args.overlay.as_deref(), None, out)?;
+    let model = &checked.model;
+    let block = pick(
+        model,
+        &args.file,
         "sensitivity",
         args.analysis.as_deref(),
         |a| match a {
@@ -32,48 +36,31 @@ pub fn run(path: &Path, args: &Args, color: Color) -> ExitCode {
             _ => None,
         },
         |s| s.name.as_str(),
-    ) {
-        Ok(b) => b,
-        Err(code) => return code,
-    };
-    let Analysis::Simulate(sim) = &model.analyses[block.simulation] else {
-        unreachable!("checked by the elaborator")
-    };
-    let mut progress = Progress::new(&sim.name, sim.until);
-    let result = drivec::objective::sensitivity_study(&model, block, &mut |t| progress.tick(t));
-    progress.done();
-    let study = match result {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("error: simulation `{}` failed: {e}", sim.name);
-            eprintln!("{}", drivec::simulate::hint(&e));
-            return ExitCode::from(1);
-        }
-    };
+    )?;
+    let name = &block.name;
+    let mut planned: Vec<(PathBuf, Part)> = Vec::new();
     if let Some(dir) = &args.out {
-        let name = &study.name;
-        let files: [(String, crate::Writer<'_>); 2] = [
-            (
-                format!("{name}.csv"),
-                Box::new(|w: &mut dyn Write| report::csv(&study, w)),
-            ),
-            (
-                format!("{name}.json"),
-                Box::new(|w: &mut dyn Write| report::json(&study, w)),
-            ),
-        ];
-        if let Err(code) = crate::write_files(dir, &files) {
-            return code;
-        }
+        planned.push((dir.join(format!("{name}.csv")), Part::Csv));
+        planned.push((dir.join(format!("{name}.json")), Part::Json));
     }
     if let Some(svg) = &args.svg {
-        if let Err(e) = crate::write_file_atomically(svg, |w| report::bar_chart(&study, w)) {
-            eprintln!("error: cannot write {}: {e}", svg.display());
-            return ExitCode::from(2);
-        }
+        planned.push((svg.clone(), Part::Bars));
     }
-    crate::print_report(|out| match args.format {
-        Format::Human => report::table(&study, out),
-        Format::Json => report::json(&study, out),
+    io::check_planned(&checked.inputs(), &planned)?;
+    let sim = simulation_of(model, block.simulation);
+    let mut progress = Progress::new(&sim.name, sim.until);
+    let result = drivec::objective::sensitivity_study(model, block, &mut |t| progress.tick(t));
+    progress.done();
+    let study = result.map_err(|e| failure::simulation(out, &sim.name, &e))?;
+    io::write_planned(&checked.inputs(), planned, |part| -> io::Writer<'_> {
+        match part {
+            Part::Csv => Box::new(|w: &mut dyn Write| report::csv(&study, w)),
+            Part::Json => Box::new(|w: &mut dyn Write| report::json(&study, w)),
+            Part::Bars => Box::new(|w: &mut dyn Write| report::bar_chart(&study, w)),
+        }
+    })?;
+    io::print(|w| match out.format {
+        Format::Human => report::table(&study, w),
+        Format::Json => report::json(&study, w),
     })
 }

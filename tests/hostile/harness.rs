@@ -58,6 +58,7 @@ pub struct Case {
     setup: Vec<Setup>,
     args: Vec<String>,
     stdout: Stdout,
+    stderr_full: bool,
     exit: Option<i32>,
     code: Option<String>,
     outputs: Vec<String>,
@@ -84,6 +85,7 @@ impl Case {
             setup: Vec::new(),
             args: Vec::new(),
             stdout: Stdout::Captured,
+            stderr_full: false,
             exit: None,
             code: None,
             outputs: Vec::new(),
@@ -146,6 +148,12 @@ impl Case {
 
     pub fn stdout(mut self, s: Stdout) -> Case {
         self.stdout = s;
+        self
+    }
+
+    /// Stderr to `/dev/full`: nothing the run says there can be written.
+    pub fn stderr_full(mut self) -> Case {
+        self.stderr_full = true;
         self
     }
 
@@ -321,24 +329,32 @@ fn run(case: &Case, dir: &Path) -> (Outcome, bool) {
         .current_dir(dir)
         .env("NO_COLOR", "1")
         .env_remove("RUST_BACKTRACE")
-        .stdin(Stdio::null())
-        .stderr(Stdio::piped());
+        .stdin(Stdio::null());
+    let dev_full = || {
+        std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .expect("/dev/full")
+    };
+    if case.stderr_full {
+        cmd.stderr(dev_full());
+    } else {
+        cmd.stderr(Stdio::piped());
+    }
     match case.stdout {
         Stdout::Captured | Stdout::ClosedAfterFirstLine => {
             cmd.stdout(Stdio::piped());
         }
         Stdout::Full => {
-            let full = std::fs::OpenOptions::new()
-                .write(true)
-                .open("/dev/full")
-                .expect("/dev/full");
-            cmd.stdout(full);
+            cmd.stdout(dev_full());
         }
     }
     let start = Instant::now();
     let mut child = cmd.spawn().expect("the drivec binary runs");
-    let stderr_pipe = child.stderr.take().expect("stderr");
-    let stderr_reader = std::thread::spawn(move || read_capped(stderr_pipe, 64 << 20));
+    let stderr_reader = child
+        .stderr
+        .take()
+        .map(|pipe| std::thread::spawn(move || read_capped(pipe, 64 << 20)));
     let stdout_reader = child.stdout.take().map(|mut pipe| {
         let close_early = case.stdout == Stdout::ClosedAfterFirstLine;
         std::thread::spawn(move || {
@@ -375,7 +391,9 @@ fn run(case: &Case, dir: &Path) -> (Outcome, bool) {
     let stdout = stdout_reader
         .map(|h| h.join().unwrap_or_default())
         .unwrap_or_default();
-    let stderr = stderr_reader.join().unwrap_or_default();
+    let stderr = stderr_reader
+        .map(|h| h.join().unwrap_or_default())
+        .unwrap_or_default();
     let outcome = Outcome {
         exit: if timed_out {
             None
@@ -457,7 +475,7 @@ pub fn run_case(case: &Case) -> Vec<String> {
             why.push(format!("no {code} in the output"));
         }
     }
-    if o.exit == Some(1) && !names_any_code(&o) {
+    if o.exit == Some(1) && !case.stderr_full && !names_any_code(&o) {
         why.push("exit 1 without a diagnostic code".to_string());
     }
     if o.stderr.len() > case.max_stderr {
