@@ -379,9 +379,9 @@ that checks; report it with the file that gives it.",
     c(
         "E0501",
         "cannot be simulated yet",
-        "The model checks, but the simulation asks for something this version cannot simulate
-(the message names it), such as a sensitivity to the time of an event. Leave the design
-variable out of `vary`, or simulate without `--sens`.",
+        "The model checks, but the simulation asks for something this version cannot simulate:
+the message names it (an output of a part the simulation's DOF set does not hold, a motor on a
+node without a rotation). Simulate a model without it, or in another DOF set.",
     ),
     c(
         "E0502",
@@ -424,6 +424,24 @@ unstable; a negative one makes it unstable).",
 `until`. Something in the model moves far faster than the run is long: a supply frequency in
 GHz, a stiffness in the wrong unit, a part without damping. Check the model's frequencies with
 `drivec modes`; if the run is meant to be this long, raise `max_steps` in the simulate block.",
+    ),
+    c(
+        "E0507",
+        "the drive runs away",
+        "A motor's rotor turned more than ten times faster than the synchronous speed of the
+highest frequency its supply reaches. No motor drives its rotor there: a load drives the train
+(a negative `torque`, which drives, of a size the motors cannot brake, or a value in the wrong
+unit), so the simulation stops at once instead of running until its numbers overflow. Check the
+signs and sizes of the loads: a braking torque is positive.",
+    ),
+    c(
+        "E0508",
+        "sensitivity to an event's time",
+        "A sensitivity is asked to a design variable that sets the time of an event (a load step
+`at t_step`, a supply switch-on or dip at a designed time). Moving an event in time makes the
+state jump by a term this version does not compute, so such a sensitivity would be wrong. Leave
+that variable out of `vary` (or simulate without `--sens`); its value may still be changed
+between runs.",
     ),
     c(
         "E0601",

@@ -15,6 +15,7 @@ pub mod newton;
 pub mod ordering;
 pub mod peaks;
 pub mod probes;
+pub mod runaway;
 pub mod steady;
 pub mod supply;
 pub mod tolerance;
@@ -31,6 +32,9 @@ pub enum SimError {
     Assemble(AssembleError),
     /// Something this version does not simulate, named.
     NotYet(String),
+    /// A sensitivity to a design variable that moves an event in time (its jump terms are not
+    /// implemented): which event.
+    EventSensitivity(String),
     /// `initial = steady` found no operating point: why.
     Steady(String),
     /// The integrator stopped: when and why.
@@ -38,6 +42,8 @@ pub enum SimError {
         failure: Failure,
         cause: String,
     },
+    /// A rotor turned far above any synchronous speed of its supply.
+    Runaway(runaway::Runaway),
 }
 
 impl fmt::Display for SimError {
@@ -45,7 +51,21 @@ impl fmt::Display for SimError {
         match self {
             SimError::Assemble(e) => write!(f, "{e}"),
             SimError::NotYet(what) => write!(f, "{what} cannot be simulated yet"),
+            SimError::EventSensitivity(what) => write!(
+                f,
+                "a sensitivity to {what} cannot be computed yet: the time of an event depends on a varied design variable"
+            ),
             SimError::Steady(why) => write!(f, "no steady operating point to start from: {why}"),
+            SimError::Runaway(r) => write!(
+                f,
+                "the drive runs away: the rotor `{}` of motor `{}` turns at {:.4e} rad/s at t = {} s, more than {} times the synchronous speed of its supply ({:.4e} rad/s)",
+                r.node,
+                r.motor,
+                r.speed,
+                seconds(r.t),
+                runaway::FACTOR,
+                r.synchronous
+            ),
             SimError::Integration { failure, cause } => match failure {
                 Failure::StepTooSmall { t, h } => write!(
                     f,
@@ -85,7 +105,9 @@ impl SimError {
         match self {
             SimError::Assemble(e) => e.code(),
             SimError::NotYet(_) => "E0501",
+            SimError::EventSensitivity(_) => "E0508",
             SimError::Steady(_) => "E0502",
+            SimError::Runaway(_) => "E0507",
             SimError::Integration { failure, .. } => match failure {
                 Failure::StepTooSmall { .. } => "E0503",
                 Failure::Singular { .. } => "E0504",
@@ -175,15 +197,15 @@ pub fn simulate_with(
     if !sens.is_empty() {
         let designed = c.loads().designed_events();
         if let Some(w) = designed.first() {
-            return Err(SimError::NotYet(format!("a sensitivity to {w}")));
+            return Err(SimError::EventSensitivity(w.to_string()));
         }
         if model
             .motors
             .iter()
             .any(|m| supply::designed_times(&m.supply))
         {
-            return Err(SimError::NotYet(
-                "a sensitivity to a supply event's time".into(),
+            return Err(SimError::EventSensitivity(
+                "the time of a supply event".into(),
             ));
         }
     }
@@ -255,18 +277,23 @@ pub fn simulate_with(
         next_grid = 1;
     }
     let mut h = None;
+    let guard = runaway::Guard::new(model, &c);
     let cause = |c: &Coupled, f: &Failure| -> String { describe(model, &sys, c, f) };
+    // A failure of a run that has run away names the runaway, its cause.
+    let failed = |c: &Coupled, f: Failure, y: &[f64]| match guard.check(c, f.t(), y) {
+        Some(r) => SimError::Runaway(r),
+        None => SimError::Integration {
+            cause: cause(c, &f),
+            failure: f,
+        },
+    };
     let mut buf = vec![0.0; y.len()];
     for &stop in &stops {
         let first = match h {
             Some(h) => FirstStep::Given(h),
             None => FirstStep::Auto { span },
         };
-        let mut integ =
-            Bdf::new(&mut c, t, &y, first, rtol).map_err(|f| SimError::Integration {
-                cause: cause(&c, &f),
-                failure: f,
-            })?;
+        let mut integ = Bdf::new(&mut c, t, &y, first, rtol).map_err(|f| failed(&c, f, &y))?;
         integ.stats.add(&run.stats);
         tracker.restart();
         watch_peaks(
@@ -280,12 +307,12 @@ pub fn simulate_with(
         );
         while integ.t < stop {
             let before = integ.t;
-            integ
-                .step(&mut c, stop)
-                .map_err(|f| SimError::Integration {
-                    cause: cause(&c, &f),
-                    failure: f,
-                })?;
+            if let Err(f) = integ.step(&mut c, stop) {
+                return Err(failed(&c, f, integ.current()));
+            }
+            if let Some(r) = guard.check(&c, integ.t, integ.current()) {
+                return Err(SimError::Runaway(r));
+            }
             watch_peaks(
                 &c,
                 &probes,
@@ -302,10 +329,7 @@ pub fn simulate_with(
                     steps: integ.stats.steps,
                     h: integ.step_size(),
                 };
-                return Err(SimError::Integration {
-                    cause: cause(&c, &f),
-                    failure: f,
-                });
+                return Err(failed(&c, f, integ.current()));
             }
             if sim.grid.is_none() {
                 record(&mut run, &c, integ.t, integ.current());
@@ -334,6 +358,12 @@ pub fn hint(e: &SimError) -> String {
     let h = match e {
         SimError::Steady(_) => {
             "a steady start needs a drive that turns freely as one body, with motors switched on at the start that can carry the load; otherwise use `initial = rest`"
+        }
+        SimError::Runaway(_) => {
+            "a load drives the train harder than the motors can brake it: check the sign and the size of the loads (a braking torque is positive) and their units"
+        }
+        SimError::EventSensitivity(_) => {
+            "leave the design variables that set event times out of `vary` (or simulate without `--sens`); their values may still change between runs"
         }
         SimError::Assemble(_) | SimError::NotYet(_) => {
             "this part of the model cannot be simulated by this version; simulate a model without it, or use `drivec modes` for its modal view"

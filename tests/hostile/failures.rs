@@ -81,6 +81,46 @@ fn simulation_failures() -> Vec<Case> {
             .args("sensitivity m.drive --format json")
             .exit(1)
             .check(json_failure("E0506")),
+        case(
+            "simulate: a load that drives the train away",
+            study_with("fan = 144 N*m at 1459 rpm", "torque = -1e12 N*m"),
+        )
+        .args("simulate m.drive")
+        .exit(1)
+        .code("E0507")
+        .stderr_has("rotor `rotor` of motor `m1`"),
+        case(
+            "simulate: a load in the wrong unit runs away, not singular",
+            study_with("fan = 144 N*m at 1459 rpm", "torque = -1e100 N*m"),
+        )
+        .args("simulate m.drive")
+        .exit(1)
+        .code("E0507")
+        .stderr_lacks("inductances"),
+        case(
+            "simulate: a load beyond what the steps resolve",
+            study_with("fan = 144 N*m at 1459 rpm", "torque = -1e300 N*m"),
+        )
+        .args("simulate m.drive")
+        .exit(1)
+        .code("E0503"),
+        case(
+            "simulate --sens: a sensitivity to an event's time",
+            study_with(
+                "design J_rotor",
+                "design t_step = 0.5 s in 80 % .. 120 %\n\ndesign J_rotor",
+            )
+            .replacen(
+                "fan = 144 N*m at 1459 rpm",
+                "fan = 144 N*m at 1459 rpm, step = +30 % at t_step",
+                1,
+            )
+            .replacen("vary k_c, J_rotor\n}", "vary k_c, J_rotor, t_step\n}", 1),
+        )
+        .args("simulate m.drive --sens")
+        .exit(1)
+        .code("E0508")
+        .stderr_has("out of `vary`"),
         case("simulate: no output file after a failure", budget())
             .args("simulate m.drive --out run --svg plot.svg")
             .exit(1)
