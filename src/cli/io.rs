@@ -177,7 +177,10 @@ pub fn check_outputs(inputs: &[&Input], outputs: &[PathBuf]) -> Result<(), Stop>
         if let Some(k) = resolved.iter().position(|p| *p == r) {
             return Err(refuse(
                 out,
-                format!("{} is written to the same file", outputs[k].display()),
+                format!(
+                    "it is also another output of this run ({}); give them different names",
+                    outputs[k].display()
+                ),
             ));
         }
         resolved.push(r);
