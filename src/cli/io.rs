@@ -361,3 +361,130 @@ pub fn stdout_failed(e: std::io::Error) -> Stop {
     say!("error: cannot write to standard output: {e}");
     Stop::USAGE
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scratch(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("drivec-io-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    fn listing(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .flatten()
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    fn text(s: &'static str) -> Writer<'static> {
+        Box::new(move |w: &mut dyn Write| w.write_all(s.as_bytes()))
+    }
+
+    #[test]
+    fn a_failing_writer_leaves_the_old_files_and_no_new_ones() {
+        let d = scratch("writer");
+        std::fs::write(d.join("a.csv"), "old a").unwrap();
+        let failing: Writer<'static> =
+            Box::new(|_: &mut dyn Write| Err(std::io::Error::other("disk full")));
+        let files = vec![
+            (d.join("a.csv"), text("new a")),
+            (d.join("b.csv"), text("new b")),
+            (d.join("c.csv"), failing),
+        ];
+        assert_eq!(write_set(&[], files), Err(Stop::USAGE));
+        assert_eq!(listing(&d), ["a.csv"]);
+        assert_eq!(std::fs::read_to_string(d.join("a.csv")).unwrap(), "old a");
+        let _ = std::fs::remove_dir_all(&d);
+    }
+
+    #[test]
+    fn a_failing_rename_puts_the_old_files_back() {
+        let d = scratch("rename");
+        std::fs::write(d.join("a.csv"), "old a").unwrap();
+        let blocker = d.join("b.csv");
+        // Written last, it makes the second file's place a directory before the renames.
+        let sneaky: Writer<'static> = Box::new(move |w: &mut dyn Write| {
+            std::fs::create_dir(&blocker)?;
+            w.write_all(b"new c")
+        });
+        let files = vec![
+            (d.join("a.csv"), text("new a")),
+            (d.join("b.csv"), text("new b")),
+            (d.join("c.csv"), sneaky),
+        ];
+        assert_eq!(write_set(&[], files), Err(Stop::USAGE));
+        assert_eq!(listing(&d), ["a.csv", "b.csv"]);
+        assert!(d.join("b.csv").is_dir());
+        assert_eq!(std::fs::read_to_string(d.join("a.csv")).unwrap(), "old a");
+        let _ = std::fs::remove_dir_all(&d);
+    }
+
+    #[test]
+    fn a_whole_set_replaces_the_old_files_and_creates_its_directories() {
+        let d = scratch("whole");
+        std::fs::write(d.join("a.csv"), "old a").unwrap();
+        let files = vec![
+            (d.join("a.csv"), text("new a")),
+            (d.join("run/deep/b.csv"), text("new b")),
+        ];
+        assert_eq!(write_set(&[], files), Ok(()));
+        assert_eq!(listing(&d), ["a.csv", "run"]);
+        assert_eq!(std::fs::read_to_string(d.join("a.csv")).unwrap(), "new a");
+        assert_eq!(
+            std::fs::read_to_string(d.join("run/deep/b.csv")).unwrap(),
+            "new b"
+        );
+        let _ = std::fs::remove_dir_all(&d);
+    }
+
+    #[test]
+    fn a_failed_set_removes_the_directories_it_created() {
+        let d = scratch("dirs");
+        let failing: Writer<'static> =
+            Box::new(|_: &mut dyn Write| Err(std::io::Error::other("disk full")));
+        let files = vec![(d.join("run/deep/b.csv"), failing)];
+        assert_eq!(write_set(&[], files), Err(Stop::USAGE));
+        assert!(listing(&d).is_empty());
+        let _ = std::fs::remove_dir_all(&d);
+    }
+
+    #[test]
+    fn outputs_that_resolve_to_an_input_are_refused() {
+        let d = scratch("inputs");
+        std::fs::write(d.join("m.drive"), "design x = 1 in 0.5 .. 2\n").unwrap();
+        std::fs::create_dir(d.join("sub")).unwrap();
+        std::os::unix::fs::symlink(d.join("m.drive"), d.join("link.svg")).unwrap();
+        std::fs::hard_link(d.join("m.drive"), d.join("hard.svg")).unwrap();
+        let (input, _) = read_input(&d.join("m.drive"), "the model").unwrap();
+        let mut refused = 0;
+        for out in [
+            d.join("m.drive"),
+            d.join("sub/../m.drive"),
+            d.join("./m.drive"),
+            d.join("link.svg"),
+            d.join("hard.svg"),
+            d.join("sub"),
+            d.join("m.drive/x.svg"),
+        ] {
+            assert_eq!(
+                check_outputs(&[&input], std::slice::from_ref(&out)),
+                Err(Stop::USAGE),
+                "{}",
+                out.display()
+            );
+            refused += 1;
+        }
+        assert_eq!(refused, 7);
+        assert_eq!(check_outputs(&[&input], &[d.join("sub/new.svg")]), Ok(()));
+        let twice = [d.join("a.svg"), d.join("sub/../a.svg")];
+        assert_eq!(check_outputs(&[&input], &twice), Err(Stop::USAGE));
+        let _ = std::fs::remove_dir_all(&d);
+    }
+}
