@@ -288,6 +288,30 @@ declarations, each replacing the model's declaration of the same name, nominal a
 cannot add design variables or other entries.",
     ),
     c(
+        "E0419",
+        "gears of different modules",
+        "Two meshing gears given by teeth and module have different modules. Gears mesh only with
+the same normal module, the same normal pressure angle and the same helix angle (of opposite
+hands for an external pair, same hand for an internal one):
+    gear z1 on n3 { teeth = 23, module = 8 mm }
+    gear z2 on n4 { teeth = 97, module = 5 mm }    // cannot mesh with z1
+The pressure and helix angles are shared by the pair already (E0410 when they disagree); the
+hand of the helix is not part of the language, so it is not checked.",
+    ),
+    c(
+        "E0420",
+        "internal pair of one size",
+        "An internal mesh (`kind = internal`) pairs a pinion with a larger ring gear around it.
+Gears of the same number of teeth (or the same pitch radius) have no centre distance and
+cannot form one. Give the ring more teeth, or make the mesh external.",
+    ),
+    c(
+        "E0421",
+        "gears meshed twice",
+        "Two meshes join the same pair of gears. Their stiffnesses would add, as if the pair had
+two contacts. Keep one mesh per pair, with the stiffness of the whole contact.",
+    ),
+    c(
         "W0401",
         "unused design variable",
         "A design variable binds no parameter: varying it changes nothing, and its
@@ -328,6 +352,15 @@ linear binding such as `torsion = k`). The optimizer may go there; narrow the bo
 by more than 1 % from the centre distance their pitch radii make: r1 + r2 for an external mesh,
 |r2 - r1| for an internal one. Either a position or a radius is wrong. The transverse pitch radius
 of a helical gear is z m_n / (2 cos beta).",
+    ),
+    c(
+        "W0408",
+        "undercut teeth",
+        "A standard (unshifted) gear has fewer teeth than can be cut without undercut: below
+5/6 of z_g = 2 cos(beta) / sin^2(alpha_t) (14 teeth at 20 deg for spur gears, slight undercut
+allowed), the cutter removes part of the tooth roots, which weakens the teeth and shortens the
+contact. drivec has no profile shift; give the gear more teeth (a smaller module keeps its size)
+or a larger pressure angle. Ring gears of internal meshes are not checked.",
     ),
     c(
         "W0405",

@@ -256,10 +256,15 @@ impl<'a> Elab<'a> {
                 gear.radius = r;
             }
         }
+        if !self.gears_can_mesh(b, (ga, gb), kind) {
+            return;
+        }
         if angle.is_none() {
             self.warn_centre_distance(ga, gb, kind, b);
         }
         let idx = self.m.meshes.len();
+        self.mesh_pairs
+            .insert((ga.0.min(gb.0), ga.0.max(gb.0)), Self::name_of(b));
         self.element_ids.insert(Self::name_of(b), (Kind::Mesh, idx));
         self.m.meshes.push(Mesh {
             name: Self::name_of(b),

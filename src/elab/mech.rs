@@ -408,6 +408,53 @@ impl<'a> Elab<'a> {
     }
 }
 
+impl<'a> Elab<'a> {
+    /// The block of a drive element, by name.
+    pub(crate) fn element_block(&self, name: &str) -> Option<&'a ast::Block> {
+        self.scopes[0].get(name)?.block()
+    }
+
+    /// Where an element of the drive is declared.
+    pub(crate) fn name_span(&self, name: &str) -> crate::source::Span {
+        self.scopes[0].get(name).map_or_else(
+            || crate::source::Span::new(self.mods[0].source, 0, 0),
+            |s| s.name.span,
+        )
+    }
+
+    /// Where the value of `key` is written in the block of drive element `name`, or in its
+    /// section `section` (`supply`, `planets`).
+    pub(crate) fn value_span(
+        &self,
+        name: &str,
+        section: Option<&str>,
+        key: &str,
+    ) -> Option<crate::source::Span> {
+        let block = self.element_block(name)?;
+        let body = match section {
+            None => Self::body_of(block),
+            Some(sec) => Self::body_of(section_of(block, sec)?),
+        };
+        value_in(body, key)
+    }
+}
+
+/// The value of `key = value` among `entries`.
+pub(crate) fn value_in(entries: &[ast::Entry], key: &str) -> Option<crate::source::Span> {
+    entries.iter().find_map(|e| match &e.kind {
+        ast::EntryKind::Property { key: k, value } if k.name == key => Some(value.span),
+        _ => None,
+    })
+}
+
+/// The first section `kind { ... }` of a block.
+pub(crate) fn section_of<'b>(block: &'b ast::Block, kind: &str) -> Option<&'b ast::Block> {
+    block.body.iter().flatten().find_map(|e| match &e.kind {
+        ast::EntryKind::Block(s) if s.kind.name == kind => Some(s),
+        _ => None,
+    })
+}
+
 pub(crate) fn add_grad(grad: &mut Vec<(DesignId, f64)>, id: DesignId, g: f64) {
     match grad.iter_mut().find(|(d, _)| *d == id) {
         Some(e) => e.1 += g,

@@ -8,6 +8,7 @@ mod analysis;
 mod design;
 mod eval;
 mod gear;
+mod gear_pair;
 mod load;
 mod mech;
 mod motor;
@@ -158,6 +159,8 @@ pub(crate) struct Elab<'a> {
     pub silent_failures: usize,
     /// Nodes already reported as not connected.
     pub disconnected: std::collections::HashSet<NodeId>,
+    /// Meshed pairs of gears (lower index first) and the mesh that joins them.
+    pub mesh_pairs: HashMap<(usize, usize), String>,
 }
 
 pub(crate) struct DesignInfo<'a> {
@@ -199,6 +202,7 @@ impl<'a> Elab<'a> {
             tainted: Default::default(),
             silent_failures: 0,
             disconnected: Default::default(),
+            mesh_pairs: HashMap::new(),
         }
     }
 
@@ -218,6 +222,7 @@ impl<'a> Elab<'a> {
         self.collect_designs();
         self.lower_drive(body);
         self.unsized_gears();
+        self.undercut_gears();
         self.lower_analyses();
         self.topology();
         self.unused_warnings();
