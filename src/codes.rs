@@ -221,8 +221,10 @@ air-gap torque drives (a rigid element holding the rotor's inertia).",
         "E0408",
         "planetary assembly",
         "The teeth of a planetary set do not fit: coaxial sun and ring
-need Zr = Zs + 2 Zp, and N equally spaced planets need (Zs + Zr) / N to be an integer. Without
-teeth, the radii must satisfy r_ring = r_sun + 2 r_planet.",
+need Zr = Zs + 2 Zp, and N equally spaced planets need (Zs + Zr) / N to be an integer. Planets
+at explicit `angles` each need (Zs + Zr) x (angle - first planet's angle) / 360 deg to be whole
+(to a thousandth of a tooth pitch): there the planet's teeth fit between the sun's and the
+ring's. Without teeth, the radii must satisfy r_ring = r_sun + 2 r_planet.",
     ),
     c(
         "E0409",
@@ -257,7 +259,7 @@ cannot bind them. A design variable's nominal and bounds are constants too.",
         "E0413",
         "element joins a node to itself",
         "A spring, shaft or mesh has the same node at
-both ends.",
+both ends, or two members of a planetary set (sun, carrier, turning ring) sit on one node.",
     ),
     c(
         "E0414",
@@ -310,6 +312,20 @@ cannot form one. Give the ring more teeth, or make the mesh external.",
         "gears meshed twice",
         "Two meshes join the same pair of gears. Their stiffnesses would add, as if the pair had
 two contacts. Keep one mesh per pair, with the stiffness of the whole contact.",
+    ),
+    c(
+        "E0422",
+        "planets overlap",
+        "Neighbouring planets of a planetary set are closer than their size allows: their
+centres, 2 a sin(angle / 2) apart on the carrier arm a = r_sun + r_planet, must be more than
+twice the tip radius apart (pitch radius + module; the pitch radius when the set has no module).
+The help says how many planets of this size fit, or how far apart explicit `angles` must be.",
+    ),
+    c(
+        "E0423",
+        "planets at one angle",
+        "Two planets of a planetary set have the same position angle (`angles`, modulo 360 deg).
+Two planets cannot occupy one place on the carrier; give each its own angle.",
     ),
     c(
         "W0401",

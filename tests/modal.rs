@@ -427,7 +427,13 @@ drive d {{
 #[test]
 fn planetary_free_vibration_has_the_known_structure() {
     let nominal = [6.0, 1e9, 1e9, 5.0, 20.0];
-    let m = model(&planetary_set(6, &nominal));
+    // Six planets of 30 teeth round a sun of 24 would overlap; a larger sun makes room
+    // (60 + 96 = 156 teeth, 26 per planet).
+    let text = planetary_set(6, &nominal)
+        .replace("teeth = 24", "teeth = 60")
+        .replace("teeth = 84", "teeth = 96")
+        .replace("teeth = 30", "teeth = 18");
+    let m = model(&text);
     let ms = modal::modes(&m, DofSet::Planar, usize::MAX).unwrap();
     assert_eq!(ms.modes.len(), 3 * (6 + 2));
     let mut groups: Vec<Vec<usize>> = Vec::new();

@@ -14,6 +14,7 @@ mod mech;
 mod motor;
 mod outputs;
 mod planetary;
+mod planets;
 mod props;
 mod scope;
 mod shaft;

@@ -1,11 +1,14 @@
 //! Planetary sets: sun, planets, ring (fixed or on a node), carrier; the assembly
 //! conditions when teeth are given.
 
+use super::gear_pair::undercut;
+use super::planets::Placement;
 use super::props::{key, Check, Got, Key, Props};
 use super::scope::Kind;
 use super::Elab;
 use crate::diag::Diagnostic;
 use crate::model::*;
+use crate::source::Span;
 use crate::syntax::ast;
 use crate::units::Dim;
 use std::f64::consts::PI;
@@ -62,6 +65,8 @@ const PLANET_KEYS: &[Key] = &[
 struct Wheel {
     teeth: Option<u32>,
     radius: Option<Param>,
+    /// Where the teeth are given.
+    teeth_span: Option<Span>,
 }
 
 impl<'a> Elab<'a> {
@@ -150,6 +155,9 @@ impl<'a> Elab<'a> {
             return;
         };
         let span = b.name.as_ref().map_or(b.kind.span, |n| n.span);
+        if !self.members_apart(&owner, span, sun_node, carrier, ring_node) {
+            return;
+        }
         // Radii: from teeth and the set's module, or given.
         let radius = |this: &mut Self, w: &Wheel, what: &str| -> Option<Param> {
             if let Some(r) = &w.radius {
@@ -181,7 +189,8 @@ impl<'a> Elab<'a> {
             return;
         };
         if let (Some(zs), Some(zr), Some(zp)) = (sun_w.teeth, ring_w.teeth, pl.wheel.teeth) {
-            let n = pl.count;
+            // In u64: teeth may be any u32, and their sums must not wrap.
+            let (zs, zr, zp) = (u64::from(zs), u64::from(zr), u64::from(zp));
             if zr != zs + 2 * zp {
                 self.err(
                     Diagnostic::error("E0408", format!("the teeth of {owner} do not fit together"))
@@ -202,15 +211,6 @@ impl<'a> Elab<'a> {
                 );
                 return;
             }
-            if (zs + zr) % n != 0 && pl.angles.is_none() {
-                self.err(
-                    Diagnostic::error("E0408", format!("{n} equally spaced planets cannot be assembled in {owner}"))
-                        .primary(span, format!("(Zs + Zr) / N = ({zs} + {zr}) / {n} is not an integer"))
-                        .note("equally spaced planets mesh with sun and ring only if (Zs + Zr) / N is an integer")
-                        .help("change the number of planets or teeth, or give the planets' `angles` explicitly"),
-                );
-                return;
-            }
         } else if (rr.value - (rs.value + 2.0 * rp.value)).abs() > 1e-6 * rr.value {
             self.err(
                 Diagnostic::error("E0408", format!("the radii of {owner} do not fit together"))
@@ -225,6 +225,37 @@ impl<'a> Elab<'a> {
                     .help("coaxial sun and ring need r_ring = r_sun + 2 r_planet"),
             );
             return;
+        }
+        let angles: Vec<f64> = (0..pl.count as usize)
+            .map(|k| match &pl.angles {
+                Some(a) => a[k].value,
+                None => 2.0 * PI * k as f64 / pl.count as f64,
+            })
+            .collect();
+        let with_module = module.as_ref().filter(|_| pl.wheel.teeth.is_some());
+        let placement = Placement {
+            owner: &owner,
+            angles,
+            explicit: pl.angles.is_some(),
+            spans: &pl.spans,
+            arm: rs.value + rp.value,
+            tip: rp.value + with_module.map_or(0.0, |m| m.value),
+            has_module: with_module.is_some(),
+            teeth_sum: sun_w
+                .teeth
+                .zip(ring_w.teeth)
+                .map(|(a, b)| u64::from(a) + u64::from(b)),
+        };
+        if !self.planets_fit(&placement) {
+            return;
+        }
+        for (what, w) in [("the sun", &sun_w), ("the planets", &pl.wheel)] {
+            if let (Some(z), Some(at)) = (w.teeth, w.teeth_span) {
+                let who = format!("{what} of {owner}");
+                if let Some(d) = undercut(&who, z, alpha.value, beta.value, at) {
+                    self.sink.push(d);
+                }
+            }
         }
         let set = self.m.planetaries.len();
         let mut planets = Vec::new();
@@ -312,6 +343,7 @@ impl<'a> Elab<'a> {
             &[],
         );
         let teeth = self.int(&mut p, "teeth", 3).ok();
+        let teeth_span = p.find("teeth").map(|(_, v, _)| v.span);
         let radius = self
             .num(&mut p, "radius", Dim::LENGTH, Check::Positive)
             .ok();
@@ -320,7 +352,12 @@ impl<'a> Elab<'a> {
         }
         let ok = p.missing.is_empty();
         self.finish(p);
-        ok.then_some((node, Wheel { teeth, radius }))
+        let wheel = Wheel {
+            teeth,
+            radius,
+            teeth_span,
+        };
+        ok.then_some((node, wheel))
     }
 
     fn carrier(&mut self, s: &'a ast::Block, owner: &str) -> Option<NodeId> {
@@ -353,7 +390,7 @@ impl<'a> Elab<'a> {
     }
 
     fn planets(&mut self, s: &'a ast::Block, set: &str, owner: &str) -> Option<PlanetData> {
-        let count = match &s.header {
+        let (count, count_span) = match &s.header {
             Some(ast::Header::Count(n, span)) => {
                 if !(1..=32).contains(n) {
                     self.err(
@@ -363,7 +400,7 @@ impl<'a> Elab<'a> {
                     );
                     return None;
                 }
-                *n as u32
+                (*n as u32, *span)
             }
             _ => {
                 self.err(
@@ -384,6 +421,7 @@ impl<'a> Elab<'a> {
             &[],
         );
         let teeth = self.int(&mut p, "teeth", 3).ok();
+        let teeth_span = p.find("teeth").map(|(_, v, _)| v.span);
         let radius = self
             .num(&mut p, "radius", Dim::LENGTH, Check::Positive)
             .ok();
@@ -408,9 +446,11 @@ impl<'a> Elab<'a> {
             p.need("inertia_tilt");
         }
         let mut angles = None;
+        let mut spans = vec![count_span; count as usize];
         if let Some((key, value, module)) = p.find("angles") {
             match &value.kind {
                 ast::ExprKind::List(items) if items.len() == count as usize => {
+                    spans = items.iter().map(|it| it.span).collect();
                     let mut v = Vec::new();
                     for (i, it) in items.iter().enumerate() {
                         if let Some(q) =
@@ -449,13 +489,18 @@ impl<'a> Elab<'a> {
         }
         Some(PlanetData {
             count,
-            wheel: Wheel { teeth, radius },
+            wheel: Wheel {
+                teeth,
+                radius,
+                teeth_span,
+            },
             mass: mass.ok(),
             inertia: inertia?,
             inertia_tilt: inertia_tilt.ok(),
             bearing: bearing?,
             bearing_damping,
             angles,
+            spans,
         })
     }
 }
@@ -469,4 +514,45 @@ struct PlanetData {
     bearing: Param,
     bearing_damping: Option<Param>,
     angles: Option<Vec<Param>>,
+    /// Where each planet's place is given: its angle, or the count for equal spacing.
+    spans: Vec<Span>,
+}
+
+impl Elab<'_> {
+    /// Sun, carrier and a turning ring on three different nodes; true if so.
+    fn members_apart(
+        &mut self,
+        owner: &str,
+        span: Span,
+        sun: NodeId,
+        carrier: NodeId,
+        ring: Option<NodeId>,
+    ) -> bool {
+        let named = [
+            ("sun", Some(sun)),
+            ("carrier", Some(carrier)),
+            ("ring", ring),
+        ];
+        for i in 0..named.len() {
+            for j in i + 1..named.len() {
+                let (Some(a), Some(b)) = (named[i].1, named[j].1) else {
+                    continue;
+                };
+                if a == b {
+                    let node = self.m.nodes[a.0].name.clone();
+                    self.err(
+                        Diagnostic::error(
+                            "E0413",
+                            format!("the {} and the {} of {owner} sit on one node", named[i].0, named[j].0),
+                        )
+                        .primary(span, format!("both on `{node}`"))
+                        .note("members of a planetary set on one node turn together, which locks the set (or, with a fixed ring, the drive)")
+                        .help(format!("put the {} and the {} on nodes of their own", named[i].0, named[j].0)),
+                    );
+                    return false;
+                }
+            }
+        }
+        true
+    }
 }
