@@ -328,6 +328,23 @@ The help says how many planets of this size fit, or how far apart explicit `angl
 Two planets cannot occupy one place on the carrier; give each its own angle.",
     ),
     c(
+        "E0424",
+        "loop that cannot turn",
+        "Shafts, springs with a torsional stiffness, meshes and planetary sets form a loop whose
+speed ratios do not multiply to 1: three external gears in a ring (each mesh reverses the
+sense), a 2:1 mesh beside a 1:1 spring, two gear paths of different ratios between two nodes.
+Real gears in such a loop jam; the model's elastic elements would wind up without end as the
+drive turns. The message names the loop's elements and what each way round makes of the speed.
+Loops that close are fine: a planetary set is one, and so are two paths of equal ratio.",
+    ),
+    c(
+        "E0426",
+        "motors against each other",
+        "Two motors that the gear train ties together turn their rotors in opposite senses (an
+odd number of external meshes between them). A motor drives its rotor in the positive sense, so
+their torques oppose. Connect them so that the rotors turn the same way, or drive with one.",
+    ),
+    c(
         "W0401",
         "unused design variable",
         "A design variable binds no parameter: varying it changes nothing, and its
@@ -377,6 +394,14 @@ of a helical gear is z m_n / (2 cos beta).",
 allowed), the cutter removes part of the tooth roots, which weakens the teeth and shortens the
 contact. drivec has no profile shift; give the gear more teeth (a smaller module keeps its size)
 or a larger pressure angle. Ring gears of internal meshes are not checked.",
+    ),
+    c(
+        "W0413",
+        "motors at mismatched speeds",
+        "Two motors that the gear train ties together cannot both run near their synchronous
+speeds (2 pi f / p): the ratio between their rotors differs by more than 5 % from the ratio of
+their synchronous speeds, so one would run far from its rated slip and brake the other. Check
+the pole pairs, the supply frequencies and the ratio of the gears between them.",
     ),
     c(
         "W0405",

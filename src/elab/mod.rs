@@ -9,7 +9,9 @@ mod design;
 mod eval;
 mod gear;
 mod gear_pair;
+mod kinematics;
 mod load;
+mod loops;
 mod mech;
 mod motor;
 mod outputs;
@@ -20,6 +22,7 @@ mod scope;
 mod shaft;
 mod spring;
 mod topology;
+mod wide;
 
 use crate::diag::{Diagnostic, Sink};
 use crate::model::*;

@@ -7,13 +7,11 @@ use crate::model::*;
 use crate::source::Span;
 use crate::syntax::ast;
 
-/// An edge between nodes: does it couple in a DOF set, and how does it relate the turning
-/// senses of its ends (+1, -1, or 0 when it does not fix them).
+/// An edge between nodes, and the DOF sets it couples in.
 struct Edge {
     a: NodeId,
     b: NodeId,
     sets: [bool; 3],
-    sign: i8,
 }
 
 impl Elab<'_> {
@@ -30,7 +28,7 @@ impl Elab<'_> {
             return;
         }
         let motors_ok = self.m.motors.len() == self.declared_motors;
-        self.directions(&edges);
+        self.kinematics();
         if motors_ok && complete {
             self.connectivity(&edges);
             if !any_rejected {
@@ -76,7 +74,6 @@ impl Elab<'_> {
                     a,
                     b: c,
                     sets: [true; 3],
-                    sign: 0,
                 }),
                 _ => complete = false,
             };
@@ -129,13 +126,7 @@ impl Elab<'_> {
                     .iter()
                     .any(|ax| s.stiffness[ax.index()].is_some() || s.damping[ax.index()].is_some());
             }
-            let sign = i8::from(s.stiffness[Axis::Torsion.index()].is_some());
-            e.push(Edge {
-                a: s.a,
-                b,
-                sets,
-                sign,
-            });
+            e.push(Edge { a: s.a, b, sets });
         }
         for sh in &m.shafts {
             for w in sh.nodes.windows(2) {
@@ -143,17 +134,14 @@ impl Elab<'_> {
                     a: w[0],
                     b: w[1],
                     sets: [true; 3],
-                    sign: 1,
                 });
             }
         }
         for me in &m.meshes {
-            let sign = if me.kind == MeshKind::External { -1 } else { 1 };
             e.push(Edge {
                 a: m.gears[me.a.0].node,
                 b: m.gears[me.b.0].node,
                 sets: [true; 3],
-                sign,
             });
         }
         for p in &m.planetaries {
@@ -162,31 +150,19 @@ impl Elab<'_> {
                     a: p.sun,
                     b: pl.node,
                     sets: [true; 3],
-                    sign: 0,
                 });
                 e.push(Edge {
                     a: pl.node,
                     b: p.carrier,
                     sets: [true; 3],
-                    sign: 0,
                 });
                 if let Ring::OnNode(r) = p.ring {
                     e.push(Edge {
                         a: r,
                         b: pl.node,
                         sets: [true; 3],
-                        sign: 0,
                     });
                 }
-            }
-            if p.ring == Ring::Fixed {
-                // With the ring fixed, carrier and sun turn the same way (ratio 1 + Zr/Zs).
-                e.push(Edge {
-                    a: p.sun,
-                    b: p.carrier,
-                    sets: [false; 3],
-                    sign: 1,
-                });
             }
         }
         e
@@ -214,34 +190,6 @@ impl Elab<'_> {
                         )),
                 );
             }
-        }
-    }
-
-    fn directions(&mut self, edges: &[Edge]) {
-        let n = self.m.nodes.len();
-        let mut dir = vec![0i8; n];
-        let mut queue: Vec<NodeId> = Vec::new();
-        for mo in &self.m.motors {
-            if dir[mo.rotor.0] == 0 {
-                dir[mo.rotor.0] = 1;
-                queue.push(mo.rotor);
-            }
-        }
-        let mut adj: Vec<Vec<(usize, i8)>> = vec![Vec::new(); n];
-        for e in edges.iter().filter(|e| e.sign != 0) {
-            adj[e.a.0].push((e.b.0, e.sign));
-            adj[e.b.0].push((e.a.0, e.sign));
-        }
-        while let Some(x) = queue.pop() {
-            for &(other, sign) in &adj[x.0] {
-                if dir[other] == 0 {
-                    dir[other] = dir[x.0] * sign;
-                    queue.push(NodeId(other));
-                }
-            }
-        }
-        for (node, d) in self.m.nodes.iter_mut().zip(dir) {
-            node.direction = d;
         }
     }
 
