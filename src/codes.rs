@@ -338,6 +338,15 @@ drive turns. The message names the loop's elements and what each way round makes
 Loops that close are fine: a planetary set is one, and so are two paths of equal ratio.",
     ),
     c(
+        "E0425",
+        "no steady start",
+        "A simulation with `initial = steady` starts from the operating point where the drive
+turns as one body and the motors carry the load. That needs a motor, every motor switched on at
+or before `start`, and a drive with exactly one rigid-body rotation: not held to ground by a
+torsional spring, no planetary set with a turning ring left free. Otherwise start at rest
+(`initial = rest`), which is a direct-on-line start at each motor's `switch_on`.",
+    ),
+    c(
         "E0426",
         "motors against each other",
         "Two motors that the gear train ties together turn their rotors in opposite senses (an
@@ -394,6 +403,19 @@ of a helical gear is z m_n / (2 cos beta).",
 allowed), the cutter removes part of the tooth roots, which weakens the teeth and shortens the
 contact. drivec has no profile shift; give the gear more teeth (a smaller module keeps its size)
 or a larger pressure angle. Ring gears of internal meshes are not checked.",
+    ),
+    c(
+        "W0409",
+        "simulation without a motor",
+        "A simulation runs a drive that has no motor. Nothing drives it: without loads every
+output stays zero, with loads only they act. Add a motor, or study the drive alone with `modes`.",
+    ),
+    c(
+        "W0410",
+        "time after the simulation",
+        "A motor is switched on at or after the end (`until`) of a simulation, so in that
+simulation it never runs; or a supply event or a load step comes after every simulation has
+ended, so no simulation sees it. Usually a unit slip (`ms` for `s`) or an `until` too short.",
     ),
     c(
         "W0413",

@@ -346,18 +346,25 @@ fn simulate_command_failures() {
     let dir = std::env::temp_dir().join(format!("drivec-simfail-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("p.drive");
-    let text = std::fs::read_to_string("examples/chain_8.drive")
-        .unwrap()
+    let chain = std::fs::read_to_string("examples/chain_8.drive").unwrap();
+    let text = chain.replace("until = 2 s,", "until = 2 s, max_steps = 5,");
+    std::fs::write(&file, text).unwrap();
+    let out = drivec(&["simulate", file.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("`max_steps`") && err.contains("help:"),
+        "{err}"
+    );
+    // A steady start with a motor switched on later fails already in the check.
+    let text = chain
         .replace("until = 2 s,", "until = 2 s, initial = steady,")
         .replace("switch_on = 0 s", "switch_on = 0.1 s");
     std::fs::write(&file, text).unwrap();
     let out = drivec(&["simulate", file.to_str().unwrap()]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
-    assert!(
-        err.contains("no steady operating point") && err.contains("help:"),
-        "{err}"
-    );
+    assert!(err.contains("[E0425]"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -148,20 +148,21 @@ fn sensitivities_through_a_steady_start_a_dip_and_a_load_step() {
     eprintln!("largest deviation {worst:.2e} of the outputs' scales, {compared} compared");
 }
 
-/// What has no steady operating point says why: a motor switched on after the start, a
-/// constant load beyond the motor's torque at every speed.
+/// What has no steady operating point says why: a motor switched on after the start (which
+/// `check` rejects, so the model is changed after it), a constant load beyond the motor's
+/// torque at every speed.
 #[test]
 fn no_steady_operating_point_is_a_typed_error() {
-    let late = steady_chain().replace("switch_on = 0 s", "switch_on = 0.1 s");
-    let heavy = steady_chain().replace(
+    let mut late = model(&steady_chain());
+    late.motors[0].supply.switch_on.value = 0.1;
+    let heavy = model(&steady_chain().replace(
         "load fan_load on load {",
         "load fan_load on load { torque = 60 kN*m,",
-    );
-    for (text, why) in [
+    ));
+    for (m, why) in [
         (late, "switched on at 0.1 s"),
         (heavy, "cannot carry the load"),
     ] {
-        let m = model(&text);
         let sim = first_simulation(&m).clone();
         match simulate::simulate(&m, &sim, &Settings::default()) {
             Err(e @ SimError::Steady(_)) => {

@@ -3,6 +3,7 @@
 
 use super::props::{key, Check, Got, Key, Props};
 use super::scope::Kind;
+use super::timing::Run;
 use super::Elab;
 use crate::diag::Diagnostic;
 use crate::model::*;
@@ -121,6 +122,7 @@ impl<'a> Elab<'a> {
                 self.m.analyses.push(a);
             }
         }
+        self.events_after_every_run();
         if blocks.is_empty() {
             if let Some(s) = self.mods[0].file.entries.first().map(|e| e.span) {
                 let span = crate::source::Span::new(s.source, s.start as usize, s.start as usize);
@@ -242,7 +244,22 @@ impl<'a> Elab<'a> {
                 }
             }
         }
+        let value_span = |p: &mut Props<'a>, key: &str| p.find(key).map(|(_, v, _)| v.span);
+        let initial_span = value_span(&mut p, "initial");
+        let until_span = value_span(&mut p, "until");
         self.finish(p);
+        if let (Some(start), Some(until), Some(initial)) = (start, until, initial) {
+            let name = Self::name_of(b);
+            self.check_run(&Run {
+                name: &name,
+                start,
+                until,
+                initial,
+                initial_span,
+                until_span,
+                span: b.name.as_ref().map_or(b.kind.span, |n| n.span),
+            });
+        }
         Some(Simulate {
             name: Self::name_of(b),
             dofs: dofs?,

@@ -61,6 +61,15 @@ impl Kinematics {
         }
     }
 
+    pub fn group(&self, node: usize) -> usize {
+        self.group[node]
+    }
+
+    /// The free coordinates (rigid-body freedoms) of a node's group.
+    pub fn freedoms(&self, node: usize) -> usize {
+        self.coords[self.group[node]].len()
+    }
+
     /// The freedoms of the whole drive: the number of its rigid-body motions.
     #[cfg(test)]
     pub fn total_freedoms(&self) -> usize {
@@ -93,6 +102,33 @@ impl Kinematics {
         self.combine(&[(Wide::ONE, a), (lambda.neg(), b)])
             .is_empty()
             .then_some(lambda)
+    }
+
+    /// How many freedoms of their groups holding these nodes at rest takes away (the rank
+    /// of their speeds).
+    pub fn held_freedoms(&self, nodes: &[usize]) -> usize {
+        let mut rows: Vec<Speed> = nodes.iter().map(|n| self.speed[*n].clone()).collect();
+        let mut rank = 0;
+        while !rows.is_empty() {
+            let Some(i) = (0..rows.len()).max_by(|a, b| norm(&rows[*a]).cmp_abs(norm(&rows[*b])))
+            else {
+                break;
+            };
+            let pivot = rows.swap_remove(i);
+            let Some(&(k, v)) = pivot.iter().max_by(|a, b| a.1.cmp_abs(b.1)) else {
+                break;
+            };
+            rank += 1;
+            rows = rows
+                .iter()
+                .map(|r| match r.binary_search_by_key(&k, |(c, _)| *c) {
+                    Ok(at) => self.combine(&[(Wide::ONE, r), (r[at].1.div(v).neg(), &pivot)]),
+                    Err(_) => r.clone(),
+                })
+                .filter(|r| !r.is_empty())
+                .collect();
+        }
+        rank
     }
 
     /// Applies `sum c_i omega_i = 0`.
@@ -214,6 +250,16 @@ impl Kinematics {
     }
 }
 
+fn norm(a: &Speed) -> Wide {
+    a.iter().map(|(_, v)| v.abs()).fold(Wide::ZERO, |m, v| {
+        if v.cmp_abs(m) == Ordering::Greater {
+            v
+        } else {
+            m
+        }
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -260,6 +306,18 @@ mod tests {
         );
     }
 
+    #[test]
+    fn holding_one_node_of_a_chain_holds_it_all_and_a_second_adds_nothing() {
+        let mut k = Kinematics::new(3);
+        k.apply(&[(0, 1.0), (1, -1.0)]);
+        k.apply(&[(1, 1.0), (2, 2.0)]);
+        assert_eq!(k.held_freedoms(&[2]), 1);
+        assert_eq!(k.held_freedoms(&[0, 2]), 1);
+        assert_eq!(k.held_freedoms(&[]), 0);
+    }
+
+    /// 3,000 stages of 2:1 spread the speeds over 2^3000: nothing jams on the way, a spring
+    /// from end to end does, and a relation of exactly the chain's ratio closes.
     #[test]
     fn a_long_train_of_two_to_one_stages_keeps_its_ratios() {
         let n = 3000;

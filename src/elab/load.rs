@@ -221,6 +221,7 @@ impl<'a> Elab<'a> {
         let c = self.eval(value, module);
         let (t, c) = (t?, c?);
         let time = self.param(&t, &format!("{path}.time"));
+        self.record_time(format!("the step of {owner}"), None, t.v, time_span(it));
         if c.dim.is_none() {
             let change = self.param(&c, &format!("{path}.change"));
             return Some(LoadStep::Relative { time, change });
@@ -231,5 +232,13 @@ impl<'a> Elab<'a> {
         }
         self.wrong_dim(value, &c, Dim::TORQUE, &format!("a `step` of {owner}"));
         None
+    }
+}
+
+/// The time of `CHANGE at TIME`.
+fn time_span(e: &ast::Expr) -> crate::source::Span {
+    match &e.kind {
+        ast::ExprKind::At { time, .. } => time.span,
+        _ => e.span,
     }
 }

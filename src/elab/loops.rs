@@ -377,3 +377,63 @@ pub(crate) fn name_list<'n>(names: impl Iterator<Item = &'n str>) -> String {
     }
 }
 
+impl Elab<'_> {
+    /// A steady start needs a drive that turns as one body: exactly one motion, in which
+    /// the motors' rotors turn (what the steady solver looks for).
+    pub(crate) fn steady_needs_one_motion(&mut self, k: &Kinematics) {
+        if self.sink.has_errors() || self.steady_starts.is_empty() {
+            return;
+        }
+        let Some(rotor) = self.m.motors.first().map(|m| m.rotor.0) else {
+            return;
+        };
+        let group = k.group(rotor);
+        let grounded: Vec<&Spring> = self
+            .m
+            .springs
+            .iter()
+            .filter(|s| s.b.is_none() && s.stiffness[Axis::Torsion.index()].is_some())
+            .filter(|s| k.group(s.a.0) == group)
+            .collect();
+        let nodes: Vec<usize> = grounded.iter().map(|s| s.a.0).collect();
+        let free = k.freedoms(rotor) - k.held_freedoms(&nodes);
+        if free == 1 {
+            return;
+        }
+        let why = if free == 0 {
+            let names = name_list(grounded.iter().map(|s| s.name.as_str()));
+            let hold = if grounded.len() == 1 { "holds" } else { "hold" };
+            (
+                format!("{names} {hold} the drive to ground: it cannot turn steadily"),
+                "use `initial = rest`, or drop the torsional stiffness to ground".to_string(),
+            )
+        } else {
+            let sets: Vec<&str> = self
+                .m
+                .planetaries
+                .iter()
+                .filter(|p| matches!(p.ring, Ring::OnNode(_)) && k.group(p.sun.0) == group)
+                .map(|p| p.name.as_str())
+                .collect();
+            (
+                format!(
+                    "with its turning ring, {} lets the drive turn in {free} independent ways",
+                    name_list(sets.iter().copied())
+                ),
+                "tie the ring to the drive or fix it (`ring fixed`), or use `initial = rest`"
+                    .to_string(),
+            )
+        };
+        for (sim, span) in self.steady_starts.clone() {
+            self.sink.push(
+                Diagnostic::error(
+                    "E0425",
+                    format!("simulation `{sim}` cannot start from a steady operating point"),
+                )
+                .primary(span, why.0.clone())
+                .note("a steady start turns the whole drive as one body at the speed where the motors carry the load")
+                .help(why.1.clone()),
+            );
+        }
+    }
+}

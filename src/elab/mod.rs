@@ -21,6 +21,7 @@ mod props;
 mod scope;
 mod shaft;
 mod spring;
+mod timing;
 mod topology;
 mod wide;
 
@@ -163,6 +164,10 @@ pub(crate) struct Elab<'a> {
     pub silent_failures: usize,
     /// Nodes already reported as not connected.
     pub disconnected: std::collections::HashSet<NodeId>,
+    /// Simulations with `initial = steady`, and where they say it.
+    pub steady_starts: Vec<(String, Span)>,
+    /// Switch-ons, supply events and load steps, for the checks against the simulations.
+    pub times: Vec<timing::Timed>,
     /// Meshed pairs of gears (lower index first) and the mesh that joins them.
     pub mesh_pairs: HashMap<(usize, usize), String>,
 }
@@ -206,6 +211,8 @@ impl<'a> Elab<'a> {
             tainted: Default::default(),
             silent_failures: 0,
             disconnected: Default::default(),
+            steady_starts: Vec::new(),
+            times: Vec::new(),
             mesh_pairs: HashMap::new(),
         }
     }

@@ -263,6 +263,10 @@ impl<'a> Elab<'a> {
             Got::Absent => Some(Param::constant(0.0)),
             g => g.ok(),
         };
+        if let (Some(t), Some((_, value, _))) = (&switch_on, p.find("switch_on")) {
+            let what = format!("motor `{name}` is switched on");
+            self.record_time(what, Some(name.to_string()), t.value, value.span);
+        }
         let mut events = Vec::new();
         let mut ok = true;
         for k in ["voltage_step", "voltage_dip", "frequency_ramp"] {
@@ -367,6 +371,12 @@ impl<'a> Elab<'a> {
             None => None,
         };
         let t = self.param(&t?, &format!("{path}.time"));
+        let what = match k {
+            "voltage_step" => "the voltage step",
+            "voltage_dip" => "the voltage dip",
+            _ => "the frequency ramp",
+        };
+        self.record_time(format!("{what} in {owner}"), None, t.value, time.span);
         if k == "frequency_ramp" {
             let ast::ExprKind::Range(f0, f1) = &value.kind else {
                 self.err(

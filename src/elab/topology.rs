@@ -28,13 +28,14 @@ impl Elab<'_> {
             return;
         }
         let motors_ok = self.m.motors.len() == self.declared_motors;
-        self.kinematics();
+        let kinematics = self.kinematics();
         if motors_ok && complete {
             self.connectivity(&edges);
             if !any_rejected {
                 self.load_directions();
             }
         }
+        self.steady_needs_one_motion(&kinematics);
         if !any_rejected {
             self.orphan_gears();
         }

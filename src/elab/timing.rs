@@ -1,0 +1,182 @@
+//! Times in the drive against the simulations that run it: a steady start with a motor
+//! switched on later, a motor or event a simulation never reaches, a simulation with no
+//! motor to drive it.
+
+use super::props::fmt_num;
+use super::Elab;
+use crate::diag::Diagnostic;
+use crate::model::{Analysis, Start};
+use crate::source::Span;
+
+/// A time written in the drive: a motor's switch-on, a supply event, a load step.
+pub(crate) struct Timed {
+    /// "motor `m1` is switched on", "the voltage dip of motor `m1`", "the step of load `belt`"
+    pub what: String,
+    /// The motor it belongs to, for switch-ons.
+    pub switch_on: Option<String>,
+    pub time: f64,
+    pub span: Span,
+}
+
+/// A simulation's start and end, and where it is declared.
+pub(crate) struct Run<'r> {
+    pub name: &'r str,
+    pub start: f64,
+    pub until: f64,
+    pub initial: Start,
+    /// The `initial` and `until` values, when written.
+    pub initial_span: Option<Span>,
+    pub until_span: Option<Span>,
+    pub span: Span,
+}
+
+impl Elab<'_> {
+    pub(crate) fn record_time(
+        &mut self,
+        what: String,
+        switch_on: Option<String>,
+        time: f64,
+        span: Span,
+    ) {
+        self.times.push(Timed {
+            what,
+            switch_on,
+            time,
+            span,
+        });
+    }
+
+    /// The checks of one simulation against the drive's times and motors.
+    pub(crate) fn check_run(&mut self, run: &Run) {
+        if run.initial == Start::Steady {
+            self.steady_start(run);
+        }
+        let late: Vec<(String, f64, Span)> = self
+            .times
+            .iter()
+            .filter(|t| t.switch_on.is_some() && t.time >= run.until)
+            .map(|t| (t.what.clone(), t.time, t.span))
+            .collect();
+        for (what, time, span) in late {
+            let mut d = Diagnostic::warning(
+                "W0410",
+                format!(
+                    "{what} at {} s, when simulation `{}` has ended",
+                    fmt_num(time),
+                    run.name
+                ),
+            )
+            .primary(span, format!("after `until = {} s`", fmt_num(run.until)));
+            if let Some(u) = run.until_span {
+                d = d.secondary(u, "the simulation ends here");
+            }
+            self.sink
+                .push(d.help("switch the motor on before `until`, or simulate longer"));
+        }
+        if self.declared_motors == 0 && run.initial != Start::Steady {
+            self.sink.push(no_motor(run, !self.m.loads.is_empty()));
+        }
+    }
+
+    /// A steady start needs every motor on at the start, and a motor at all.
+    fn steady_start(&mut self, run: &Run) {
+        let span = run.initial_span.unwrap_or(run.span);
+        if self.declared_motors == 0 {
+            self.sink.push(
+                Diagnostic::error(
+                    "E0425",
+                    format!(
+                        "simulation `{}` cannot start from a steady operating point",
+                        run.name
+                    ),
+                )
+                .primary(span, "the drive has no motor to hold a speed")
+                .help("add a motor to the drive, or start at rest (`initial = rest`)"),
+            );
+            return;
+        }
+        let late: Vec<(String, String, f64, Span)> = self
+            .times
+            .iter()
+            .filter_map(|t| Some((t.switch_on.clone()?, t.what.clone(), t.time, t.span)))
+            .filter(|t| t.2 > run.start)
+            .collect();
+        if late.is_empty() {
+            self.steady_starts.push((run.name.to_string(), span));
+        }
+        for (motor, what, time, at) in late {
+            self.sink.push(
+                Diagnostic::error(
+                    "E0425",
+                    format!(
+                        "simulation `{}` starts steady, but {what} at {} s",
+                        run.name,
+                        fmt_num(time)
+                    ),
+                )
+                .primary(
+                    span,
+                    format!("a steady start needs every motor on at the start ({} s)", fmt_num(run.start)),
+                )
+                .secondary(at, "switched on here")
+                .help(format!(
+                    "switch `{motor}` on at or before {} s, or start at rest (`initial = rest`) for a direct-on-line start at {} s",
+                    fmt_num(run.start),
+                    fmt_num(time)
+                )),
+            );
+        }
+    }
+
+    /// Supply events and load steps that no simulation reaches.
+    pub(crate) fn events_after_every_run(&mut self) {
+        let last = self
+            .m
+            .analyses
+            .iter()
+            .filter_map(|a| match a {
+                Analysis::Simulate(s) => Some(s.until),
+                _ => None,
+            })
+            .fold(f64::NEG_INFINITY, f64::max);
+        if !last.is_finite() {
+            return;
+        }
+        let late: Vec<(String, f64, Span)> = self
+            .times
+            .iter()
+            .filter(|t| t.switch_on.is_none() && t.time >= last)
+            .map(|t| (t.what.clone(), t.time, t.span))
+            .collect();
+        for (what, time, span) in late {
+            self.sink.push(
+                Diagnostic::warning(
+                    "W0410",
+                    format!(
+                        "{what} at {} s comes after every simulation has ended",
+                        fmt_num(time)
+                    ),
+                )
+                .primary(
+                    span,
+                    format!("the last simulation ends at {} s", fmt_num(last)),
+                )
+                .help("move it within a simulation's `start .. until`, or simulate longer"),
+            );
+        }
+    }
+}
+
+fn no_motor(run: &Run, loads: bool) -> Diagnostic {
+    let why = if loads {
+        "only its loads act on it"
+    } else {
+        "nothing acts on it: every output stays zero"
+    };
+    Diagnostic::warning(
+        "W0409",
+        format!("simulation `{}` runs a drive without a motor", run.name),
+    )
+    .primary(run.span, why)
+    .help("add a `motor NAME: TYPE { rotor = NODE }` to the drive, or study the drive without one with `modes`")
+}
