@@ -383,9 +383,11 @@ their inertia belongs on their node's rigid element). Mesh it or remove it.",
     c(
         "W0406",
         "bounds reach a non-physical value",
-        "A positive parameter (a stiffness, an inertia, a resistance...) is bound to a design
-variable whose bounds would let it reach zero or below (estimated to first order, exact for a
-linear binding such as `torsion = k`). The optimizer may go there; narrow the bounds.",
+        "A positive parameter (a stiffness, an inertia, a resistance, a speed or duration...) is
+bound to a design variable whose bounds would let it reach zero or below, or nearly zero (a
+thousandth of its nominal or less), as `in -100 % .. 150 %` or `in 0 % .. 200 %` do (estimated
+to first order, exact for a linear binding such as `torsion = k`). The optimizer may go there;
+narrow the bounds.",
     ),
     c(
         "W0407",
@@ -416,6 +418,21 @@ output stays zero, with loads only they act. Add a motor, or study the drive alo
         "A motor is switched on at or after the end (`until`) of a simulation, so in that
 simulation it never runs; or a supply event or a load step comes after every simulation has
 ended, so no simulation sees it. Usually a unit slip (`ms` for `s`) or an `until` too short.",
+    ),
+    c(
+        "W0411",
+        "shaft out of scale",
+        "A shaft's diameter differs from the drive's typical shaft (the median of all) by more than
+30 x, or its length by more than 300 x. A diameter grows with the cube root of the torque, so
+even a gear train of ratio 1000 spreads diameters only about 10 x; a unit slip (m for mm) makes
+1000 x. Check the value and its unit.",
+    ),
+    c(
+        "W0412",
+        "percent bounds of a negative nominal",
+        "A design variable with a negative nominal has bounds in %. A percentage of a negative
+value is negative, so `80 % .. 120 %` of -5 kN*m is -4 kN*m .. -6 kN*m: drivec takes it as
+-6 kN*m .. -4 kN*m. Write the bounds in the unit to say which range is meant.",
     ),
     c(
         "W0413",

@@ -208,6 +208,9 @@ impl<'a> Elab<'a> {
             (Some(a), Some(b))
                 if relative && nom.as_ref().is_some_and(|q| q.v < 0.0 && !q.dim.is_none()) =>
             {
+                let span = lower.span.to(upper.span);
+                let d = reordered(&name.name, span, nom.as_ref(), (a, b));
+                self.sink.push(d);
                 (Some(b), Some(a))
             }
             other => other,
@@ -317,6 +320,40 @@ impl<'a> Elab<'a> {
         let name = &self.designs.get(i)?.name.name;
         self.m.designs.iter().position(|d| &d.name == name)
     }
+}
+
+/// Percent bounds of a negative nominal come out high before low; they are swapped, and
+/// the user is told in case the reverse was meant.
+fn reordered(
+    name: &str,
+    span: crate::source::Span,
+    nom: Option<&Q>,
+    (a, b): (f64, f64),
+) -> Diagnostic {
+    let dim = nom.map_or(crate::units::Dim::NONE, |q| q.dim);
+    let show = |v: f64| super::props::show(v, dim);
+    Diagnostic::warning(
+        "W0412",
+        format!("the percent bounds of `{name}` are of a negative nominal"),
+    )
+    .primary(
+        span,
+        format!(
+            "these are {} .. {}, taken as {} .. {}",
+            show(a),
+            show(b),
+            show(b),
+            show(a)
+        ),
+    )
+    .note(
+        "a percentage of a negative value is negative, so the larger percentage is the lower bound",
+    )
+    .help(format!(
+        "write the bounds in the unit, lower first: `in {} .. {}`",
+        show(b),
+        show(a)
+    ))
 }
 
 fn is_percent(e: &ast::Expr) -> bool {

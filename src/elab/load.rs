@@ -55,9 +55,11 @@ impl<'a> Elab<'a> {
                     let wq = wq.filter(|q| self.check_value(q, w, key, Check::Positive, &owner));
                     match (tq, wq) {
                         (Some(tq), Some(wq)) => {
+                            let speed = self.param(&wq, &format!("{}.fan.speed", p.path));
+                            self.warn_bounds_reach_zero(&speed, w, key, &owner);
                             fan = Some(Fan {
                                 torque: self.param(&tq, &format!("{}.fan.torque", p.path)),
-                                speed: self.param(&wq, &format!("{}.fan.speed", p.path)),
+                                speed,
                             })
                         }
                         _ => ok = false,

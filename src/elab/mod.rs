@@ -232,6 +232,7 @@ impl<'a> Elab<'a> {
         self.analysis_dofs();
         self.collect_designs();
         self.lower_drive(body);
+        self.shaft_scales();
         self.unsized_gears();
         self.undercut_gears();
         self.lower_analyses();

@@ -366,7 +366,9 @@ impl<'a> Elab<'a> {
                     &format!("the duration of `{k}`"),
                 );
                 let q = q.filter(|q| self.check_value(q, d, key, Check::Positive, owner));
-                Some(q.map(|q| self.param(&q, &format!("{path}.duration")))?)
+                let duration = q.map(|q| self.param(&q, &format!("{path}.duration")))?;
+                self.warn_bounds_reach_zero(&duration, d, key, owner);
+                Some(duration)
             }
             None => None,
         };
@@ -395,6 +397,7 @@ impl<'a> Elab<'a> {
             let b = b.filter(|q| self.check_value(q, f1, key, Check::Positive, owner));
             let from = self.param(&a?, &format!("{path}.from"));
             let to = self.param(&b?, &format!("{path}.to"));
+            self.warn_bounds_reach_zero(&to, f1, key, owner);
             return Some(SupplyEvent::FrequencyRamp {
                 time: t,
                 duration: d?,

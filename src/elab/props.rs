@@ -377,8 +377,9 @@ impl<'a> Elab<'a> {
     }
 
     /// A positive parameter bound to a design variable that, within the variable's bounds,
-    /// would reach zero or below (first-order estimate, exact for linear bindings).
-    fn warn_bounds_reach_zero(
+    /// would reach zero or below, or nearly zero (first-order estimate, exact for linear
+    /// bindings).
+    pub(crate) fn warn_bounds_reach_zero(
         &mut self,
         p: &Param,
         value: &ast::Expr,
@@ -393,19 +394,28 @@ impl<'a> Elab<'a> {
                 .iter()
                 .map(|b| p.value + g * (b - dv.nominal))
                 .fold(f64::INFINITY, f64::min);
-            if worst <= 0.0 {
+            if worst <= NEARLY_ZERO * p.value {
                 let name = dv.name.clone();
+                let (reach, help) = if worst <= 0.0 {
+                    ("zero or negative".to_string(), "stays positive")
+                } else {
+                    let part = fmt_num(worst / p.value);
+                    (
+                        format!("nearly zero ({part} of its nominal)"),
+                        "stays well above zero",
+                    )
+                };
                 self.sink.push(
                     Diagnostic::warning(
                         "W0406",
                         format!(
-                            "within its bounds, `{name}` can make `{}` of {owner} zero or negative",
+                            "within its bounds, `{name}` can make `{}` of {owner} {reach}",
                             key.name
                         ),
                     )
                     .primary(value.span, format!("bound to `{name}`"))
                     .help(format!(
-                        "narrow the bounds of `{name}` so that `{}` stays positive",
+                        "narrow the bounds of `{name}` so that `{}` {help}",
                         key.name
                     )),
                 );
@@ -674,6 +684,11 @@ impl<'a> Elab<'a> {
         }
     }
 }
+
+/// A positive parameter that its design variable's bounds can bring below this fraction of
+/// its nominal is driven to almost nothing: a stiffness or inertia at a thousandth of its
+/// value is no longer the element it was (and the optimizer may take it there).
+const NEARLY_ZERO: f64 = 1e-3;
 
 /// A value in its SI unit, angles in degrees.
 pub(crate) fn show(v: f64, dim: Dim) -> String {

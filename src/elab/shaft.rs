@@ -248,3 +248,75 @@ impl<'a> Elab<'a> {
         Some(Param { value: l, grad })
     }
 }
+
+/// A shaft's diameter grows with the cube root of its torque, so within one drive (gear
+/// ratios up to some thousands) diameters stay within about 30 x of each other, while a
+/// unit slip (m for mm) is 1000 x. Lengths vary more (a coupling stub beside a line shaft).
+const DIAMETER_SPREAD: f64 = 30.0;
+const LENGTH_SPREAD: f64 = 300.0;
+
+impl Elab<'_> {
+    /// Shafts far out of scale with the drive's others, by diameter or length: each is
+    /// compared with the (lower) median of all, which a few slips cannot move.
+    pub(crate) fn shaft_scales(&mut self) {
+        if self.m.shafts.len() < 2 {
+            return;
+        }
+        let median = |values: Vec<f64>| {
+            let mut v = values;
+            v.sort_by(f64::total_cmp);
+            v[(v.len() - 1) / 2]
+        };
+        let d_mid = median(
+            self.m
+                .shafts
+                .iter()
+                .map(|s| s.outer_diameter.value)
+                .collect(),
+        );
+        let l_mid = median(self.m.shafts.iter().map(|s| s.length.value).collect());
+        for i in 0..self.m.shafts.len() {
+            let s = &self.m.shafts[i];
+            let (name, d, l) = (s.name.clone(), s.outer_diameter.value, s.length.value);
+            for (what, key, v, mid, spread) in [
+                ("diameter", "diameter", d, d_mid, DIAMETER_SPREAD),
+                ("length", "length", l, l_mid, LENGTH_SPREAD),
+            ] {
+                let factor = (v / mid).max(mid / v);
+                if factor > spread && factor.is_finite() {
+                    let span = self
+                        .value_span(&name, None, key)
+                        .unwrap_or_else(|| self.name_span(&name));
+                    self.sink
+                        .push(out_of_scale(&name, what, (v, mid, factor), span, spread));
+                    break;
+                }
+            }
+        }
+    }
+}
+
+fn out_of_scale(
+    name: &str,
+    what: &str,
+    (v, mid, factor): (f64, f64, f64),
+    span: crate::source::Span,
+    spread: f64,
+) -> Diagnostic {
+    let more = if v > mid { "larger" } else { "smaller" };
+    Diagnostic::warning(
+        "W0411",
+        format!("the {what} of shaft `{name}` is out of scale with the drive's other shafts"),
+    )
+    .primary(
+        span,
+        format!(
+            "{} m, {} x {more} than the drive's typical {} m",
+            super::props::fmt_num(v),
+            super::props::fmt_num(factor.round()),
+            super::props::fmt_num(mid)
+        ),
+    )
+    .note(format!("the {what}s of one drive's shafts rarely differ by more than {spread} x; a unit slip (m for mm) makes 1000 x"))
+    .help(format!("check the {what} and its unit"))
+}
