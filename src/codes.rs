@@ -223,8 +223,10 @@ air-gap torque drives (a rigid element holding the rotor's inertia).",
         "E0408",
         "planetary assembly",
         "The teeth of a planetary set do not fit: coaxial sun and ring
-need Zr = Zs + 2 Zp, and N equally spaced planets need (Zs + Zr) / N to be an integer. Without
-teeth, the radii must satisfy r_ring = r_sun + 2 r_planet.",
+need Zr = Zs + 2 Zp, and N equally spaced planets need (Zs + Zr) / N to be an integer. Planets
+at explicit `angles` each need (Zs + Zr) x (angle - first planet's angle) / 360 deg to be whole
+(to a thousandth of a tooth pitch): there the planet's teeth fit between the sun's and the
+ring's. Without teeth, the radii must satisfy r_ring = r_sun + 2 r_planet.",
     ),
     c(
         "E0409",
@@ -259,7 +261,8 @@ cannot bind them. A design variable's nominal and bounds are constants too.",
         "E0413",
         "element joins a node to itself",
         "A spring, shaft or mesh has the same node at
-both ends, so it can carry nothing. Name the two nodes it joins: `spring c: n1 -- n2`.",
+both ends, so it can carry nothing, or two members of a planetary set (sun, carrier, turning
+ring) sit on one node. Name the two nodes an element joins: `spring c: n1 -- n2`.",
     ),
     c(
         "E0414",
@@ -288,6 +291,70 @@ have: bearing forces and displacements need `dofs = planar` or `spatial`.",
         "An overlay (`--overlay FILE`, as `drivec optimize` writes) holds only `design`
 declarations, each replacing the model's declaration of the same name, nominal and bounds. It
 cannot add design variables or other entries.",
+    ),
+    c(
+        "E0419",
+        "gears of different modules",
+        "Two meshing gears given by teeth and module have different modules. Gears mesh only with
+the same normal module, the same normal pressure angle and the same helix angle (of opposite
+hands for an external pair, same hand for an internal one):
+    gear z1 on n3 { teeth = 23, module = 8 mm }
+    gear z2 on n4 { teeth = 97, module = 5 mm }    // cannot mesh with z1
+The pressure and helix angles are shared by the pair already (E0410 when they disagree); the
+hand of the helix is not part of the language, so it is not checked.",
+    ),
+    c(
+        "E0420",
+        "internal pair of one size",
+        "An internal mesh (`kind = internal`) pairs a pinion with a larger ring gear around it.
+Gears of the same number of teeth (or the same pitch radius) have no centre distance and
+cannot form one. Give the ring more teeth, or make the mesh external.",
+    ),
+    c(
+        "E0421",
+        "gears meshed twice",
+        "Two meshes join the same pair of gears. Their stiffnesses would add, as if the pair had
+two contacts. Keep one mesh per pair, with the stiffness of the whole contact.",
+    ),
+    c(
+        "E0422",
+        "planets overlap",
+        "Neighbouring planets of a planetary set are closer than their size allows: their
+centres, 2 a sin(angle / 2) apart on the carrier arm a = r_sun + r_planet, must be more than
+twice the tip radius apart (pitch radius + module; the pitch radius when the set has no module).
+The help says how many planets of this size fit, or how far apart explicit `angles` must be.",
+    ),
+    c(
+        "E0423",
+        "planets at one angle",
+        "Two planets of a planetary set have the same position angle (`angles`, modulo 360 deg).
+Two planets cannot occupy one place on the carrier; give each its own angle.",
+    ),
+    c(
+        "E0424",
+        "loop that cannot turn",
+        "Shafts, springs with a torsional stiffness, meshes and planetary sets form a loop whose
+speed ratios do not multiply to 1: three external gears in a ring (each mesh reverses the
+sense), a 2:1 mesh beside a 1:1 spring, two gear paths of different ratios between two nodes.
+Real gears in such a loop jam; the model's elastic elements would wind up without end as the
+drive turns. The message names the loop's elements and what each way round makes of the speed.
+Loops that close are fine: a planetary set is one, and so are two paths of equal ratio.",
+    ),
+    c(
+        "E0425",
+        "no steady start",
+        "A simulation with `initial = steady` starts from the operating point where the drive
+turns as one body and the motors carry the load. That needs a motor, every motor switched on at
+or before `start`, and a drive with exactly one rigid-body rotation: not held to ground by a
+torsional spring, no planetary set with a turning ring left free. Otherwise start at rest
+(`initial = rest`), which is a direct-on-line start at each motor's `switch_on`.",
+    ),
+    c(
+        "E0426",
+        "motors against each other",
+        "Two motors that the gear train ties together turn their rotors in opposite senses (an
+odd number of external meshes between them). A motor drives its rotor in the positive sense, so
+their torques oppose. Connect them so that the rotors turn the same way, or drive with one.",
     ),
     c(
         "W0401",
@@ -319,9 +386,11 @@ their inertia belongs on their node's rigid element). Mesh it or remove it.",
     c(
         "W0406",
         "bounds reach a non-physical value",
-        "A positive parameter (a stiffness, an inertia, a resistance...) is bound to a design
-variable whose bounds would let it reach zero or below (estimated to first order, exact for a
-linear binding such as `torsion = k`). The optimizer may go there; narrow the bounds.",
+        "A positive parameter (a stiffness, an inertia, a resistance, a speed or duration...) is
+bound to a design variable whose bounds would let it reach zero or below, or nearly zero (a
+thousandth of its nominal or less), as `in -100 % .. 150 %` or `in 0 % .. 200 %` do (estimated
+to first order, exact for a linear binding such as `torsion = k`). The optimizer may go there;
+narrow the bounds.",
     ),
     c(
         "W0407",
@@ -330,6 +399,51 @@ linear binding such as `torsion = k`). The optimizer may go there; narrow the bo
 by more than 1 % from the centre distance their pitch radii make: r1 + r2 for an external mesh,
 |r2 - r1| for an internal one. Either a position or a radius is wrong. The transverse pitch radius
 of a helical gear is z m_n / (2 cos beta).",
+    ),
+    c(
+        "W0408",
+        "undercut teeth",
+        "A standard (unshifted) gear has fewer teeth than can be cut without undercut: below
+5/6 of z_g = 2 cos(beta) / sin^2(alpha_t) (14 teeth at 20 deg for spur gears, slight undercut
+allowed), the cutter removes part of the tooth roots, which weakens the teeth and shortens the
+contact. drivec has no profile shift; give the gear more teeth (a smaller module keeps its size)
+or a larger pressure angle. Ring gears of internal meshes are not checked.",
+    ),
+    c(
+        "W0409",
+        "simulation without a motor",
+        "A simulation runs a drive that has no motor. Nothing drives it: without loads every
+output stays zero, with loads only they act. Add a motor, or study the drive alone with `modes`.",
+    ),
+    c(
+        "W0410",
+        "time after the simulation",
+        "A motor is switched on at or after the end (`until`) of a simulation, so in that
+simulation it never runs; or a supply event or a load step comes after every simulation has
+ended, so no simulation sees it. Usually a unit slip (`ms` for `s`) or an `until` too short.",
+    ),
+    c(
+        "W0411",
+        "shaft out of scale",
+        "A shaft's diameter differs from the drive's typical shaft (the median of all) by more than
+30 x, or its length by more than 300 x. A diameter grows with the cube root of the torque, so
+even a gear train of ratio 1000 spreads diameters only about 10 x; a unit slip (m for mm) makes
+1000 x. Check the value and its unit.",
+    ),
+    c(
+        "W0412",
+        "percent bounds of a negative nominal",
+        "A design variable with a negative nominal has bounds in %. A percentage of a negative
+value is negative, so `80 % .. 120 %` of -5 kN*m is -4 kN*m .. -6 kN*m: drivec takes it as
+-6 kN*m .. -4 kN*m. Write the bounds in the unit to say which range is meant.",
+    ),
+    c(
+        "W0413",
+        "motors at mismatched speeds",
+        "Two motors that the gear train ties together cannot both run near their synchronous
+speeds (2 pi f / p): the ratio between their rotors differs by more than 5 % from the ratio of
+their synchronous speeds, so one would run far from its rated slip and brake the other. Check
+the pole pairs, the supply frequencies and the ratio of the gears between them.",
     ),
     c(
         "W0405",

@@ -55,9 +55,11 @@ impl<'a> Elab<'a> {
                     let wq = wq.filter(|q| self.check_value(q, w, key, Check::Positive, &owner));
                     match (tq, wq) {
                         (Some(tq), Some(wq)) => {
+                            let speed = self.param(&wq, &format!("{}.fan.speed", p.path));
+                            self.warn_bounds_reach_zero(&speed, w, key, &owner);
                             fan = Some(Fan {
                                 torque: self.param(&tq, &format!("{}.fan.torque", p.path)),
-                                speed: self.param(&wq, &format!("{}.fan.speed", p.path)),
+                                speed,
                             })
                         }
                         _ => ok = false,
@@ -221,6 +223,7 @@ impl<'a> Elab<'a> {
         let c = self.eval(value, module);
         let (t, c) = (t?, c?);
         let time = self.param(&t, &format!("{path}.time"));
+        self.record_time(format!("the step of {owner}"), None, t.v, time_span(it));
         if c.dim.is_none() {
             let change = self.param(&c, &format!("{path}.change"));
             return Some(LoadStep::Relative { time, change });
@@ -231,5 +234,13 @@ impl<'a> Elab<'a> {
         }
         self.wrong_dim(value, &c, Dim::TORQUE, &format!("a `step` of {owner}"));
         None
+    }
+}
+
+/// The time of `CHANGE at TIME`.
+fn time_span(e: &ast::Expr) -> crate::source::Span {
+    match &e.kind {
+        ast::ExprKind::At { time, .. } => time.span,
+        _ => e.span,
     }
 }

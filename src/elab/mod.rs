@@ -8,16 +8,22 @@ mod analysis;
 mod design;
 mod eval;
 mod gear;
+mod gear_pair;
+mod kinematics;
 mod load;
+mod loops;
 mod mech;
 mod motor;
 mod outputs;
 mod planetary;
+mod planets;
 mod props;
 mod scope;
 mod shaft;
 mod spring;
+mod timing;
 mod topology;
+mod wide;
 
 use crate::diag::{Diagnostic, Sink};
 use crate::model::*;
@@ -158,6 +164,12 @@ pub(crate) struct Elab<'a> {
     pub silent_failures: usize,
     /// Nodes already reported as not connected.
     pub disconnected: std::collections::HashSet<NodeId>,
+    /// Simulations with `initial = steady`, and where they say it.
+    pub steady_starts: Vec<(String, Span)>,
+    /// Switch-ons, supply events and load steps, for the checks against the simulations.
+    pub times: Vec<timing::Timed>,
+    /// Meshed pairs of gears (lower index first) and the mesh that joins them.
+    pub mesh_pairs: HashMap<(usize, usize), String>,
 }
 
 pub(crate) struct DesignInfo<'a> {
@@ -199,6 +211,9 @@ impl<'a> Elab<'a> {
             tainted: Default::default(),
             silent_failures: 0,
             disconnected: Default::default(),
+            steady_starts: Vec::new(),
+            times: Vec::new(),
+            mesh_pairs: HashMap::new(),
         }
     }
 
@@ -217,7 +232,9 @@ impl<'a> Elab<'a> {
         self.analysis_dofs();
         self.collect_designs();
         self.lower_drive(body);
+        self.shaft_scales();
         self.unsized_gears();
+        self.undercut_gears();
         self.lower_analyses();
         self.topology();
         self.unused_warnings();

@@ -263,6 +263,10 @@ impl<'a> Elab<'a> {
             Got::Absent => Some(Param::constant(0.0)),
             g => g.ok(),
         };
+        if let (Some(t), Some((_, value, _))) = (&switch_on, p.find("switch_on")) {
+            let what = format!("motor `{name}` is switched on");
+            self.record_time(what, Some(name.to_string()), t.value, value.span);
+        }
         let mut events = Vec::new();
         let mut ok = true;
         for k in ["voltage_step", "voltage_dip", "frequency_ramp"] {
@@ -362,11 +366,19 @@ impl<'a> Elab<'a> {
                     &format!("the duration of `{k}`"),
                 );
                 let q = q.filter(|q| self.check_value(q, d, key, Check::Positive, owner));
-                Some(q.map(|q| self.param(&q, &format!("{path}.duration")))?)
+                let duration = q.map(|q| self.param(&q, &format!("{path}.duration")))?;
+                self.warn_bounds_reach_zero(&duration, d, key, owner);
+                Some(duration)
             }
             None => None,
         };
         let t = self.param(&t?, &format!("{path}.time"));
+        let what = match k {
+            "voltage_step" => "the voltage step",
+            "voltage_dip" => "the voltage dip",
+            _ => "the frequency ramp",
+        };
+        self.record_time(format!("{what} in {owner}"), None, t.value, time.span);
         if k == "frequency_ramp" {
             let ast::ExprKind::Range(f0, f1) = &value.kind else {
                 self.err(
@@ -385,6 +397,7 @@ impl<'a> Elab<'a> {
             let b = b.filter(|q| self.check_value(q, f1, key, Check::Positive, owner));
             let from = self.param(&a?, &format!("{path}.from"));
             let to = self.param(&b?, &format!("{path}.to"));
+            self.warn_bounds_reach_zero(&to, f1, key, owner);
             return Some(SupplyEvent::FrequencyRamp {
                 time: t,
                 duration: d?,

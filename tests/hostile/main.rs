@@ -5,6 +5,7 @@
 
 #[allow(dead_code)] // each class uses its part of the builder
 mod harness;
+mod reject;
 
 mod failures;
 mod files;
