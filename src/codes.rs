@@ -53,6 +53,16 @@ Check the exponent: `2.1e5`, not `2.1e500`.",
 and `Ω` need it); the error points at the first byte that is not. Save the file as UTF-8.",
     ),
     c(
+        "E0105",
+        "brackets nested too deeply",
+        "`(`, `[` and `{` together nest at most 32 deep; the error points at the bracket that opens
+the 33rd level. A real file nests a few levels (a property inside a block inside the drive is
+two; the shipped examples reach four). Deeper nesting is generated or hostile text, and drivec refuses it before parsing, so that
+no input can exhaust the parser's stack. Name inner parts with `const` declarations:
+    const r = sqrt(J / m)
+    const k = G * pi * (2 * r)^4 / 32 / l",
+    ),
+    c(
         "E0201",
         "unknown name",
         "A name is used that no declaration introduces.

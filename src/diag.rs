@@ -115,6 +115,10 @@ impl Sink {
         self.diags.iter().any(Diagnostic::is_error)
     }
 
+    pub fn extend(&mut self, diags: impl IntoIterator<Item = Diagnostic>) {
+        self.diags.extend(diags);
+    }
+
     /// Moves another sink's diagnostics into this one.
     pub fn append(&mut self, mut other: Sink) {
         self.diags.append(&mut other.diags);

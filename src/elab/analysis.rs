@@ -542,8 +542,8 @@ impl<'a> Elab<'a> {
             match &a.name {
                 None => {
                     let inner = match &a.value.kind {
-                        ast::ExprKind::Binary(ast::BinOp::Pow, x, two) if matches!(&two.kind, ast::ExprKind::Number { value, unit: None, .. } if *value == 2.0) => {
-                            x.as_ref()
+                        ast::ExprKind::Power { base, exponents } if matches!(&exponents[..], [two] if two.ops.is_empty() && matches!(&two.value.kind, ast::ExprKind::Number { value, unit: None, .. } if *value == 2.0)) => {
+                            base.as_ref()
                         }
                         _ => &a.value,
                     };

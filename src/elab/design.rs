@@ -134,7 +134,7 @@ impl<'a> Elab<'a> {
         })
     }
 
-    fn evaluate_design(&mut self, i: usize) {
+    pub(super) fn evaluate_design(&mut self, i: usize) {
         if self.designs[i].done || self.designs[i].evaluating {
             if self.designs[i].evaluating {
                 let name = self.designs[i].name;
@@ -324,7 +324,7 @@ fn is_percent(e: &ast::Expr) -> bool {
         ast::ExprKind::Number { unit: Some(u), .. } => {
             u.factors.len() == 1 && u.factors[0].name == "%"
         }
-        ast::ExprKind::Unary(_, x) | ast::ExprKind::Paren(x) => is_percent(x),
+        ast::ExprKind::Unary { operand: x, .. } | ast::ExprKind::Paren(x) => is_percent(x),
         _ => false,
     }
 }

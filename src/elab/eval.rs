@@ -1,12 +1,19 @@
 //! Expressions to quantities: SI value, dimension and the exact derivatives with respect to
 //! the design variables (forward mode: every operation applies its chain rule).
 
+mod order;
+
+#[cfg(test)]
+mod deep_tests;
+
 use super::scope::Kind;
 use super::Elab;
 use crate::diag::Diagnostic;
+use crate::source::Span;
 use crate::suggest;
 use crate::syntax::ast::{self, BinOp, ExprKind, UnOp};
 use crate::units::{self, Dim};
+use order::Node;
 
 /// A value in SI units with its dimension and d value / d design variable (sorted by id).
 #[derive(Clone, Debug, PartialEq)]
@@ -78,52 +85,15 @@ impl<'a> Elab<'a> {
     /// Evaluates an expression in the scope of `module`. `None`: an error was reported.
     pub(crate) fn eval(&mut self, e: &'a ast::Expr, module: usize) -> Option<Q> {
         match &e.kind {
-            ExprKind::Number { value, unit, .. } => {
-                let Some(u) = unit else {
-                    return Some(Q::plain(*value, Dim::NONE));
-                };
-                let mut scale = 1.0;
-                let mut dim = Dim::NONE;
-                let mut ok = true;
-                for f in &u.factors {
-                    match units::lookup(&f.name) {
-                        Some(def) => {
-                            scale *= def.scale.powi(f.exponent);
-                            dim = dim.times(def.dim.powi(f.exponent));
-                        }
-                        None => {
-                            ok = false;
-                            self.unknown_unit(f);
-                        }
-                    }
-                }
-                ok.then(|| Q::plain(value * scale, dim))
-            }
+            ExprKind::Number { value, unit, .. } => self.number(*value, unit.as_ref()),
             ExprKind::Name(path) => self.eval_name(path, module),
             ExprKind::Paren(inner) => self.eval(inner, module),
-            ExprKind::Unary(op, x) => {
-                let q = self.eval(x, module)?;
-                Some(match op {
-                    UnOp::Plus => q,
-                    UnOp::Neg => Q {
-                        v: -q.v,
-                        dim: q.dim,
-                        grad: q.scaled(-1.0),
-                    },
-                })
+            ExprKind::Unary { ops, operand } => {
+                let q = self.eval(operand, module)?;
+                Some(prefixed(ops, q))
             }
-            ExprKind::Binary(op, a, b) => {
-                let qa = self.eval(a, module);
-                let qb = if *op == BinOp::Pow {
-                    None
-                } else {
-                    self.eval(b, module)
-                };
-                match op {
-                    BinOp::Pow => self.power(qa?, b, module, e),
-                    _ => self.binary(*op, qa?, qb?, e, a, b),
-                }
-            }
+            ExprKind::Chain { first, rest } => self.chain(first, rest, module),
+            ExprKind::Power { base, exponents } => self.power_chain(base, exponents, module),
             ExprKind::Call { func, args } => self.call(func, args, module, e),
             ExprKind::Tuple(items) if items.is_empty() => None,
             ExprKind::Tuple(_) | ExprKind::List(_) | ExprKind::Range(..) | ExprKind::At { .. } => {
@@ -135,6 +105,29 @@ impl<'a> Elab<'a> {
                 None
             }
         }
+    }
+
+    /// A literal in SI: its value times the scale of its unit.
+    fn number(&mut self, value: f64, unit: Option<&ast::Unit>) -> Option<Q> {
+        let Some(u) = unit else {
+            return Some(Q::plain(value, Dim::NONE));
+        };
+        let mut scale = 1.0;
+        let mut dim = Dim::NONE;
+        let mut ok = true;
+        for f in &u.factors {
+            match units::lookup(&f.name) {
+                Some(def) => {
+                    scale *= def.scale.powi(f.exponent);
+                    dim = dim.times(def.dim.powi(f.exponent));
+                }
+                None => {
+                    ok = false;
+                    self.unknown_unit(f);
+                }
+            }
+        }
+        ok.then(|| Q::plain(value * scale, dim))
     }
 
     fn unknown_unit(&mut self, f: &ast::UnitFactor) {
@@ -221,7 +214,14 @@ impl<'a> Elab<'a> {
         self.used.insert((sym.module, sym.name.name.clone()));
         match sym.kind {
             Kind::Const => self.const_value(sym),
-            Kind::Design => self.design_value(sym.name),
+            Kind::Design => {
+                if let Some(&i) = self.design_ids.get(&sym.name.name) {
+                    if !self.designs[i].done && !self.designs[i].evaluating {
+                        self.evaluate_in_order(Node::Design(i));
+                    }
+                }
+                self.design_value(sym.name)
+            }
             other => {
                 self.err(
                     Diagnostic::error(
@@ -240,6 +240,10 @@ impl<'a> Elab<'a> {
     fn const_value(&mut self, sym: super::scope::Sym<'a>) -> Option<Q> {
         let key = (sym.module, sym.name.name.clone());
         if let Some(v) = self.consts.get(&key) {
+            if v.is_none() {
+                // Its error is reported at its declaration.
+                self.silent_failures += 1;
+            }
             return v.clone();
         }
         if self.in_progress.contains(&key) {
@@ -265,42 +269,38 @@ impl<'a> Elab<'a> {
             self.consts.insert(key, None);
             return None;
         }
-        let ast::EntryKind::Const { value, .. } = &sym.entry.kind else {
-            return None;
-        };
-        self.in_progress.push(key.clone());
-        let v = self.eval(value, sym.module);
-        self.in_progress.pop();
-        self.consts.entry(key).or_insert(v).clone()
+        self.evaluate_in_order(Node::Const(sym));
+        self.consts.get(&key).cloned().flatten()
     }
 
-    fn binary(
+    /// `first op rest[0] op rest[1] ...`, left to right. Every operand is evaluated, so that
+    /// each reports its own errors.
+    fn chain(
         &mut self,
-        op: BinOp,
-        a: Q,
-        b: Q,
-        e: &ast::Expr,
-        ea: &ast::Expr,
-        eb: &ast::Expr,
+        first: &'a ast::Expr,
+        rest: &'a [(BinOp, ast::Expr)],
+        module: usize,
     ) -> Option<Q> {
+        let mut acc = self.eval(first, module);
+        let mut left = first.span;
+        for (op, e) in rest {
+            let right = self.eval(e, module);
+            let whole = left.to(e.span);
+            acc = match (acc, right) {
+                (Some(a), Some(b)) => self.binary(*op, a, b, [whole, left, e.span]),
+                _ => None,
+            };
+            left = whole;
+        }
+        acc
+    }
+
+    /// `a op b`; `spans` are those of the whole, of `a` and of `b`.
+    fn binary(&mut self, op: BinOp, a: Q, b: Q, spans: [Span; 3]) -> Option<Q> {
         Some(match op {
             BinOp::Add | BinOp::Sub => {
                 if a.dim != b.dim {
-                    let verb = if op == BinOp::Add { "add" } else { "subtract" };
-                    self.err(
-                        Diagnostic::error(
-                            "E0303",
-                            format!(
-                                "cannot {verb} {} and {}",
-                                a.dim.describe(),
-                                b.dim.describe()
-                            ),
-                        )
-                        .primary(e.span, "the two sides have different dimensions")
-                        .secondary(ea.span, a.dim.unit_text())
-                        .secondary(eb.span, b.dim.unit_text())
-                        .help("both sides of `+` and `-` need the same dimension"),
-                    );
+                    self.err(incompatible(op, &a, &b, spans));
                     return None;
                 }
                 let s = if op == BinOp::Add { 1.0 } else { -1.0 };
@@ -319,7 +319,7 @@ impl<'a> Elab<'a> {
                 if b.v == 0.0 {
                     self.err(
                         Diagnostic::error("E0306", "division by zero")
-                            .primary(eb.span, "this is zero")
+                            .primary(spans[2], "this is zero")
                             .help("check the divisor"),
                     );
                     return None;
@@ -330,25 +330,51 @@ impl<'a> Elab<'a> {
                     grad: a.combine(1.0 / b.v, &b, -a.v / (b.v * b.v)),
                 }
             }
-            BinOp::Pow => return None,
         })
     }
 
-    fn power(&mut self, base: Q, exp: &'a ast::Expr, module: usize, e: &ast::Expr) -> Option<Q> {
-        let x = self.eval(exp, module)?;
+    /// `base ^ (e1 ^ (e2 ^ ...))`, folded from the right without recursion.
+    fn power_chain(
+        &mut self,
+        base: &'a ast::Expr,
+        exponents: &'a [ast::Exponent],
+        module: usize,
+    ) -> Option<Q> {
+        let end = exponents.last().map_or(base.span, |x| x.value.span);
+        // The exponent of the operand being folded: its value (or its error) and its span.
+        let mut right: Option<(Option<Q>, Span)> = None;
+        for x in exponents.iter().rev() {
+            let value = self.eval(&x.value, module);
+            let raised = match right {
+                None => value,
+                Some((exp, exp_span)) => match (value, exp) {
+                    (Some(b), Some(n)) => self.power(b, n, exp_span, x.value.span.to(end)),
+                    _ => None,
+                },
+            };
+            let from = x.ops.first().map_or(x.value.span, |&(_, s)| s);
+            right = Some((raised.map(|q| prefixed(&x.ops, q)), from.to(end)));
+        }
+        let (exp, exp_span) = right?;
+        let b = self.eval(base, module)?;
+        self.power(b, exp?, exp_span, base.span.to(end))
+    }
+
+    /// `base ^ x`: `x` a plain constant, and the result's dimension whole powers of units.
+    fn power(&mut self, base: Q, x: Q, exp_span: Span, whole: Span) -> Option<Q> {
         if !x.dim.is_none() || !x.grad.is_empty() {
             self.err(
                 Diagnostic::error("E0304", "an exponent must be a plain constant number")
-                    .primary(exp.span, format!("found {}", x.dim.describe()))
+                    .primary(exp_span, format!("found {}", x.dim.describe()))
                     .help("write the exponent as a number, such as `^2`"),
             );
             return None;
         }
         let n = x.v;
-        let whole = |e: i8| (f64::from(e) * n).fract() == 0.0;
+        let whole_power = |e: i8| (f64::from(e) * n).fract() == 0.0;
         let dim = if base.dim.is_none() {
             Dim::NONE
-        } else if n.abs() <= 64.0 && base.dim.0.iter().all(|&e| whole(e)) {
+        } else if n.abs() <= 64.0 && base.dim.0.iter().all(|&e| whole_power(e)) {
             Dim(base.dim.0.map(|e| (f64::from(e) * n) as i8))
         } else {
             self.err(
@@ -356,7 +382,7 @@ impl<'a> Elab<'a> {
                     "E0304",
                     format!("{} cannot be raised to the power {n}", base.dim.describe()),
                 )
-                .primary(e.span, "the result would have no unit")
+                .primary(whole, "the result would have no unit")
                 .help("only plain numbers take any power; a quantity takes powers that leave whole powers of its units"),
             );
             return None;
@@ -365,7 +391,7 @@ impl<'a> Elab<'a> {
         if !v.is_finite() {
             self.err(
                 Diagnostic::error("E0306", "this power is not a finite number")
-                    .primary(e.span, format!("{} ^ {}", base.v, n))
+                    .primary(whole, format!("{} ^ {}", base.v, n))
                     .help("check the base and the exponent"),
             );
             return None;
@@ -540,6 +566,37 @@ impl<'a> Elab<'a> {
             grad: x.scaled(d),
         })
     }
+}
+
+/// `q` under the prefix operators `ops` (outermost first).
+fn prefixed(ops: &[(UnOp, Span)], q: Q) -> Q {
+    let negations = ops.iter().filter(|(op, _)| *op == UnOp::Neg).count();
+    if negations % 2 == 0 {
+        q
+    } else {
+        Q {
+            v: -q.v,
+            dim: q.dim,
+            grad: q.scaled(-1.0),
+        }
+    }
+}
+
+/// `+` or `-` of two dimensions; `spans` are those of the whole, of `a` and of `b`.
+fn incompatible(op: BinOp, a: &Q, b: &Q, spans: [Span; 3]) -> Diagnostic {
+    let verb = if op == BinOp::Add { "add" } else { "subtract" };
+    Diagnostic::error(
+        "E0303",
+        format!(
+            "cannot {verb} {} and {}",
+            a.dim.describe(),
+            b.dim.describe()
+        ),
+    )
+    .primary(spans[0], "the two sides have different dimensions")
+    .secondary(spans[1], a.dim.unit_text())
+    .secondary(spans[2], b.dim.unit_text())
+    .help("both sides of `+` and `-` need the same dimension")
 }
 
 /// How a non-number value reads in a message.

@@ -128,7 +128,6 @@ pub enum BinOp {
     Sub,
     Mul,
     Div,
-    Pow,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -143,6 +142,9 @@ pub struct Expr {
     pub span: Span,
 }
 
+/// Operators are kept flat: a chain of one precedence level is one node holding a list, so
+/// no walk of the tree (evaluation, `Drop`, `Clone`, `PartialEq`, `Debug`) recurses once per
+/// term, and the tree is only as deep as the brackets of the source (which the parser bounds).
 #[derive(Clone, Debug, PartialEq)]
 pub enum ExprKind {
     /// A number with its unit as written (`2.1e5 N*m/rad`).
@@ -156,8 +158,23 @@ pub enum ExprKind {
         func: Ident,
         args: Vec<Arg>,
     },
-    Unary(UnOp, Box<Expr>),
-    Binary(BinOp, Box<Expr>, Box<Expr>),
+    /// `-x`, `- +x`: prefix operators on one operand, outermost first.
+    Unary {
+        ops: Vec<(UnOp, Span)>,
+        operand: Box<Expr>,
+    },
+    /// `a + b - c` or `a * b / c`: left-associative operators of one precedence level,
+    /// `((first op1 rest[0]) op2 rest[1]) ...`. Never mixes the two levels.
+    Chain {
+        first: Box<Expr>,
+        rest: Vec<(BinOp, Expr)>,
+    },
+    /// `a ^ b ^ -c`: right-associative, `base ^ (e1 ^ (e2 ^ ...))`, each exponent with the
+    /// prefix operators written before it (`-c` above: `^` binds tighter than the `-`).
+    Power {
+        base: Box<Expr>,
+        exponents: Vec<Exponent>,
+    },
     Paren(Box<Expr>),
     Tuple(Vec<Expr>),
     List(Vec<Expr>),
@@ -169,6 +186,13 @@ pub enum ExprKind {
         time: Box<Expr>,
         duration: Option<Box<Expr>>,
     },
+}
+
+/// One exponent of a [`ExprKind::Power`] chain: `ops` apply to `value ^ (the rest)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Exponent {
+    pub ops: Vec<(UnOp, Span)>,
+    pub value: Expr,
 }
 
 #[derive(Clone, Debug, PartialEq)]

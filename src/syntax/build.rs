@@ -2,72 +2,57 @@
 //! (`bad_entry`, `bad_top`) into syntax errors by re-parsing them strictly.
 
 use super::ast::*;
-use super::errors;
+use super::{errors, scan};
 use super::{DriveParser, Rule};
 use crate::diag::{Diagnostic, Sink};
 use crate::source::{SourceId, Span};
 use pest::iterators::{Pair, Pairs};
-use pest::pratt_parser::{Assoc, Op, PrattParser};
 use pest::Parser;
 use std::cell::RefCell;
-use std::sync::OnceLock;
 
-struct Builder<'a> {
-    text: &'a str,
-    source: SourceId,
+pub(super) struct Builder<'a> {
+    pub(super) text: &'a str,
+    pub(super) source: SourceId,
     errs: RefCell<Vec<Diagnostic>>,
     /// The line of the last syntax error: further errors on it are follow-ons, not reported.
     last_error_line: RefCell<Option<usize>>,
 }
 
 pub(super) fn parse_file(text: &str, source: SourceId, sink: &mut Sink) -> File {
+    let scan = scan::scan(text, source);
+    let empty = File {
+        docs: vec![],
+        entries: vec![],
+    };
+    sink.extend(scan.diagnostics);
+    if scan.too_deep {
+        return empty;
+    }
     let b = Builder {
         text,
         source,
         errs: RefCell::new(Vec::new()),
         last_error_line: RefCell::new(None),
     };
-    let file = match DriveParser::parse(Rule::file, text) {
-        Ok(mut pairs) => match pairs.next() {
-            Some(file) => b.file(file),
-            None => File {
-                docs: vec![],
-                entries: vec![],
-            },
-        },
+    let file = match DriveParser::parse(Rule::file, b.text) {
+        Ok(mut pairs) => pairs.next().map_or(empty, |file| b.file(file)),
         Err(e) => {
             // The recovery rules make this rare; report it and return what we have: nothing.
-            b.push(errors::from_pest(text, source, 0, &e));
-            File {
-                docs: vec![],
-                entries: vec![],
-            }
+            b.push(errors::from_pest(b.text, source, 0, &e));
+            empty
         }
     };
-    for d in b.errs.into_inner() {
-        sink.push(d);
-    }
+    sink.extend(b.errs.into_inner());
     file
 }
 
-fn pratt() -> &'static PrattParser<Rule> {
-    static P: OnceLock<PrattParser<Rule>> = OnceLock::new();
-    P.get_or_init(|| {
-        PrattParser::new()
-            .op(Op::infix(Rule::add, Assoc::Left) | Op::infix(Rule::sub, Assoc::Left))
-            .op(Op::infix(Rule::mul, Assoc::Left) | Op::infix(Rule::div, Assoc::Left))
-            .op(Op::prefix(Rule::neg) | Op::prefix(Rule::plus))
-            .op(Op::infix(Rule::pow, Assoc::Right))
-    })
-}
-
 impl Builder<'_> {
-    fn push(&self, d: Diagnostic) {
+    pub(super) fn push(&self, d: Diagnostic) {
         self.errs.borrow_mut().push(d);
     }
 
     /// The span of a pair, without the whitespace and comments pest keeps at its end.
-    fn span(&self, p: &Pair<Rule>) -> Span {
+    pub(super) fn span(&self, p: &Pair<Rule>) -> Span {
         let s = p.as_span();
         Span::new(
             self.source,
@@ -273,7 +258,7 @@ impl Builder<'_> {
             .collect()
     }
 
-    fn ident(&self, p: Option<Pair<Rule>>) -> Ident {
+    pub(super) fn ident(&self, p: Option<Pair<Rule>>) -> Ident {
         match p {
             Some(p) => Ident {
                 name: p.as_str().to_string(),
@@ -286,7 +271,7 @@ impl Builder<'_> {
         }
     }
 
-    fn path(&self, p: Pair<Rule>) -> Path {
+    pub(super) fn path(&self, p: Pair<Rule>) -> Path {
         let span = self.span(&p);
         let mut parts = Vec::new();
         let mut index = None;
@@ -313,199 +298,6 @@ impl Builder<'_> {
             None => error_expr(at),
         }
     }
-
-    /// `value = expr (.. expr)? (at expr (for expr)?)?`
-    fn value(&self, p: Pair<Rule>) -> Expr {
-        let span = self.span(&p);
-        let mut exprs = Vec::new();
-        let mut has_range = false;
-        let mut has_at = false;
-        for c in p.into_inner() {
-            match c.as_rule() {
-                Rule::expr => exprs.push(self.expr(c)),
-                Rule::dotdot => has_range = true,
-                Rule::kw_at => has_at = true,
-                _ => {}
-            }
-        }
-        let mut it = exprs.into_iter();
-        let Some(first) = it.next() else {
-            return error_expr(span);
-        };
-        let mut value = first;
-        if has_range {
-            if let Some(hi) = it.next() {
-                let s = value.span.to(hi.span);
-                value = Expr {
-                    kind: ExprKind::Range(Box::new(value), Box::new(hi)),
-                    span: s,
-                };
-            }
-        }
-        if has_at {
-            if let Some(time) = it.next() {
-                let duration = it.next().map(Box::new);
-                value = Expr {
-                    kind: ExprKind::At {
-                        value: Box::new(value),
-                        time: Box::new(time),
-                        duration,
-                    },
-                    span,
-                };
-            }
-        }
-        value
-    }
-
-    fn expr(&self, p: Pair<Rule>) -> Expr {
-        pratt()
-            .map_primary(|prim| self.primary(prim))
-            .map_prefix(|op, rhs| {
-                let s = self.span(&op).to(rhs.span);
-                let u = if op.as_rule() == Rule::neg {
-                    UnOp::Neg
-                } else {
-                    UnOp::Plus
-                };
-                Expr {
-                    kind: ExprKind::Unary(u, Box::new(rhs)),
-                    span: s,
-                }
-            })
-            .map_infix(|lhs, op, rhs| {
-                let o = match op.as_rule() {
-                    Rule::add => BinOp::Add,
-                    Rule::sub => BinOp::Sub,
-                    Rule::mul => BinOp::Mul,
-                    Rule::div => BinOp::Div,
-                    _ => BinOp::Pow,
-                };
-                let s = lhs.span.to(rhs.span);
-                Expr {
-                    kind: ExprKind::Binary(o, Box::new(lhs), Box::new(rhs)),
-                    span: s,
-                }
-            })
-            .parse(p.into_inner())
-    }
-
-    fn primary(&self, p: Pair<Rule>) -> Expr {
-        let span = self.span(&p);
-        let kind = match p.as_rule() {
-            Rule::quantity => {
-                let mut value = 0.0;
-                let mut text = String::new();
-                let mut unit = None;
-                for c in p.into_inner() {
-                    match c.as_rule() {
-                        Rule::number => {
-                            text = c.as_str().to_string();
-                            value = text.replace('_', "").parse::<f64>().unwrap_or(f64::NAN);
-                            let nonzero = text
-                                .split(['e', 'E'])
-                                .next()
-                                .is_some_and(|m| m.chars().any(|c| ('1'..='9').contains(&c)));
-                            if !value.is_finite() || (value == 0.0 && nonzero) {
-                                self.push(errors::bad_number(self.span(&c), &text));
-                            }
-                        }
-                        Rule::unit => unit = Some(self.unit(c)),
-                        _ => {}
-                    }
-                }
-                ExprKind::Number { value, text, unit }
-            }
-            Rule::path => ExprKind::Name(self.path(p)),
-            Rule::call => {
-                let mut it = p.into_inner().filter(|p| !is_punct(p.as_rule()));
-                let func = self.ident(it.next());
-                let args = it
-                    .filter(|a| a.as_rule() == Rule::arg)
-                    .map(|a| self.arg(a))
-                    .collect();
-                ExprKind::Call { func, args }
-            }
-            Rule::paren => {
-                let commas = p
-                    .clone()
-                    .into_inner()
-                    .filter(|c| c.as_rule() == Rule::comma)
-                    .count();
-                let mut items: Vec<Expr> = p
-                    .into_inner()
-                    .filter(|c| c.as_rule() == Rule::expr)
-                    .map(|e| self.expr(e))
-                    .collect();
-                if items.len() == 1 && commas == 0 {
-                    ExprKind::Paren(Box::new(items.remove(0)))
-                } else {
-                    ExprKind::Tuple(items)
-                }
-            }
-            Rule::list => ExprKind::List(
-                p.into_inner()
-                    .filter(|c| c.as_rule() == Rule::value)
-                    .map(|v| self.value(v))
-                    .collect(),
-            ),
-            _ => return error_expr(span),
-        };
-        Expr { kind, span }
-    }
-
-    fn arg(&self, a: Pair<Rule>) -> Arg {
-        let Some(inner) = a.into_inner().next() else {
-            return Arg {
-                name: None,
-                value: error_expr(Span::new(self.source, 0, 0)),
-            };
-        };
-        if inner.as_rule() == Rule::named_arg {
-            let mut it = inner.into_inner().filter(|p| !is_punct(p.as_rule()));
-            let name = Some(self.ident(it.next()));
-            let value = match it.next() {
-                Some(v) => self.value(v),
-                None => error_expr(Span::new(self.source, 0, 0)),
-            };
-            Arg { name, value }
-        } else {
-            Arg {
-                name: None,
-                value: self.value(inner),
-            }
-        }
-    }
-
-    fn unit(&self, p: Pair<Rule>) -> Unit {
-        let span = self.span(&p);
-        let mut factors = Vec::new();
-        let mut divide = false;
-        for c in p.into_inner() {
-            match c.as_rule() {
-                Rule::unit_op => divide = c.as_str() == "/",
-                Rule::unit_term => {
-                    let fspan = self.span(&c);
-                    let mut name = String::new();
-                    let mut exponent = 1i32;
-                    for t in c.into_inner() {
-                        match t.as_rule() {
-                            Rule::unit_name => name = t.as_str().to_string(),
-                            Rule::unit_exp => exponent = t.as_str().parse().unwrap_or(i32::MAX),
-                            _ => {}
-                        }
-                    }
-                    factors.push(UnitFactor {
-                        name,
-                        exponent: if divide { -exponent } else { exponent },
-                        span: fspan,
-                    });
-                }
-                _ => {}
-            }
-        }
-        Unit { factors, span }
-    }
 }
 
 fn trim_end(text: &str, start: usize, mut end: usize) -> usize {
@@ -523,7 +315,7 @@ fn trim_end(text: &str, start: usize, mut end: usize) -> usize {
     }
 }
 
-fn error_expr(span: Span) -> Expr {
+pub(super) fn error_expr(span: Span) -> Expr {
     Expr {
         kind: ExprKind::Tuple(vec![]),
         span,
@@ -538,7 +330,7 @@ fn doc_text(p: Pair<Rule>) -> String {
     t.strip_prefix(' ').unwrap_or(t).trim_end().to_string()
 }
 
-fn is_punct(r: Rule) -> bool {
+pub(super) fn is_punct(r: Rule) -> bool {
     matches!(
         r,
         Rule::assign

@@ -4,6 +4,10 @@
 pub mod ast;
 mod build;
 mod errors;
+mod expr;
+mod scan;
+
+pub use scan::MAX_NESTING;
 
 use crate::diag::Sink;
 use crate::source::{SourceDb, SourceId};

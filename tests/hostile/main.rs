@@ -6,6 +6,8 @@
 #[allow(dead_code)] // each class uses its part of the builder
 mod harness;
 
+mod deep;
+
 /// The tutorial drive: a motor, a coupling, a fan; its simulation takes a few milliseconds.
 pub const TWO_INERTIA: &str = include_str!("../../examples/two_inertia.drive");
 /// The paper's study drive: double cage, safety shaft, helical and planetary stages.

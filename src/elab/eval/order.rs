@@ -1,0 +1,254 @@
+//! Constants and design variables are evaluated after the ones their values name, in an
+//! order found without recursion. `const c0 = c1`, `const c1 = c2`, ... of any length is then
+//! evaluated from its far end, each link with its operands already known, so evaluation
+//! never recurses once per link (12,000 links used to overflow the stack), and a cycle of any
+//! length is reported once, at the name where it closes.
+
+use super::{Elab, Q};
+use crate::diag::Diagnostic;
+use crate::elab::scope::{Kind, Sym};
+use crate::syntax::ast::{self, ExprKind};
+use std::collections::HashSet;
+
+/// A value an expression may need: a constant, or a design variable (by its index).
+#[derive(Clone, Copy)]
+pub(in crate::elab) enum Node<'a> {
+    Const(Sym<'a>),
+    Design(usize),
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
+enum Key<'a> {
+    Const(usize, &'a str),
+    Design(usize),
+}
+
+impl<'a> Node<'a> {
+    fn key(self) -> Key<'a> {
+        match self {
+            Node::Const(s) => Key::Const(s.module, &s.name.name),
+            Node::Design(i) => Key::Design(i),
+        }
+    }
+}
+
+/// The longest cycle a note spells out name by name.
+const CYCLE_NAMES_SHOWN: usize = 8;
+
+impl<'a> Elab<'a> {
+    /// Evaluates `root` and, first, every constant and design variable it depends on,
+    /// deepest first (a depth-first search on an explicit stack).
+    pub(in crate::elab) fn evaluate_in_order(&mut self, root: Node<'a>) {
+        let mut on_stack: HashSet<Key<'a>> = HashSet::from([root.key()]);
+        let mut stack = vec![(root, self.dependencies(root), 0usize)];
+        while let Some(top) = stack.last_mut() {
+            let node = top.0;
+            let dep = top.1.get(top.2).copied();
+            top.2 += 1;
+            let Some(dep) = dep else {
+                stack.pop();
+                on_stack.remove(&node.key());
+                if !self.is_done(node) {
+                    self.evaluate_one(node);
+                }
+                continue;
+            };
+            if self.is_done(dep) || self.in_progress_outside(dep) {
+                // Known, or being evaluated by a caller: its own evaluation reports a cycle.
+                continue;
+            }
+            if on_stack.contains(&dep.key()) {
+                let from = stack
+                    .iter()
+                    .position(|(n, _, _)| n.key() == dep.key())
+                    .unwrap_or(0);
+                let cycle: Vec<Node<'a>> = stack[from..].iter().map(|(n, _, _)| *n).collect();
+                self.close_cycle(&cycle);
+                continue;
+            }
+            on_stack.insert(dep.key());
+            let deps = self.dependencies(dep);
+            stack.push((dep, deps, 0));
+        }
+    }
+
+    fn is_done(&self, n: Node<'a>) -> bool {
+        match n {
+            Node::Const(s) => self.consts.contains_key(&(s.module, s.name.name.clone())),
+            Node::Design(i) => self.designs.get(i).is_none_or(|d| d.done),
+        }
+    }
+
+    fn in_progress_outside(&self, n: Node<'a>) -> bool {
+        match n {
+            Node::Const(s) => self
+                .in_progress
+                .iter()
+                .any(|(m, name)| *m == s.module && *name == s.name.name),
+            Node::Design(i) => self.designs.get(i).is_some_and(|d| d.evaluating),
+        }
+    }
+
+    fn evaluate_one(&mut self, n: Node<'a>) {
+        match n {
+            Node::Const(sym) => {
+                let ast::EntryKind::Const { value, .. } = &sym.entry.kind else {
+                    return;
+                };
+                let key = (sym.module, sym.name.name.clone());
+                self.in_progress.push(key.clone());
+                let v = self.eval(value, sym.module);
+                self.in_progress.pop();
+                self.consts.entry(key).or_insert(v);
+            }
+            Node::Design(i) => self.evaluate_design(i),
+        }
+    }
+
+    /// The constants and design variables `n`'s value names (a design variable's nominal; its
+    /// bounds are evaluated after the variable is known).
+    fn dependencies(&self, n: Node<'a>) -> Vec<Node<'a>> {
+        let (exprs, module): (Vec<&'a ast::Expr>, usize) = match n {
+            Node::Const(s) => match &s.entry.kind {
+                ast::EntryKind::Const { value, .. } => (vec![value], s.module),
+                _ => (vec![], s.module),
+            },
+            Node::Design(i) => match self.design_entry(i).map(|e| &e.kind) {
+                Some(ast::EntryKind::Design { nominal, .. }) => (vec![nominal], 0),
+                _ => (vec![], 0),
+            },
+        };
+        let mut out = Vec::new();
+        for path in exprs.into_iter().flat_map(names_in) {
+            match self.lookup(module, path) {
+                Some(s) if s.kind == Kind::Const => out.push(Node::Const(s)),
+                Some(s) if s.kind == Kind::Design => {
+                    if let Some(&i) = self.design_ids.get(&s.name.name) {
+                        out.push(Node::Design(i));
+                    }
+                }
+                _ => {}
+            }
+        }
+        out
+    }
+
+    /// The declaration that gives design variable `i` its value: the overlay's, if any.
+    fn design_entry(&self, i: usize) -> Option<&'a ast::Entry> {
+        let d = self.designs.get(i)?;
+        let overlaid = self.overlay.and_then(|f| {
+            f.entries.iter().find(
+                |e| matches!(&e.kind, ast::EntryKind::Design { name, .. } if name.name == d.name.name),
+            )
+        });
+        Some(overlaid.unwrap_or(d.entry))
+    }
+
+    /// `cycle[0]` names `cycle[1]`, ... and the last names `cycle[0]` again: reported at
+    /// `cycle[0]`, which is marked as failed so that the others fail without a report.
+    fn close_cycle(&mut self, cycle: &[Node<'a>]) {
+        let names: Vec<&str> = cycle.iter().map(|&n| self.node_name(n)).collect();
+        let note = cycle_note(&names);
+        match cycle[0] {
+            Node::Const(sym) => {
+                self.err(
+                    Diagnostic::error(
+                        "E0209",
+                        format!("constant `{}` is defined in terms of itself", sym.name.name),
+                    )
+                    .primary(sym.name.span, "this definition depends on itself")
+                    .note(note)
+                    .help("give one of the constants in the cycle a value of its own"),
+                );
+                self.consts
+                    .insert((sym.module, sym.name.name.clone()), None::<Q>);
+            }
+            Node::Design(i) => {
+                let name = self.designs[i].name;
+                self.err(
+                    Diagnostic::error(
+                        "E0209",
+                        format!(
+                            "design variable `{}` is defined in terms of itself",
+                            name.name
+                        ),
+                    )
+                    .primary(name.span, "its nominal depends on itself")
+                    .note(note)
+                    .help("give the nominal a value that does not use the variable"),
+                );
+                self.designs[i].done = true;
+                self.designs[i].nominal = None;
+            }
+        }
+    }
+
+    fn node_name(&self, n: Node<'a>) -> &'a str {
+        match n {
+            Node::Const(s) => &s.name.name,
+            Node::Design(i) => self.designs.get(i).map_or("", |d| &d.name.name),
+        }
+    }
+}
+
+/// "the cycle: `a` -> `b` -> `a`", with a long cycle's middle left out.
+fn cycle_note(names: &[&str]) -> String {
+    let quoted = |n: &&str| format!("`{n}`");
+    let mut parts: Vec<String> = names.iter().take(CYCLE_NAMES_SHOWN).map(quoted).collect();
+    if names.len() > CYCLE_NAMES_SHOWN {
+        parts.push(format!("... ({} more)", names.len() - CYCLE_NAMES_SHOWN));
+    }
+    parts.push(quoted(&names[0]));
+    format!("the cycle: {}", parts.join(" -> "))
+}
+
+/// Every name an expression refers to, found without recursion.
+fn names_in(e: &ast::Expr) -> Vec<&ast::Path> {
+    let mut out = Vec::new();
+    let mut todo = vec![e];
+    while let Some(e) = todo.pop() {
+        match &e.kind {
+            ExprKind::Number { .. } => {}
+            ExprKind::Name(p) => out.push(p),
+            ExprKind::Call { args, .. } => todo.extend(args.iter().map(|a| &a.value)),
+            ExprKind::Unary { operand, .. } => todo.push(operand),
+            ExprKind::Chain { first, rest } => {
+                todo.push(first);
+                todo.extend(rest.iter().map(|(_, e)| e));
+            }
+            ExprKind::Power { base, exponents } => {
+                todo.push(base);
+                todo.extend(exponents.iter().map(|x| &x.value));
+            }
+            ExprKind::Paren(x) => todo.push(x),
+            ExprKind::Tuple(v) | ExprKind::List(v) => todo.extend(v),
+            ExprKind::Range(a, b) => todo.extend([&**a, &**b]),
+            ExprKind::At {
+                value,
+                time,
+                duration,
+            } => {
+                todo.extend([&**value, &**time]);
+                todo.extend(duration.as_deref());
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::cycle_note;
+
+    #[test]
+    fn long_cycles_are_shortened_in_their_note() {
+        assert_eq!(cycle_note(&["a", "b"]), "the cycle: `a` -> `b` -> `a`");
+        let names: Vec<String> = (0..12_000).map(|i| format!("c{i}")).collect();
+        let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+        let note = cycle_note(&refs);
+        assert!(
+            note.contains("(11992 more)") && note.ends_with("-> `c0`"),
+            "{note}"
+        );
+    }
+}
