@@ -43,8 +43,9 @@ of an element a few lines above, or one is doubled inside it.",
     c(
         "E0103",
         "number out of range",
-        "A number does not fit a 64-bit float: above about 1.8e308, or so small (below about 1e-308) that it would silently become zero.
-Check the exponent: `2.1e5`, not `2.1e500`.",
+        "A number does not fit a 64-bit float: above about 1.8e308, or so small (below about 2.2e-308,
+the smallest normal float) that it would lose its digits or silently become zero. Check the
+exponent: `2.1e5`, not `2.1e500`. An index such as `s1[2]` beyond 64 bits is out of range too.",
     ),
     c(
         "E0104",
@@ -177,8 +178,26 @@ is fine, `(2 m)^0.5` is not). `sin`, `cos`, `tan` take angles or plain numbers; 
     c(
         "E0306",
         "not a finite number",
-        "An expression has no finite value: a division by zero, the
-square root or logarithm of a negative number, an overflow.",
+        "An expression has no finite value: a division by zero, the square root or logarithm of
+a negative number, a fractional power of a negative number, or an operation whose result
+overflows (beyond about 1.8e308): `1e308 kg*m^2 * 10`, `exp(1000)`, `1e308 km` in m. The
+message names the operation. Its derivative with respect to a design variable must be finite
+too (`sqrt(x)` at x = 0 is infinitely steep).",
+    ),
+    c(
+        "E0307",
+        "underflow",
+        "An operation on nonzero values gives a result below the smallest normal 64-bit float
+(about 2.2e-308), which would lose its digits or become zero: `1e-200 m * 1e-200`,
+`exp(-1000)`, `1e-300 nm` in m. No quantity of a drive is that small; check the exponents and
+the units, or write `0` if zero is meant.",
+    ),
+    c(
+        "E0308",
+        "exponent out of range",
+        "The exponents of kg, m, s, A and rad in a unit or in a value's dimension lie between -64
+and 64: `s^65` is refused, and so is `(1 m)^40 * (1 m)^40`. Real units need exponents up to
+about 4.",
     ),
     c(
         "E0401",

@@ -13,6 +13,18 @@ pub struct Dim(pub [i8; 5]);
 
 const BASE: [&str; 5] = ["kg", "m", "s", "A", "rad"];
 
+/// The largest exponent of a base unit in any dimension, and of a unit written in a source:
+/// far beyond physics (a real model reaches 4), well inside what an `i8` holds.
+pub const MAX_EXPONENT: i32 = 64;
+
+fn exponent(e: i32) -> Option<i8> {
+    if e.abs() <= MAX_EXPONENT {
+        i8::try_from(e).ok()
+    } else {
+        None
+    }
+}
+
 impl Dim {
     pub const NONE: Dim = Dim([0, 0, 0, 0, 0]);
     pub const MASS: Dim = Dim([1, 0, 0, 0, 0]);
@@ -36,6 +48,31 @@ impl Dim {
     pub const DENSITY: Dim = Dim([1, -3, 0, 0, 0]);
     pub const POWER: Dim = Dim([1, 2, -3, 0, 0]);
 
+    /// The product, if every exponent stays within [`MAX_EXPONENT`].
+    pub fn checked_times(self, o: Dim) -> Option<Dim> {
+        let mut d = [0i8; 5];
+        for (k, e) in d.iter_mut().enumerate() {
+            *e = exponent(i32::from(self.0[k]) + i32::from(o.0[k]))?;
+        }
+        Some(Dim(d))
+    }
+
+    /// The quotient, if every exponent stays within [`MAX_EXPONENT`].
+    pub fn checked_per(self, o: Dim) -> Option<Dim> {
+        self.checked_times(o.checked_powi(-1)?)
+    }
+
+    /// The `n`-th power, if every exponent stays within [`MAX_EXPONENT`].
+    pub fn checked_powi(self, n: i32) -> Option<Dim> {
+        let mut d = [0i8; 5];
+        for (k, e) in d.iter_mut().enumerate() {
+            *e = exponent(i32::from(self.0[k]).checked_mul(n)?)?;
+        }
+        Some(Dim(d))
+    }
+
+    /// For the catalogue's own dimensions, whose exponents are small; a value's dimension is
+    /// formed with the `checked_` operations.
     pub fn times(self, o: Dim) -> Dim {
         let mut d = self.0;
         for (a, b) in d.iter_mut().zip(o.0) {
@@ -349,6 +386,17 @@ mod tests {
         assert_eq!(Dim::RESISTANCE.times(Dim::TIME), Dim::INDUCTANCE);
         assert_eq!(Dim::INERTIA.sqrt(), None);
         assert_eq!(Dim::LENGTH.powi(2).sqrt(), Some(Dim::LENGTH));
+    }
+
+    #[test]
+    fn exponents_out_of_range_are_refused_not_saturated() {
+        let m64 = Dim::LENGTH.checked_powi(64).unwrap();
+        assert_eq!(m64.0[1], 64);
+        assert_eq!(Dim::LENGTH.checked_powi(65), None);
+        assert_eq!(m64.checked_times(Dim::LENGTH), None);
+        assert_eq!(m64.checked_per(Dim::LENGTH).map(|d| d.0[1]), Some(63));
+        assert_eq!(Dim::TIME.checked_powi(i32::MAX), None);
+        assert_eq!(Dim::NONE.checked_powi(i32::MAX), Some(Dim::NONE));
     }
 
     #[test]

@@ -1,6 +1,7 @@
 //! Expressions to quantities: SI value, dimension and the exact derivatives with respect to
 //! the design variables (forward mode: every operation applies its chain rule).
 
+mod finite;
 mod order;
 
 #[cfg(test)]
@@ -13,6 +14,7 @@ use crate::source::Span;
 use crate::suggest;
 use crate::syntax::ast::{self, BinOp, ExprKind, UnOp};
 use crate::units::{self, Dim};
+use finite::Op;
 use order::Node;
 
 /// A value in SI units with its dimension and d value / d design variable (sorted by id).
@@ -83,9 +85,10 @@ pub(crate) const OUTPUT_FUNCTIONS: &[&str] = &[
 
 impl<'a> Elab<'a> {
     /// Evaluates an expression in the scope of `module`. `None`: an error was reported.
+    /// Every value it gives is finite, and zero or a normal float (see `finite.rs`).
     pub(crate) fn eval(&mut self, e: &'a ast::Expr, module: usize) -> Option<Q> {
         match &e.kind {
-            ExprKind::Number { value, unit, .. } => self.number(*value, unit.as_ref()),
+            ExprKind::Number { value, unit, .. } => self.number(*value, unit.as_ref(), e),
             ExprKind::Name(path) => self.eval_name(path, module),
             ExprKind::Paren(inner) => self.eval(inner, module),
             ExprKind::Unary { ops, operand } => {
@@ -108,18 +111,28 @@ impl<'a> Elab<'a> {
     }
 
     /// A literal in SI: its value times the scale of its unit.
-    fn number(&mut self, value: f64, unit: Option<&ast::Unit>) -> Option<Q> {
+    fn number(&mut self, value: f64, unit: Option<&ast::Unit>, e: &ast::Expr) -> Option<Q> {
+        if !(value.is_normal() || value == 0.0) {
+            // Too large or too small for a float: reported as such by the parser.
+            self.silent_failures += 1;
+            return None;
+        }
         let Some(u) = unit else {
             return Some(Q::plain(value, Dim::NONE));
         };
         let mut scale = 1.0;
-        let mut dim = Dim::NONE;
+        let mut dim = Some(Dim::NONE);
         let mut ok = true;
         for f in &u.factors {
+            if f.exponent.abs() > units::MAX_EXPONENT {
+                self.err(finite::unit_exponent_out_of_range(f));
+                ok = false;
+                continue;
+            }
             match units::lookup(&f.name) {
                 Some(def) => {
                     scale *= def.scale.powi(f.exponent);
-                    dim = dim.times(def.dim.powi(f.exponent));
+                    dim = dim.and_then(|d| d.checked_times(def.dim.checked_powi(f.exponent)?));
                 }
                 None => {
                     ok = false;
@@ -127,7 +140,15 @@ impl<'a> Elab<'a> {
                 }
             }
         }
-        ok.then(|| Q::plain(value * scale, dim))
+        if !ok {
+            return None;
+        }
+        let Some(dim) = dim else {
+            self.err(finite::dimension_out_of_range(u.span, "this unit"));
+            return None;
+        };
+        let q = Q::plain(value * scale, dim);
+        self.finite(q, Op::Conversion, e.span, &[value])
     }
 
     fn unknown_unit(&mut self, f: &ast::UnitFactor) {
@@ -297,40 +318,63 @@ impl<'a> Elab<'a> {
 
     /// `a op b`; `spans` are those of the whole, of `a` and of `b`.
     fn binary(&mut self, op: BinOp, a: Q, b: Q, spans: [Span; 3]) -> Option<Q> {
-        Some(match op {
+        let [whole, _, right] = spans;
+        let operands = [a.v, b.v];
+        let (q, what) = match op {
             BinOp::Add | BinOp::Sub => {
                 if a.dim != b.dim {
                     self.err(incompatible(op, &a, &b, spans));
                     return None;
                 }
                 let s = if op == BinOp::Add { 1.0 } else { -1.0 };
-                Q {
+                let q = Q {
                     v: a.v + s * b.v,
                     dim: a.dim,
                     grad: a.combine(1.0, &b, s),
-                }
+                };
+                (
+                    q,
+                    if op == BinOp::Add {
+                        Op::Sum
+                    } else {
+                        Op::Difference
+                    },
+                )
             }
-            BinOp::Mul => Q {
-                v: a.v * b.v,
-                dim: a.dim.times(b.dim),
-                grad: a.combine(b.v, &b, a.v),
-            },
+            BinOp::Mul => {
+                let Some(dim) = a.dim.checked_times(b.dim) else {
+                    self.err(finite::dimension_out_of_range(whole, "this product"));
+                    return None;
+                };
+                let q = Q {
+                    v: a.v * b.v,
+                    dim,
+                    grad: a.combine(b.v, &b, a.v),
+                };
+                (q, Op::Product)
+            }
             BinOp::Div => {
                 if b.v == 0.0 {
                     self.err(
                         Diagnostic::error("E0306", "division by zero")
-                            .primary(spans[2], "this is zero")
+                            .primary(right, "this is zero")
                             .help("check the divisor"),
                     );
                     return None;
                 }
-                Q {
+                let Some(dim) = a.dim.checked_per(b.dim) else {
+                    self.err(finite::dimension_out_of_range(whole, "this quotient"));
+                    return None;
+                };
+                let q = Q {
                     v: a.v / b.v,
-                    dim: a.dim.per(b.dim),
+                    dim,
                     grad: a.combine(1.0 / b.v, &b, -a.v / (b.v * b.v)),
-                }
+                };
+                (q, Op::Quotient)
             }
-        })
+        };
+        self.finite(q, what, whole, &operands)
     }
 
     /// `base ^ (e1 ^ (e2 ^ ...))`, folded from the right without recursion.
@@ -374,7 +418,16 @@ impl<'a> Elab<'a> {
         let whole_power = |e: i8| (f64::from(e) * n).fract() == 0.0;
         let dim = if base.dim.is_none() {
             Dim::NONE
-        } else if n.abs() <= 64.0 && base.dim.0.iter().all(|&e| whole_power(e)) {
+        } else if base.dim.0.iter().all(|&e| whole_power(e)) {
+            let in_range = base
+                .dim
+                .0
+                .iter()
+                .all(|&e| (f64::from(e) * n).abs() <= f64::from(units::MAX_EXPONENT));
+            if !in_range {
+                self.err(finite::dimension_out_of_range(whole, "this power"));
+                return None;
+            }
             Dim(base.dim.0.map(|e| (f64::from(e) * n) as i8))
         } else {
             self.err(
@@ -387,25 +440,17 @@ impl<'a> Elab<'a> {
             );
             return None;
         };
-        let v = base.v.powf(n);
-        if !v.is_finite() {
-            self.err(
-                Diagnostic::error("E0306", "this power is not a finite number")
-                    .primary(whole, format!("{} ^ {}", base.v, n))
-                    .help("check the base and the exponent"),
-            );
-            return None;
-        }
         let d = if n == 0.0 {
             0.0
         } else {
             n * base.v.powf(n - 1.0)
         };
-        Some(Q {
-            v,
+        let q = Q {
+            v: base.v.powf(n),
             dim,
             grad: base.scaled(d),
-        })
+        };
+        self.finite(q, Op::Power, whole, &[base.v, n])
     }
 
     fn call(
@@ -552,19 +597,12 @@ impl<'a> Elab<'a> {
                 return Some(if first { x.clone() } else { y.clone() });
             }
         };
-        if !v.is_finite() {
-            self.err(
-                Diagnostic::error("E0306", format!("`{name}` gives no finite number here"))
-                    .primary(e.span, "not finite")
-                    .help("check the argument"),
-            );
-            return None;
-        }
-        Some(Q {
+        let q = Q {
             v,
             dim,
             grad: x.scaled(d),
-        })
+        };
+        self.finite(q, Op::Function(name), e.span, &[x.v])
     }
 }
 

@@ -463,6 +463,19 @@ impl<'a> Elab<'a> {
         check: Check,
         owner: &str,
     ) -> bool {
+        if !q.v.is_finite() {
+            // Evaluation gives finite values only; a value computed otherwise is caught here,
+            // as what it is rather than as out of range.
+            self.err(
+                Diagnostic::error(
+                    "E0306",
+                    format!("`{}` of {owner} is not a finite number", key.name),
+                )
+                .primary(value.span, format!("this is {}", q.v))
+                .help("check the values and units it is computed from"),
+            );
+            return false;
+        }
         let shown = show(q.v, q.dim);
         let (ok, code, rule) = match check {
             Check::Any => (true, "", String::new()),

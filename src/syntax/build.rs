@@ -278,7 +278,14 @@ impl Builder<'_> {
         for c in p.into_inner() {
             match c.as_rule() {
                 Rule::ident => parts.push(self.ident(Some(c))),
-                Rule::index => index = c.into_inner().next().and_then(|n| n.as_str().parse().ok()),
+                Rule::index => {
+                    if let Some(n) = c.into_inner().next() {
+                        index = Some(n.as_str().parse().unwrap_or_else(|_| {
+                            self.push(errors::bad_index(self.span(&n), n.as_str()));
+                            u64::MAX
+                        }));
+                    }
+                }
                 _ => {}
             }
         }

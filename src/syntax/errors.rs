@@ -414,10 +414,16 @@ pub(super) fn bad_number(span: Span, text: &str) -> Diagnostic {
     .primary(
         span,
         if small {
-            "rounds to zero"
+            "below the smallest normal 64-bit float, about 2.2e-308"
         } else {
             "not a finite number"
         },
     )
-    .help("numbers must fit a 64-bit float (about 1e-308 to 1.8e308); check the exponent")
+    .help("numbers must fit a 64-bit float (about 2.2e-308 to 1.8e308); check the exponent")
+}
+
+pub(super) fn bad_index(span: Span, text: &str) -> Diagnostic {
+    Diagnostic::error("E0103", format!("the index `{text}` is too large"))
+        .primary(span, "not an index of any node")
+        .help("interior nodes and planets are numbered from 1: `s1[2]`, `p1.planet[1]`")
 }

@@ -212,11 +212,7 @@ impl Builder<'_> {
                 Rule::number => {
                     text = c.as_str().to_string();
                     value = text.replace('_', "").parse::<f64>().unwrap_or(f64::NAN);
-                    let nonzero = text
-                        .split(['e', 'E'])
-                        .next()
-                        .is_some_and(|m| m.chars().any(|c| ('1'..='9').contains(&c)));
-                    if !value.is_finite() || (value == 0.0 && nonzero) {
+                    if !representable(value, &text) {
                         self.push(errors::bad_number(self.span(&c), &text));
                     }
                 }
@@ -266,7 +262,7 @@ impl Builder<'_> {
                     for t in c.into_inner() {
                         match t.as_rule() {
                             Rule::unit_name => name = t.as_str().to_string(),
-                            Rule::unit_exp => exponent = t.as_str().parse().unwrap_or(i32::MAX),
+                            Rule::unit_exp => exponent = unit_exponent(t.as_str()),
                             _ => {}
                         }
                     }
@@ -312,5 +308,47 @@ fn group(terms: Vec<Term>, infix: Vec<Rule>) -> Option<Expr> {
                 return sum.finish();
             }
         }
+    }
+}
+
+/// A literal's value is a normal 64-bit float, or exactly zero when written as zero:
+/// infinity, and a nonzero literal that rounds to zero or to a subnormal (below about
+/// 2.2e-308, where digits are lost), are not.
+fn representable(value: f64, text: &str) -> bool {
+    let written_nonzero = text
+        .split(['e', 'E'])
+        .next()
+        .is_some_and(|m| m.chars().any(|c| ('1'..='9').contains(&c)));
+    value.is_finite() && (value.is_normal() || (value == 0.0 && !written_nonzero))
+}
+
+/// An exponent as written; one too large for an `i32` keeps its sign, so that the unit check
+/// reports it as out of range.
+fn unit_exponent(text: &str) -> i32 {
+    text.parse().unwrap_or(if text.starts_with('-') {
+        -i32::MAX
+    } else {
+        i32::MAX
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn subnormal_and_infinite_literals_are_not_representable() {
+        assert!(representable(1e-307, "1e-307"));
+        assert!(representable(0.0, "0.0e-5"));
+        assert!(!representable(1e-320, "1e-320"));
+        assert!(!representable(0.0, "1e-400"));
+        assert!(!representable(f64::INFINITY, "1e400"));
+    }
+
+    #[test]
+    fn out_of_range_exponents_keep_their_sign() {
+        assert_eq!(unit_exponent("-3"), -3);
+        assert_eq!(unit_exponent("99999999999"), i32::MAX);
+        assert_eq!(unit_exponent("-99999999999"), -i32::MAX);
     }
 }

@@ -7,6 +7,7 @@
 mod harness;
 
 mod deep;
+mod text;
 
 /// The tutorial drive: a motor, a coupling, a fan; its simulation takes a few milliseconds.
 pub const TWO_INERTIA: &str = include_str!("../../examples/two_inertia.drive");
