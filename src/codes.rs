@@ -64,6 +64,32 @@ no input can exhaust the parser's stack. Name inner parts with `const` declarati
     const k = G * pi * (2 * r)^4 / 32 / l",
     ),
     c(
+        "E0106",
+        "control character",
+        "The source holds a control character (U+0000 to U+001F other than tab and line ends,
+U+007F, U+0080 to U+009F) outside a comment, a terminal escape sequence such as `\\u{1b}[31m`,
+or, anywhere, a bidirectional-text control (U+202A to U+202E, U+2066 to U+2069, U+200E,
+U+200F, U+061C), which makes the text display in another order than it is read. Delete it.
+Diagnostics show such characters escaped (`\\u{1b}`), never raw.",
+    ),
+    c(
+        "E0107",
+        "look-alike character",
+        "A character looks like one the language uses but is another: the Ohm sign U+2126 for
+the Omega U+03A9 of `kΩ`, the Greek mu U+03BC for the micro sign U+00B5 of `µm`, a no-break or
+thin space for a space, `×` or `·` for `*`, a dash or the minus sign U+2212 for `-` or `--`,
+smart quotes, `²` for `^2`, full-width forms (`＝`, `１２`), a Cyrillic or Greek letter that
+looks Latin. The message names the character by its code point and says what to write.
+Editors and word processors insert most of these on their own; retype the character.",
+    ),
+    c(
+        "E0108",
+        "character outside the syntax",
+        "Names, numbers and operators are ASCII; units may also use `µ`, `Ω` and `°`. Any other
+character (`β`, `→`, letters of other scripts) is read only in comments. Write names in ASCII
+(`beta`), or move the text into a comment (`// ...`).",
+    ),
+    c(
         "E0201",
         "unknown name",
         "A name is used that no declaration introduces.

@@ -3,10 +3,11 @@
 //!
 //! Phases build [`Diagnostic`]s; only this module knows codespan-reporting.
 
-use crate::source::{SourceDb, Span};
+use crate::source::{escape_text, Shown, SourceDb, Span};
 use codespan_reporting::diagnostic as cs;
 use codespan_reporting::term;
 use serde::Serialize;
+use std::borrow::Cow;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -139,7 +140,7 @@ impl Sink {
     }
 }
 
-fn to_codespan(d: &Diagnostic) -> cs::Diagnostic<usize> {
+fn to_codespan(shown: &Shown, d: &Diagnostic) -> cs::Diagnostic<usize> {
     let severity = match d.severity {
         Severity::Error => cs::Severity::Error,
         Severity::Warning => cs::Severity::Warning,
@@ -153,17 +154,21 @@ fn to_codespan(d: &Diagnostic) -> cs::Diagnostic<usize> {
             } else {
                 cs::LabelStyle::Secondary
             };
-            cs::Label::new(style, l.span.source.0 as usize, l.span.range())
-                .with_message(l.message.clone())
+            cs::Label::new(style, l.span.source.0 as usize, shown.range(l.span))
+                .with_message(escape_text(&l.message))
         })
         .collect();
-    let mut notes: Vec<String> = d.notes.iter().map(|n| format!("note: {n}")).collect();
+    let mut notes: Vec<String> = d
+        .notes
+        .iter()
+        .map(|n| format!("note: {}", escape_text(n)))
+        .collect();
     if !d.help.is_empty() {
-        notes.push(format!("help: {}", d.help));
+        notes.push(format!("help: {}", escape_text(&d.help)));
     }
     cs::Diagnostic::new(severity)
         .with_code(d.code)
-        .with_message(d.message.clone())
+        .with_message(escape_text(&d.message))
         .with_labels(labels)
         .with_notes(notes)
 }
@@ -174,15 +179,16 @@ fn config() -> term::Config {
 
 /// Renders without colour, as the golden tests compare it.
 pub fn render_plain(db: &SourceDb, diags: &[Diagnostic]) -> String {
+    let shown = db.shown();
     let mut out = String::new();
     for d in diags {
-        match term::emit_into_string(&config(), db, &to_codespan(d)) {
+        match term::emit_into_string(&config(), &shown, &to_codespan(&shown, d)) {
             Ok(s) => out.push_str(&s),
             Err(e) => out.push_str(&format!(
                 "{}[{}]: {} (render failed: {e})\n",
                 sev(d),
                 d.code,
-                d.message
+                escape_text(&d.message)
             )),
         }
     }
@@ -199,9 +205,10 @@ pub fn render_to(
     if !color {
         return out.write_all(render_plain(db, diags).as_bytes());
     }
+    let shown = db.shown();
     let mut w = term::termcolor::Ansi::new(out);
     for d in diags {
-        term::emit_to_write_style(&mut w, &config(), db, &to_codespan(d))
+        term::emit_to_write_style(&mut w, &config(), &shown, &to_codespan(&shown, d))
             .map_err(std::io::Error::other)?;
     }
     Ok(())
@@ -224,20 +231,20 @@ struct JsonLabel<'a> {
     end_line: usize,
     end_column: usize,
     primary: bool,
-    message: &'a str,
+    message: Cow<'a, str>,
 }
 
 #[derive(Serialize)]
 struct JsonDiagnostic<'a> {
     severity: Severity,
     code: &'a str,
-    message: &'a str,
+    message: Cow<'a, str>,
     file: &'a str,
     line: usize,
     column: usize,
     labels: Vec<JsonLabel<'a>>,
-    notes: &'a [String],
-    help: &'a str,
+    notes: Vec<Cow<'a, str>>,
+    help: Cow<'a, str>,
 }
 
 /// One JSON object per line per diagnostic; positions are one-based lines and columns
@@ -260,7 +267,7 @@ pub fn render_json_lines(db: &SourceDb, diags: &[Diagnostic]) -> String {
                     end_line,
                     end_column,
                     primary: l.primary,
-                    message: &l.message,
+                    message: escape_text(&l.message),
                 }
             })
             .collect();
@@ -268,13 +275,13 @@ pub fn render_json_lines(db: &SourceDb, diags: &[Diagnostic]) -> String {
         let j = JsonDiagnostic {
             severity: d.severity,
             code: d.code,
-            message: &d.message,
+            message: escape_text(&d.message),
             file: primary.map_or("", |l| l.file),
             line: primary.map_or(0, |l| l.line),
             column: primary.map_or(0, |l| l.column),
             labels,
-            notes: &d.notes,
-            help: &d.help,
+            notes: d.notes.iter().map(|n| escape_text(n)).collect(),
+            help: escape_text(&d.help),
         };
         match serde_json::to_string(&j) {
             Ok(s) => out.push_str(&s),

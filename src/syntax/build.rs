@@ -24,12 +24,12 @@ pub(super) fn parse_file(text: &str, source: SourceId, sink: &mut Sink) -> File 
         docs: vec![],
         entries: vec![],
     };
-    sink.extend(scan.diagnostics);
     if scan.too_deep {
+        sink.extend(scan.diagnostics);
         return empty;
     }
     let b = Builder {
-        text,
+        text: &scan.parse_text,
         source,
         errs: RefCell::new(Vec::new()),
         last_error_line: RefCell::new(None),
@@ -42,7 +42,11 @@ pub(super) fn parse_file(text: &str, source: SourceId, sink: &mut Sink) -> File 
             empty
         }
     };
-    sink.extend(b.errs.into_inner());
+    let errs = b.errs.into_inner();
+    let repeated = |d: &Diagnostic| d.code == "E0101" && scan.repeats(d);
+    let errs: Vec<Diagnostic> = errs.into_iter().filter(|d| !repeated(d)).collect();
+    sink.extend(scan.diagnostics);
+    sink.extend(errs);
     file
 }
 

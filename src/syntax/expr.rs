@@ -325,11 +325,16 @@ fn representable(value: f64, text: &str) -> bool {
 /// An exponent as written; one too large for an `i32` keeps its sign, so that the unit check
 /// reports it as out of range.
 fn unit_exponent(text: &str) -> i32 {
-    text.parse().unwrap_or(if text.starts_with('-') {
-        -i32::MAX
+    // A look-alike of `-` (reported by the pre-scan) stands for `-`.
+    let minus = text.starts_with(|c: char| !c.is_ascii_digit());
+    let digits = text.trim_start_matches(|c: char| !c.is_ascii_digit());
+    let text = if minus {
+        format!("-{digits}")
     } else {
-        i32::MAX
-    })
+        digits.to_string()
+    };
+    text.parse()
+        .unwrap_or(if minus { -i32::MAX } else { i32::MAX })
 }
 
 #[cfg(test)]
@@ -350,5 +355,6 @@ mod tests {
         assert_eq!(unit_exponent("-3"), -3);
         assert_eq!(unit_exponent("99999999999"), i32::MAX);
         assert_eq!(unit_exponent("-99999999999"), -i32::MAX);
+        assert_eq!(unit_exponent("\u{2212}2"), -2);
     }
 }

@@ -3,6 +3,7 @@
 
 pub mod ast;
 mod build;
+mod chars;
 mod errors;
 mod expr;
 mod scan;
