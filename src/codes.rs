@@ -90,6 +90,14 @@ character (`β`, `→`, letters of other scripts) is read only in comments. Writ
 (`beta`), or move the text into a comment (`// ...`).",
     ),
     c(
+        "E0109",
+        "too many errors",
+        "drivec shows at most 100 diagnostics of a run, errors before warnings, each in source
+order, and then this one, which says how many more there are and where the first of them is.
+Past 50 syntax errors in one file, the parser stops reporting them one by one (most are
+follow-ons of the first). Fix the errors shown and check again.",
+    ),
+    c(
         "E0201",
         "unknown name",
         "A name is used that no declaration introduces.

@@ -140,6 +140,69 @@ impl Sink {
     }
 }
 
+/// The most diagnostics shown for one run. Past it, errors are shown before warnings, each in
+/// source order, and one last diagnostic (E0109) says how many more there are: a file with
+/// 100,000 mistakes prints a page, not megabytes.
+pub const MAX_SHOWN: usize = 100;
+
+/// The diagnostics to show, in their order, and the notice of the rest, if any.
+fn limited(diags: &[Diagnostic]) -> (Vec<&Diagnostic>, Option<Diagnostic>) {
+    if diags.len() <= MAX_SHOWN {
+        return (diags.iter().collect(), None);
+    }
+    let errors = diags.iter().filter(|d| d.is_error()).count();
+    let mut room_for_warnings = MAX_SHOWN.saturating_sub(errors);
+    let mut room_for_errors = MAX_SHOWN;
+    let mut shown = Vec::with_capacity(MAX_SHOWN);
+    // The first hidden error, else the first hidden warning, and how many of each.
+    let (mut first_error, mut first_warning) = (None, None);
+    let (mut hidden_errors, mut hidden_warnings) = (0, 0);
+    for d in diags {
+        let room = if d.is_error() {
+            &mut room_for_errors
+        } else {
+            &mut room_for_warnings
+        };
+        if *room > 0 {
+            *room -= 1;
+            shown.push(d);
+        } else if d.is_error() {
+            first_error.get_or_insert(d);
+            hidden_errors += 1;
+        } else {
+            first_warning.get_or_insert(d);
+            hidden_warnings += 1;
+        }
+    }
+    let notice = first_error
+        .or(first_warning)
+        .map(|d| not_shown(d, hidden_errors, hidden_warnings));
+    (shown, notice)
+}
+
+fn not_shown(first: &Diagnostic, errors: usize, warnings: usize) -> Diagnostic {
+    let count = |n: usize, what: &str| match n {
+        0 => None,
+        1 => Some(format!("1 more {what}")),
+        n => Some(format!("{n} more {what}s")),
+    };
+    let what = [count(errors, "error"), count(warnings, "warning")]
+        .into_iter()
+        .flatten()
+        .collect::<Vec<_>>()
+        .join(" and ");
+    let mut d = Diagnostic::error("E0109", format!("{what} not shown")).help(format!(
+        "drivec shows {MAX_SHOWN} diagnostics, errors first; fix these and check again"
+    ));
+    if let Some(span) = first.primary_span() {
+        d = d.primary(
+            span,
+            format!("the first not shown, {}, is here", first.code),
+        );
+    }
+    d
+}
+
 fn to_codespan(shown: &Shown, d: &Diagnostic) -> cs::Diagnostic<usize> {
     let severity = match d.severity {
         Severity::Error => cs::Severity::Error,
@@ -180,8 +243,9 @@ fn config() -> term::Config {
 /// Renders without colour, as the golden tests compare it.
 pub fn render_plain(db: &SourceDb, diags: &[Diagnostic]) -> String {
     let shown = db.shown();
+    let (diags, notice) = limited(diags);
     let mut out = String::new();
-    for d in diags {
+    for d in diags.into_iter().chain(notice.as_ref()) {
         match term::emit_into_string(&config(), &shown, &to_codespan(&shown, d)) {
             Ok(s) => out.push_str(&s),
             Err(e) => out.push_str(&format!(
@@ -206,8 +270,9 @@ pub fn render_to(
         return out.write_all(render_plain(db, diags).as_bytes());
     }
     let shown = db.shown();
+    let (diags, notice) = limited(diags);
     let mut w = term::termcolor::Ansi::new(out);
-    for d in diags {
+    for d in diags.into_iter().chain(notice.as_ref()) {
         term::emit_to_write_style(&mut w, &config(), &shown, &to_codespan(&shown, d))
             .map_err(std::io::Error::other)?;
     }
@@ -250,8 +315,9 @@ struct JsonDiagnostic<'a> {
 /// One JSON object per line per diagnostic; positions are one-based lines and columns
 /// (characters) plus byte offsets.
 pub fn render_json_lines(db: &SourceDb, diags: &[Diagnostic]) -> String {
+    let (diags, notice) = limited(diags);
     let mut out = String::new();
-    for d in diags {
+    for d in diags.into_iter().chain(notice.as_ref()) {
         let labels: Vec<JsonLabel> = d
             .labels
             .iter()
@@ -290,4 +356,38 @@ pub fn render_json_lines(db: &SourceDb, diags: &[Diagnostic]) -> String {
         out.push('\n');
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::source::SourceId;
+
+    fn at(code: &'static str, warning: bool, i: usize) -> Diagnostic {
+        let d = if warning {
+            Diagnostic::warning(code, "w")
+        } else {
+            Diagnostic::error(code, "e")
+        };
+        d.primary(Span::new(SourceId(0), i, i + 1), "here")
+    }
+
+    #[test]
+    fn errors_are_shown_before_warnings_and_the_rest_is_counted() {
+        let mut diags: Vec<Diagnostic> = (0..50).map(|i| at("W0402", true, i)).collect();
+        diags.extend((50..250).map(|i| at("E0301", false, i)));
+        let (shown, notice) = limited(&diags);
+        assert_eq!(shown.len(), MAX_SHOWN);
+        assert!(shown.iter().all(|d| d.is_error()));
+        let notice = notice.expect("a notice");
+        assert_eq!(notice.code, "E0109");
+        assert_eq!(
+            notice.message,
+            "100 more errors and 50 more warnings not shown"
+        );
+        // It points at the first error left out, not at the first warning.
+        assert_eq!(notice.primary_span().map(|s| s.start), Some(150));
+        let few: Vec<Diagnostic> = (0..MAX_SHOWN).map(|i| at("E0301", false, i)).collect();
+        assert!(limited(&few).1.is_none());
+    }
 }

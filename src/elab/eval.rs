@@ -3,6 +3,7 @@
 
 mod finite;
 mod order;
+mod unknown;
 
 #[cfg(test)]
 mod deep_tests;
@@ -151,50 +152,6 @@ impl<'a> Elab<'a> {
         self.finite(q, Op::Conversion, e.span, &[value])
     }
 
-    fn unknown_unit(&mut self, f: &ast::UnitFactor) {
-        let names = units::suggestion_names();
-        // `Nm` is `N*m`: a product of two units written without its `*`.
-        let split = (1..f.name.len())
-            .filter(|&i| f.name.is_char_boundary(i))
-            .find(|&i| {
-                units::lookup(&f.name[..i]).is_some() && units::lookup(&f.name[i..]).is_some()
-            })
-            .map(|i| format!("{}*{}", &f.name[..i], &f.name[i..]));
-        let lower = f.name.to_lowercase();
-        let recased = names.iter().find(|n| n.to_lowercase() == lower).map(|_| ());
-        let closest = suggest::closest(&f.name, names.iter().map(String::as_str));
-        let hint = match recased {
-            Some(()) => closest,
-            None => split.or(closest),
-        };
-        let is_name = self.scopes[0].contains_key(&f.name) || f.name == "pi";
-        let help = if is_name {
-            format!(
-                "a name after a number is read as a unit; to multiply, write `* {}`",
-                f.name
-            )
-        } else if let Some(h) = &hint {
-            format!("write `{h}`; units are case-sensitive (`mH`, `kN`, `MPa`)")
-        } else {
-            "units: m g t s min h A rad deg rev rpm Hz N J W VA Pa V ohm H %, with prefixes \
-             G M k c m u n (`drivec explain E0302` lists them)"
-                .to_string()
-        };
-        self.err(
-            Diagnostic::error(
-                "E0302",
-                format!(
-                    "unknown unit `{}`{}",
-                    f.name,
-                    hint.as_ref()
-                        .map_or(String::new(), |h| format!("; did you mean `{h}`?"))
-                ),
-            )
-            .primary(f.span, "not a unit")
-            .help(help),
-        );
-    }
-
     fn eval_name(&mut self, path: &'a ast::Path, module: usize) -> Option<Q> {
         let Some(sym) = self.lookup(module, path) else {
             if path.parts.len() == 1 && path.parts[0].name == "pi" {
@@ -205,31 +162,7 @@ impl<'a> Elab<'a> {
                 self.silent_failures += 1;
                 return None;
             }
-            let candidates: Vec<&str> = self.scopes[module]
-                .iter()
-                .filter(|(_, s)| matches!(s.kind, Kind::Const | Kind::Design))
-                .map(|(k, _)| k.as_str())
-                .collect();
-            let hint = suggest::closest(&text, candidates.iter().copied());
-            let help = match &hint {
-                Some(h) => format!("write `{h}`, or declare `const {text} = ...`"),
-                None if units::lookup(&text).is_some() => {
-                    format!("`{text}` is a unit: a unit follows a number, as in `1 {text}`")
-                }
-                None => format!("declare it: `const {text} = ...` or `design {text} = ... in ...`"),
-            };
-            self.err(
-                Diagnostic::error(
-                    "E0201",
-                    format!(
-                        "unknown name `{text}`{}",
-                        hint.as_ref()
-                            .map_or(String::new(), |h| format!("; did you mean `{h}`?"))
-                    ),
-                )
-                .primary(path.span, "not declared")
-                .help(help),
-            );
+            self.unknown_name(path, module);
             return None;
         };
         self.used.insert((sym.module, sym.name.name.clone()));

@@ -147,6 +147,8 @@ pub(crate) fn load_imports(db: &mut SourceDb, modules: &mut Vec<Module>, sink: &
 
 impl<'a> Elab<'a> {
     pub(crate) fn collect_scopes(&mut self) {
+        // The first step of every elaboration: its suggestions get their own budget.
+        suggest::reset_budget();
         for m in 0..self.mods.len() {
             let mut scope: HashMap<String, Sym<'a>> = HashMap::new();
             let entries = &self.mods[m].file.entries;
@@ -478,28 +480,27 @@ impl<'a> Elab<'a> {
                     );
                     return None;
                 }
-                let candidates: Vec<&str> = self.scopes[module]
-                    .iter()
-                    .filter(|(_, s)| want.contains(&s.kind))
-                    .map(|(k, _)| k.as_str())
-                    .collect();
-                let hint = suggest::closest(&text, candidates.iter().copied());
-                let wanted = want
-                    .iter()
-                    .map(|k| k.article())
-                    .collect::<Vec<_>>()
-                    .join(" or ");
+                let hint = if suggest::has_budget() {
+                    let candidates: Vec<&str> = self.scopes[module]
+                        .iter()
+                        .filter(|(_, s)| want.contains(&s.kind))
+                        .map(|(k, _)| k.as_str())
+                        .collect();
+                    suggest::closest(&text, candidates.iter().copied())
+                } else {
+                    None
+                };
+                let shown = suggest::clip(&text);
                 let mut d = Diagnostic::error(
                     "E0201",
                     format!(
-                        "unknown {} `{text}`{}",
+                        "unknown {} `{shown}`{}",
                         kind_noun(want),
                         hint.as_ref()
                             .map_or(String::new(), |h| format!("; did you mean `{h}`?"))
                     ),
                 )
                 .primary(path.span, "not declared");
-                let _ = wanted;
                 let in_stdlib = crate::stdlib::MODULES.iter().find(|(m, src)| {
                     src.lines().any(|l| {
                         let l = l.trim_start();
@@ -507,7 +508,7 @@ impl<'a> Elab<'a> {
                             && l.split([' ', ':', '{']).nth(1) == Some(text.as_str())
                     }) && !m.is_empty()
                 });
-                let how = declare_hint(want, &text);
+                let how = declare_hint(want, &shown);
                 d = match (&hint, in_stdlib) {
                     (_, Some((m, _))) => {
                         d.help(format!("import it from the stdlib: `import {m}.{text}`"))

@@ -16,7 +16,13 @@ pub(super) struct Builder<'a> {
     errs: RefCell<Vec<Diagnostic>>,
     /// The line of the last syntax error: further errors on it are follow-ons, not reported.
     last_error_line: RefCell<Option<usize>>,
+    /// Where the first entry that did not parse after the last reported error starts, and
+    /// how many such entries there are.
+    unreported: RefCell<(usize, usize)>,
 }
+
+/// Past this many, further syntax errors are mostly follow-ons of the first ones.
+const MAX_SYNTAX_ERRORS: usize = 50;
 
 pub(super) fn parse_file(text: &str, source: SourceId, sink: &mut Sink) -> File {
     let scan = scan::scan(text, source);
@@ -33,6 +39,7 @@ pub(super) fn parse_file(text: &str, source: SourceId, sink: &mut Sink) -> File 
         source,
         errs: RefCell::new(Vec::new()),
         last_error_line: RefCell::new(None),
+        unreported: RefCell::new((0, 0)),
     };
     let file = match DriveParser::parse(Rule::file, b.text) {
         Ok(mut pairs) => pairs.next().map_or(empty, |file| b.file(file)),
@@ -42,6 +49,14 @@ pub(super) fn parse_file(text: &str, source: SourceId, sink: &mut Sink) -> File 
             empty
         }
     };
+    let (first, count) = b.unreported.take();
+    if count > 0 {
+        b.push(errors::too_many(
+            Span::new(source, first, first),
+            MAX_SYNTAX_ERRORS,
+            count,
+        ));
+    }
     let errs = b.errs.into_inner();
     let repeated = |d: &Diagnostic| d.code == "E0101" && scan.repeats(d);
     let errs: Vec<Diagnostic> = errs.into_iter().filter(|d| !repeated(d)).collect();
@@ -89,8 +104,12 @@ impl Builder<'_> {
 
     /// Re-parses from `start` with the strict rule to find and report the real error.
     fn recover(&self, rule: Rule, start: usize) {
-        // Past this many, further syntax errors are mostly follow-ons of the first ones.
-        if self.errs.borrow().len() >= 50 {
+        if self.errs.borrow().len() >= MAX_SYNTAX_ERRORS {
+            let mut u = self.unreported.borrow_mut();
+            if u.1 == 0 {
+                u.0 = start;
+            }
+            u.1 += 1;
             return;
         }
         let line = self.text[..start].matches('\n').count();

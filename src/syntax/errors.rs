@@ -404,6 +404,7 @@ pub(super) fn unexpected_after(text: &str, source: SourceId, pos: usize) -> Diag
 
 pub(super) fn bad_number(span: Span, text: &str) -> Diagnostic {
     let small = text.contains("e-") || text.contains("E-");
+    let text = crate::suggest::clip(text);
     Diagnostic::error(
         "E0103",
         format!(
@@ -423,7 +424,26 @@ pub(super) fn bad_number(span: Span, text: &str) -> Diagnostic {
 }
 
 pub(super) fn bad_index(span: Span, text: &str) -> Diagnostic {
+    let text = crate::suggest::clip(text);
     Diagnostic::error("E0103", format!("the index `{text}` is too large"))
         .primary(span, "not an index of any node")
         .help("interior nodes and planets are numbered from 1: `s1[2]`, `p1.planet[1]`")
+}
+
+/// Syntax errors past the limit: said once, where the first unreported one begins.
+pub(super) fn too_many(span: Span, reported: usize, more: usize) -> Diagnostic {
+    let (entries, verb, label) = if more == 1 {
+        ("entry", "does", "it starts here")
+    } else {
+        ("entries", "do", "the first of them starts here")
+    };
+    Diagnostic::error(
+        "E0109",
+        format!(
+            "{more} more {entries} {verb} not parse, not reported after the first {reported} \
+             syntax errors"
+        ),
+    )
+    .primary(span, label)
+    .help("fix the first errors and check again: many of the others may be their follow-ons")
 }

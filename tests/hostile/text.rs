@@ -1,5 +1,6 @@
 //! Odd text and big inputs (Class::Text): old Mac, Windows and mixed line ends, control
-//! characters, look-alike characters, numbers and units out of range.
+//! characters, look-alike characters, numbers and units out of range, and inputs whose
+//! diagnostics would cost seconds or print megabytes.
 
 use crate::deep::{check, drive};
 use crate::harness::{self, repeat, Case, Class};
@@ -39,6 +40,16 @@ fn edited(from: &str, to: &str) -> String {
     let d = drive("", "1 kg*m^2");
     assert!(d.contains(from), "{from}");
     d.replacen(from, to, 1)
+}
+
+fn stdout_below(bytes: usize) -> impl Fn(&harness::Outcome) -> Result<(), String> {
+    move |o| {
+        if o.stdout.len() < bytes {
+            Ok(())
+        } else {
+            Err(format!("{} bytes on stdout", o.stdout.len()))
+        }
+    }
 }
 
 fn line_ends() -> Vec<Case> {
@@ -337,11 +348,94 @@ fn numbers() -> Vec<Case> {
     ]
 }
 
+/// A drive of `n` nodes joined by springs, each naming its second node with a typo.
+fn typos(n: usize) -> String {
+    let mut s = String::from("drive d {\n");
+    for i in 0..n {
+        s.push_str(&format!("    rigid node{i} {{ inertia = 1 kg*m^2 }}\n"));
+    }
+    for i in 1..n {
+        s.push_str(&format!(
+            "    spring s{i}: node{} -- nod{i} {{ torsion = 1 kN*m/rad }}\n",
+            i - 1
+        ));
+    }
+    s.push_str("}\n");
+    s
+}
+
+fn big() -> Vec<Case> {
+    let many_errors = format!(
+        "drive d {{\n{}}}\n",
+        (0..100_000)
+            .map(|i| format!("    rigid n{i} {{ inertia = 1 }}\n"))
+            .collect::<String>()
+    );
+    let many_syntax_errors = format!(
+        "drive d {{\n{}}}\n",
+        repeat("    rigid a { inertia = = }\n", 100_000)
+    );
+    vec![
+        text(
+            "a 1 MB unknown unit",
+            drive("", &format!("1 {}", repeat("x", 1 << 20))),
+        )
+        .exit(1)
+        .code("E0302")
+        .max_stderr(8 << 20),
+        text("a 1 MB unknown name", drive("", &repeat("x", 1 << 20)))
+            .exit(1)
+            .code("E0201")
+            .max_stderr(8 << 20),
+        text("100,000 errors", many_errors.clone())
+            .exit(1)
+            .code("E0301")
+            .stderr_has("[E0109]")
+            .max_stderr(100_000)
+            .timeout(30),
+        text("100,000 errors as JSON", many_errors.clone())
+            .args("check m.drive --format json")
+            .exit(1)
+            .code("E0109")
+            .check(stdout_below(200_000))
+            .timeout(30),
+        text("100,000 errors before modes", many_errors)
+            .args("modes m.drive")
+            .exit(1)
+            .stderr_has("[E0109]")
+            .max_stderr(100_000)
+            .timeout(30),
+        text("100,000 syntax errors", many_syntax_errors)
+            .exit(1)
+            .code("E0101")
+            .stderr_has("[E0109]")
+            .max_stderr(100_000)
+            .timeout(30),
+        text("20,000 misspelled node names", typos(20_000))
+            .exit(1)
+            .code("E0201")
+            .stderr_has("[E0109]")
+            .max_stderr(100_000)
+            .timeout(30),
+        text(
+            "a 1 MB comment",
+            format!("// {}\n{}", repeat("x", 1 << 20), drive("", "1 kg*m^2")),
+        )
+        .exit(0),
+        text(
+            "a byte order mark and tabs",
+            format!("\u{feff}{}", drive("", "1 kg*m^2").replace("    ", "\t")),
+        )
+        .exit(0),
+    ]
+}
+
 #[test]
 fn odd_text_and_big_inputs() {
     let mut cases = line_ends();
     cases.extend(controls());
     cases.extend(look_alikes());
     cases.extend(numbers());
+    cases.extend(big());
     harness::run_all(cases);
 }
