@@ -54,11 +54,12 @@ pub enum EntryKind {
         name: Ident,
         value: Expr,
     },
+    /// Boxed: the three values would make every entry (most are properties) twice as large.
     Design {
         name: Ident,
-        nominal: Expr,
-        lower: Expr,
-        upper: Expr,
+        nominal: Box<Expr>,
+        lower: Box<Expr>,
+        upper: Box<Expr>,
     },
     /// `key = value`
     Property {
@@ -214,4 +215,15 @@ pub struct UnitFactor {
     /// The exponent, negative for factors after `/`.
     pub exponent: i32,
     pub span: Span,
+}
+
+#[cfg(test)]
+mod tests {
+    /// An entry is allocated for every element and every property of a file: 272 bytes on a
+    /// 64-bit target, where unboxed `design` values made it 344.
+    #[cfg(target_pointer_width = "64")]
+    #[test]
+    fn an_entry_stays_small() {
+        assert!(std::mem::size_of::<super::Entry>() <= 272);
+    }
 }

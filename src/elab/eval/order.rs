@@ -114,7 +114,7 @@ impl<'a> Elab<'a> {
                 _ => (vec![], s.module),
             },
             Node::Design(i) => match self.design_entry(i).map(|e| &e.kind) {
-                Some(ast::EntryKind::Design { nominal, .. }) => (vec![nominal], 0),
+                Some(ast::EntryKind::Design { nominal, .. }) => (vec![&**nominal], 0),
                 _ => (vec![], 0),
             },
         };
