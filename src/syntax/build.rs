@@ -30,7 +30,7 @@ pub(super) fn parse_file(text: &str, source: SourceId, sink: &mut Sink) -> File 
         docs: vec![],
         entries: vec![],
     };
-    if scan.too_deep {
+    if scan.unparsable {
         sink.extend(scan.diagnostics);
         return empty;
     }

@@ -223,7 +223,7 @@ fn closer_of(open: u8) -> (char, &'static str) {
 }
 
 /// `/*` without its `*/`.
-fn block_comment_unclosed(text: &str, source: SourceId) -> Option<Diagnostic> {
+pub(super) fn block_comment_unclosed(text: &str, source: SourceId) -> Option<Diagnostic> {
     let mut depth = 0usize;
     let mut first_open = None;
     let b = text.as_bytes();

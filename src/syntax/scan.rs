@@ -24,8 +24,8 @@ pub(super) struct Scan<'a> {
     pub diagnostics: Vec<Diagnostic>,
     /// The text to parse: the source with the reported characters blanked or replaced.
     pub parse_text: Cow<'a, str>,
-    /// Nested too deep to be parsed.
-    pub too_deep: bool,
+    /// Nested too deep, or a block comment never closed: the text is not to be parsed.
+    pub unparsable: bool,
     /// Byte ranges of reported characters left in the parse text.
     kept: Vec<(usize, usize)>,
 }
@@ -67,6 +67,7 @@ struct Scanner<'a> {
     edits: Vec<(usize, usize, String)>,
     kept: Vec<(usize, usize)>,
     run: Option<Run>,
+    unclosed_comment: bool,
 }
 
 pub(super) fn scan(text: &str, source: SourceId) -> Scan<'_> {
@@ -77,14 +78,21 @@ pub(super) fn scan(text: &str, source: SourceId) -> Scan<'_> {
         edits: Vec::new(),
         kept: Vec::new(),
         run: None,
+        unclosed_comment: false,
     };
     let too_deep = s.walk();
     s.flush();
+    if s.unclosed_comment {
+        // It hides the rest of the file; the grammar, which sees no comment there, would
+        // search the rest for `*/` again at every line it tried to recover at.
+        s.diagnostics
+            .extend(super::errors::block_comment_unclosed(text, source));
+    }
     let parse_text = apply(text, &s.edits);
     Scan {
         diagnostics: s.diagnostics,
         parse_text,
-        too_deep,
+        unparsable: too_deep || s.unclosed_comment,
         kept: s.kept,
     }
 }
@@ -165,7 +173,13 @@ impl Scanner<'_> {
     fn comment(&mut self, i: usize) -> usize {
         let rest = &self.text[i..];
         let len = if let Some(body) = rest.strip_prefix("/*") {
-            body.find("*/").map_or(rest.len(), |k| k + 4)
+            body.find("*/").map_or_else(
+                || {
+                    self.unclosed_comment = true;
+                    rest.len()
+                },
+                |k| k + 4,
+            )
         } else {
             rest.find('\n').unwrap_or(rest.len())
         };
@@ -518,7 +532,7 @@ mod tests {
         assert!(codes(&format!("// {deep}\n/* {deep} */")).is_empty());
         let text = format!("x = {deep}");
         let s = scan(&text, SourceId(0));
-        assert!(s.too_deep);
+        assert!(s.unparsable);
         assert_eq!(
             s.diagnostics[0].primary_span().map(|s| s.start),
             Some(4 + MAX_NESTING as u32)
@@ -538,6 +552,16 @@ mod tests {
     fn comments_may_hold_anything_but_bidirectional_controls() {
         assert!(codes("// \u{1b} × “x” β\n/* \u{0} */").is_empty());
         assert_eq!(codes("// \u{202E} x"), ["E0106"]);
+    }
+
+    #[test]
+    fn an_unclosed_block_comment_is_reported_and_not_parsed() {
+        let text = format!("x = 1 /* {}", "(".repeat(100));
+        let s = scan(&text, SourceId(0));
+        assert!(s.unparsable);
+        assert_eq!(s.diagnostics.len(), 1);
+        assert_eq!(s.diagnostics[0].code, "E0102");
+        assert!(!scan("x /* (( */ y", SourceId(0)).unparsable);
     }
 
     #[test]

@@ -225,6 +225,33 @@ fn cases() -> Vec<Case> {
             ),
         )
         .exit(0),
+        check(
+            Class::Crash,
+            "30,000 brackets closed by the wrong kind",
+            drive("", &repeat("(]", 30_000)),
+        )
+        .exit(1)
+        .code("E0102")
+        .timeout(10)
+        .max_stderr(200_000),
+        check(
+            Class::Crash,
+            "30,000 brackets after an unclosed comment",
+            drive("", &format!("{unit} /* {}", repeat("(", 30_000))),
+        )
+        .exit(1)
+        .code("E0102")
+        .timeout(10)
+        .max_stderr(200_000),
+        check(
+            Class::Crash,
+            "100,000 lines that do not parse",
+            format!("drive d {{\n{}}}\n", repeat("    x y z\n", 100_000)),
+        )
+        .exit(1)
+        .code("E0101")
+        .stderr_has("[E0109]")
+        .timeout(10),
         long(
             "a chain of 40,000 elements",
             drivec::generate::chain(20_000),

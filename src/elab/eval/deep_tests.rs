@@ -137,6 +137,11 @@ fn deep_and_long_inputs_on_a_small_stack() {
             "E0105",
         ),
         (
+            "30,000 brackets after an unclosed comment",
+            drive("", &format!("1 kg*m^2 /* {}", r("(", 30_000))),
+            "E0102",
+        ),
+        (
             "a cycle of 30,000 constants",
             drive(&chain(30_000, "const", "", "c0"), "c0"),
             "E0209",
@@ -169,5 +174,5 @@ fn deep_and_long_inputs_on_a_small_stack() {
         assert!(codes.contains(&code), "{name}: {codes:?}");
         compared += 1;
     }
-    assert_eq!(compared, 14);
+    assert_eq!(compared, 15);
 }
