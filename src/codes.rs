@@ -38,7 +38,8 @@ could not read.",
         "A `{`, `(` or `[` is never closed before the end of the file.
 
 The error points at the opening bracket that is still open. Often a `}` is missing at the end
-of an element a few lines above, or one is doubled inside it.",
+of an element a few lines above, or one is doubled inside it. A `/*` comment that is never
+closed is reported so too: it hides the rest of the file, so it is the only error reported.",
     ),
     c(
         "E0103",

@@ -251,63 +251,63 @@ impl<'a> Elab<'a> {
 
     /// `a op b`; `spans` are those of the whole, of `a` and of `b`.
     fn binary(&mut self, op: BinOp, a: Q, b: Q, spans: [Span; 3]) -> Option<Q> {
-        let [whole, _, right] = spans;
         let operands = [a.v, b.v];
         let (q, what) = match op {
-            BinOp::Add | BinOp::Sub => {
-                if a.dim != b.dim {
-                    self.err(incompatible(op, &a, &b, spans));
-                    return None;
-                }
-                let s = if op == BinOp::Add { 1.0 } else { -1.0 };
-                let q = Q {
-                    v: a.v + s * b.v,
-                    dim: a.dim,
-                    grad: a.combine(1.0, &b, s),
-                };
-                (
-                    q,
-                    if op == BinOp::Add {
-                        Op::Sum
-                    } else {
-                        Op::Difference
-                    },
-                )
-            }
-            BinOp::Mul => {
-                let Some(dim) = a.dim.checked_times(b.dim) else {
-                    self.err(finite::dimension_out_of_range(whole, "this product"));
-                    return None;
-                };
-                let q = Q {
-                    v: a.v * b.v,
-                    dim,
-                    grad: a.combine(b.v, &b, a.v),
-                };
-                (q, Op::Product)
-            }
-            BinOp::Div => {
-                if b.v == 0.0 {
-                    self.err(
-                        Diagnostic::error("E0306", "division by zero")
-                            .primary(right, "this is zero")
-                            .help("check the divisor"),
-                    );
-                    return None;
-                }
-                let Some(dim) = a.dim.checked_per(b.dim) else {
-                    self.err(finite::dimension_out_of_range(whole, "this quotient"));
-                    return None;
-                };
-                let q = Q {
-                    v: a.v / b.v,
-                    dim,
-                    grad: a.combine(1.0 / b.v, &b, -a.v / (b.v * b.v)),
-                };
-                (q, Op::Quotient)
-            }
+            BinOp::Add | BinOp::Sub => self.sum(op, a, b, spans)?,
+            BinOp::Mul => (self.product(a, b, spans[0])?, Op::Product),
+            BinOp::Div => (self.quotient(a, b, spans)?, Op::Quotient),
         };
-        self.finite(q, what, whole, &operands)
+        self.finite(q, what, spans[0], &operands)
+    }
+
+    fn sum(&mut self, op: BinOp, a: Q, b: Q, spans: [Span; 3]) -> Option<(Q, Op<'static>)> {
+        if a.dim != b.dim {
+            self.err(incompatible(op, &a, &b, spans));
+            return None;
+        }
+        let (s, what) = if op == BinOp::Add {
+            (1.0, Op::Sum)
+        } else {
+            (-1.0, Op::Difference)
+        };
+        let q = Q {
+            v: a.v + s * b.v,
+            dim: a.dim,
+            grad: a.combine(1.0, &b, s),
+        };
+        Some((q, what))
+    }
+
+    fn product(&mut self, a: Q, b: Q, whole: Span) -> Option<Q> {
+        let Some(dim) = a.dim.checked_times(b.dim) else {
+            self.err(finite::dimension_out_of_range(whole, "this product"));
+            return None;
+        };
+        Some(Q {
+            v: a.v * b.v,
+            dim,
+            grad: a.combine(b.v, &b, a.v),
+        })
+    }
+
+    fn quotient(&mut self, a: Q, b: Q, spans: [Span; 3]) -> Option<Q> {
+        if b.v == 0.0 {
+            self.err(
+                Diagnostic::error("E0306", "division by zero")
+                    .primary(spans[2], "this is zero")
+                    .help("check the divisor"),
+            );
+            return None;
+        }
+        let Some(dim) = a.dim.checked_per(b.dim) else {
+            self.err(finite::dimension_out_of_range(spans[0], "this quotient"));
+            return None;
+        };
+        Some(Q {
+            v: a.v / b.v,
+            dim,
+            grad: a.combine(1.0 / b.v, &b, -a.v / (b.v * b.v)),
+        })
     }
 
     /// `base ^ (e1 ^ (e2 ^ ...))`, folded from the right without recursion.
@@ -348,31 +348,7 @@ impl<'a> Elab<'a> {
             return None;
         }
         let n = x.v;
-        let whole_power = |e: i8| (f64::from(e) * n).fract() == 0.0;
-        let dim = if base.dim.is_none() {
-            Dim::NONE
-        } else if base.dim.0.iter().all(|&e| whole_power(e)) {
-            let in_range = base
-                .dim
-                .0
-                .iter()
-                .all(|&e| (f64::from(e) * n).abs() <= f64::from(units::MAX_EXPONENT));
-            if !in_range {
-                self.err(finite::dimension_out_of_range(whole, "this power"));
-                return None;
-            }
-            Dim(base.dim.0.map(|e| (f64::from(e) * n) as i8))
-        } else {
-            self.err(
-                Diagnostic::error(
-                    "E0304",
-                    format!("{} cannot be raised to the power {n}", base.dim.describe()),
-                )
-                .primary(whole, "the result would have no unit")
-                .help("only plain numbers take any power; a quantity takes powers that leave whole powers of its units"),
-            );
-            return None;
-        };
+        let dim = self.power_dim(base.dim, n, whole)?;
         let d = if n == 0.0 {
             0.0
         } else {
@@ -384,6 +360,34 @@ impl<'a> Elab<'a> {
             grad: base.scaled(d),
         };
         self.finite(q, Op::Power, whole, &[base.v, n])
+    }
+
+    /// The dimension of a quantity of dimension `dim` to the power `n`: whole powers of its
+    /// units, within the exponents' range.
+    fn power_dim(&mut self, dim: Dim, n: f64, whole: Span) -> Option<Dim> {
+        if dim.is_none() {
+            return Some(Dim::NONE);
+        }
+        let exponents = dim.0.map(|e| f64::from(e) * n);
+        if exponents.iter().any(|e| e.fract() != 0.0) {
+            self.err(
+                Diagnostic::error(
+                    "E0304",
+                    format!("{} cannot be raised to the power {n}", dim.describe()),
+                )
+                .primary(whole, "the result would have no unit")
+                .help("only plain numbers take any power; a quantity takes powers that leave whole powers of its units"),
+            );
+            return None;
+        }
+        if exponents
+            .iter()
+            .any(|e| e.abs() > f64::from(units::MAX_EXPONENT))
+        {
+            self.err(finite::dimension_out_of_range(whole, "this power"));
+            return None;
+        }
+        Some(Dim(exponents.map(|e| e as i8)))
     }
 
     fn call(

@@ -10,9 +10,15 @@
 //! which the reported characters are blanked or replaced by what they stand for, so that one
 //! mistake gives one diagnostic; see [`chars::Parse`].
 
+mod report;
+
 use super::chars::{self, Class, LookAlike, Parse};
 use crate::diag::Diagnostic;
 use crate::source::{SourceId, Span};
+use report::{
+    bidi, control, escape_sequence, foreign, full_width, latin_look_alike, look_alike, superscript,
+    too_deep_at,
+};
 use std::borrow::Cow;
 
 /// The deepest nesting of `(`, `[` and `{` (together) that a file may have.
@@ -48,7 +54,8 @@ enum Kind {
     Look(&'static LookAlike),
     FullWidth,
     Superscript,
-    /// A Cyrillic or Greek letter like this Latin one (one diagnostic each).
+    /// A Cyrillic or Greek letter like this Latin one, at this offset (never a run: each is
+    /// a letter of its own name).
     Latin(char, usize),
     Foreign,
 }
@@ -83,8 +90,8 @@ pub(super) fn scan(text: &str, source: SourceId) -> Scan<'_> {
     let too_deep = s.walk();
     s.flush();
     if s.unclosed_comment {
-        // It hides the rest of the file; the grammar, which sees no comment there, would
-        // search the rest for `*/` again at every line it tried to recover at.
+        // It hides the rest of the file from the nesting count, while the grammar, which
+        // sees no comment there, would parse every bracket in it.
         s.diagnostics
             .extend(super::errors::block_comment_unclosed(text, source));
     }
@@ -265,9 +272,7 @@ impl Scanner<'_> {
             Edit::Text(_) | Edit::Keep => self.kept.push((run.start, run.end)),
         }
     }
-}
 
-impl Scanner<'_> {
     /// Adds `d`, or, when the diagnostic before it is a look-alike with the same fix on the
     /// same line (the two quotes around a name), a label to that one: one mistake, one
     /// diagnostic.
@@ -349,167 +354,6 @@ fn superscript_ascii(c: char) -> char {
         Class::Superscript(a) => a,
         _ => ' ',
     }
-}
-
-/// `U+FF11 U+FF12`, at most four of them.
-fn code_points(run: &[char]) -> String {
-    let mut s: Vec<String> = run.iter().take(4).map(|&c| chars::code_point(c)).collect();
-    if run.len() > 4 {
-        s.push(format!("and {} more", run.len() - 4));
-    }
-    s.join(" ")
-}
-
-/// The run as shown in a message: at most 16 characters.
-fn shown(run: &[char]) -> String {
-    let mut s: String = run.iter().take(16).collect();
-    if run.len() > 16 {
-        s.push('…');
-    }
-    s
-}
-
-fn too_deep_at(span: Span) -> Diagnostic {
-    Diagnostic::error(
-        "E0105",
-        format!("brackets are nested more than {MAX_NESTING} deep"),
-    )
-    .primary(
-        span,
-        format!("this bracket opens level {}", MAX_NESTING + 1),
-    )
-    .help(format!(
-        "drivec reads at most {MAX_NESTING} levels of `(`, `[` and `{{` together; name inner \
-         parts with `const` declarations, or remove brackets that group nothing"
-    ))
-}
-
-fn control(span: Span, run: &[char]) -> Diagnostic {
-    let first = run[0];
-    let what = format!(
-        "{} {}",
-        chars::code_point(first),
-        chars::control_name(first)
-    );
-    let message = if run.len() == 1 {
-        format!("a control character, {what}, in the source")
-    } else {
-        format!(
-            "{} control characters in the source, the first {what}",
-            run.len()
-        )
-    };
-    Diagnostic::error("E0106", message)
-        .primary(span, code_points(run))
-        .help(
-            "delete it; control characters may appear only in comments (the file may be \
-             damaged, or hold text pasted from a terminal)",
-        )
-}
-
-fn escape_sequence(span: Span, tail: &str) -> Diagnostic {
-    Diagnostic::error(
-        "E0106",
-        format!("a terminal escape sequence, U+001B ESCAPE then `{tail}`, in the source"),
-    )
-    .primary(span, "U+001B and what follows it")
-    .help(
-        "delete it: it is a terminal's colour or cursor code, pasted along with copied text; \
-         control characters may appear only in comments",
-    )
-}
-
-fn bidi(span: Span, c: char) -> Diagnostic {
-    Diagnostic::error(
-        "E0106",
-        format!(
-            "a bidirectional-text control, {} {}, in the source",
-            chars::code_point(c),
-            chars::control_name(c)
-        ),
-    )
-    .primary(span, "invisible, reorders the text around it")
-    .help("delete it: it makes the text display in another order than drivec reads it")
-}
-
-fn look_alike(span: Span, l: &LookAlike, run: &[char]) -> Diagnostic {
-    let invisible = l.is_invisible();
-    let what = format!("{} {}", chars::code_point(l.c), l.name);
-    let message = if invisible {
-        format!("{what} looks like {}", l.looks_like)
-    } else {
-        format!("`{}` ({what}) looks like {}", shown(run), l.looks_like)
-    };
-    let label = if run.len() == 1 {
-        what
-    } else {
-        format!("{} times {what}", run.len())
-    };
-    Diagnostic::error("E0107", message)
-        .primary(span, label)
-        .help(l.help)
-}
-
-fn full_width(span: Span, run: &[char], ascii: &str) -> Diagnostic {
-    Diagnostic::error(
-        "E0107",
-        format!(
-            "`{}` ({}) is the full-width form of `{ascii}`",
-            shown(run),
-            code_points(run)
-        ),
-    )
-    .primary(span, "full-width characters")
-    .help(format!(
-        "write `{ascii}` in plain (half-width) characters; an input method may be set to \
-         full width"
-    ))
-}
-
-fn superscript(span: Span, run: &[char], exp: &str) -> Diagnostic {
-    Diagnostic::error(
-        "E0107",
-        format!(
-            "`{}` ({}) is a superscript exponent",
-            shown(run),
-            code_points(run)
-        ),
-    )
-    .primary(span, format!("write `{exp}`"))
-    .help(format!(
-        "exponents are written with `^`: `{exp}`, as in `kg*m^2`"
-    ))
-}
-
-fn latin_look_alike(span: Span, c: char, latin: char) -> Diagnostic {
-    Diagnostic::error(
-        "E0107",
-        format!(
-            "`{c}` ({}) is a Cyrillic or Greek letter that looks like the Latin `{latin}`",
-            chars::code_point(c)
-        ),
-    )
-    .primary(span, format!("not the Latin `{latin}`"))
-    .help(format!(
-        "retype it as the Latin letter `{latin}`: names are written in ASCII letters, digits \
-         and `_`"
-    ))
-}
-
-fn foreign(span: Span, run: &[char]) -> Diagnostic {
-    Diagnostic::error(
-        "E0108",
-        format!(
-            "`{}` ({}) is not part of the .drive syntax",
-            shown(run),
-            code_points(run)
-        ),
-    )
-    .primary(span, "not read outside comments")
-    .help(
-        "names, numbers and operators are ASCII (`beta`, not `β`); units may use `µ`, `Ω` and \
-         `°`; anything else belongs in a comment (`// ...`)",
-    )
 }
 
 #[cfg(test)]
