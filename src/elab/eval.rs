@@ -149,7 +149,7 @@ impl<'a> Elab<'a> {
             return None;
         };
         let q = Q::plain(value * scale, dim);
-        self.finite(q, Op::Conversion, e.span, &[value])
+        self.finite(q, Op::Conversion, e.span, &[value, scale])
     }
 
     fn eval_name(&mut self, path: &'a ast::Path, module: usize) -> Option<Q> {

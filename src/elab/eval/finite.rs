@@ -32,7 +32,7 @@ impl Op<'_> {
             Op::Product => "the product".into(),
             Op::Quotient => "the quotient".into(),
             Op::Power => "the power".into(),
-            Op::Conversion => "the number in SI units".into(),
+            Op::Conversion => "the value in SI units".into(),
             Op::Function(f) => format!("`{f}`"),
         }
     }
@@ -49,7 +49,8 @@ impl Op<'_> {
 
 impl Elab<'_> {
     /// `q` if it and its derivatives are representable; otherwise the error, at `span`.
-    /// `operands` are the values the operation took, in SI.
+    /// `operands` are the values the operation took, in SI (for a conversion: the number as
+    /// written and its unit's scale).
     pub(super) fn finite(&mut self, q: Q, op: Op, span: Span, operands: &[f64]) -> Option<Q> {
         let lost = q.v == 0.0 && op.zero_is_lost() && operands.iter().all(|&x| x != 0.0);
         let d = if q.v.is_nan() {
@@ -69,10 +70,12 @@ impl Elab<'_> {
     }
 }
 
-fn operand_note(operands: &[f64]) -> String {
+fn operand_note(op: Op, operands: &[f64]) -> String {
     let shown: Vec<String> = operands.iter().map(|&x| number(x)).collect();
-    match shown.len() {
-        1 => format!("from {} (in SI units)", shown[0]),
+    match (op, &shown[..]) {
+        (Op::Conversion, [value, scale]) => {
+            format!("{value} times {scale}, the unit's factor to SI")
+        }
         _ => format!("from {} (in SI units)", shown.join(" and ")),
     }
 }
@@ -89,7 +92,7 @@ fn number(x: f64) -> String {
 fn overflow(op: Op, span: Span, operands: &[f64]) -> Diagnostic {
     Diagnostic::error("E0306", format!("{} overflows", op.noun()))
         .primary(span, "beyond 1.8e308, the largest 64-bit float")
-        .note(operand_note(operands))
+        .note(operand_note(op, operands))
         .help("no quantity of a drive is this large: check the exponents and the units")
 }
 
@@ -99,7 +102,7 @@ fn underflow(op: Op, span: Span, operands: &[f64]) -> Diagnostic {
             span,
             "nonzero, but below 2.2e-308, the smallest normal 64-bit float",
         )
-        .note(operand_note(operands))
+        .note(operand_note(op, operands))
         .help(
             "no quantity of a drive is this small: check the exponents and the units, or write \
              `0` if zero is meant",
@@ -113,7 +116,7 @@ fn no_real_value(op: Op, span: Span, operands: &[f64]) -> Diagnostic {
     };
     Diagnostic::error("E0306", format!("{} has no real value", op.noun()))
         .primary(span, "not a number")
-        .note(operand_note(operands))
+        .note(operand_note(op, operands))
         .help(help)
 }
 
