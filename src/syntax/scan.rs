@@ -21,9 +21,10 @@ use report::{
 };
 use std::borrow::Cow;
 
-/// The deepest nesting of `(`, `[` and `{` (together) that a file may have.
-/// The shipped examples nest 4 deep at most; at 32 the whole front end stays well inside a
-/// 256 KiB stack (a nested call costs about 2.4 KiB of it, mostly in the parser).
+/// The deepest nesting of `(`, `[` and `{` (together) that a file may have. The shipped
+/// examples nest 4 deep at most. Measured, a check of 30 nested calls (at the limit inside a
+/// block of the drive) needs about 115 KiB of stack, most of it the parser's, so it keeps a
+/// margin in the 256 KiB of the small-stack test; at 64 it needed 225 KiB.
 pub const MAX_NESTING: usize = 32;
 
 pub(super) struct Scan<'a> {
