@@ -39,19 +39,65 @@ could not read.",
         "A `{`, `(` or `[` is never closed before the end of the file.
 
 The error points at the opening bracket that is still open. Often a `}` is missing at the end
-of an element a few lines above, or one is doubled inside it.",
+of an element a few lines above, or one is doubled inside it. A `/*` comment that is never
+closed is reported so too: it hides the rest of the file, so it is the only error reported.",
     ),
     c(
         "E0103",
         "number out of range",
-        "A number does not fit a 64-bit float: above about 1.8e308, or so small (below about 1e-308) that it would silently become zero.
-Check the exponent: `2.1e5`, not `2.1e500`.",
+        "A number does not fit a 64-bit float: above about 1.8e308, or so small (below about 2.2e-308,
+the smallest normal float) that it would lose its digits or silently become zero. Check the
+exponent: `2.1e5`, not `2.1e500`. An index such as `s1[2]` beyond 64 bits is out of range too.",
     ),
     c(
         "E0104",
         "not UTF-8",
         "The file is not valid UTF-8 text. drivec reads .drive files as UTF-8 (units such as `µm`
 and `Ω` need it); the error points at the first byte that is not. Save the file as UTF-8.",
+    ),
+    c(
+        "E0105",
+        "brackets nested too deeply",
+        "`(`, `[` and `{` together nest at most 32 deep; the error points at the bracket that opens
+the 33rd level. A real file nests a few levels (a property inside a block inside the drive is
+two; the shipped examples reach four). Deeper nesting is generated or hostile text, and drivec refuses it before parsing, so that
+no input can exhaust the parser's stack. Name inner parts with `const` declarations:
+    const r = sqrt(J / m)
+    const k = G * pi * (2 * r)^4 / 32 / l",
+    ),
+    c(
+        "E0106",
+        "control character",
+        "The source holds a control character (U+0000 to U+001F other than tab and line ends,
+U+007F, U+0080 to U+009F) outside a comment, a terminal escape sequence such as `\\u{1b}[31m`,
+or, anywhere, a bidirectional-text control (U+202A to U+202E, U+2066 to U+2069, U+200E,
+U+200F, U+061C), which makes the text display in another order than it is read. Delete it.
+Diagnostics show such characters escaped (`\\u{1b}`), never raw.",
+    ),
+    c(
+        "E0107",
+        "look-alike character",
+        "A character looks like one the language uses but is another: the Ohm sign U+2126 for
+the Omega U+03A9 of `kΩ`, the Greek mu U+03BC for the micro sign U+00B5 of `µm`, a no-break or
+thin space for a space, `×` or `·` for `*`, a dash or the minus sign U+2212 for `-` or `--`,
+smart quotes, `²` for `^2`, full-width forms (`＝`, `１２`), a Cyrillic or Greek letter that
+looks Latin. The message names the character by its code point and says what to write.
+Editors and word processors insert most of these on their own; retype the character.",
+    ),
+    c(
+        "E0108",
+        "character outside the syntax",
+        "Names, numbers and operators are ASCII; units may also use `µ`, `Ω` and `°`. Any other
+character (`β`, `→`, letters of other scripts) is read only in comments. Write names in ASCII
+(`beta`), or move the text into a comment (`// ...`).",
+    ),
+    c(
+        "E0109",
+        "too many errors",
+        "drivec shows at most 100 diagnostics of a run, errors before warnings, each in source
+order, and then this one, which says how many more there are and where the first of them is.
+Past 50 syntax errors in one file, the parser stops reporting them one by one (most are
+follow-ons of the first). Fix the errors shown and check again.",
     ),
     c(
         "E0201",
@@ -169,8 +215,26 @@ is fine, `(2 m)^0.5` is not). `sin`, `cos`, `tan` take angles or plain numbers; 
     c(
         "E0306",
         "not a finite number",
-        "An expression has no finite value: a division by zero, the
-square root or logarithm of a negative number, an overflow.",
+        "An expression has no finite value: a division by zero, the square root or logarithm of
+a negative number, a fractional power of a negative number, or an operation whose result
+overflows (beyond about 1.8e308): `1e308 kg*m^2 * 10`, `exp(1000)`, `1e308 km` in m. The
+message names the operation. Its derivative with respect to a design variable must be finite
+too (`sqrt(x)` at x = 0 is infinitely steep).",
+    ),
+    c(
+        "E0307",
+        "underflow",
+        "An operation on nonzero values gives a result below the smallest normal 64-bit float
+(about 2.2e-308), which would lose its digits or become zero: `1e-200 m * 1e-200`,
+`exp(-1000)`, `1e-300 nm` in m. No quantity of a drive is that small; check the exponents and
+the units, or write `0` if zero is meant.",
+    ),
+    c(
+        "E0308",
+        "exponent out of range",
+        "The exponents of kg, m, s, A and rad in a unit or in a value's dimension lie between -64
+and 64: `s^65` is refused, and so is `(1 m)^40 * (1 m)^40`. Real units need exponents up to
+about 4.",
     ),
     c(
         "E0401",

@@ -1,12 +1,22 @@
 //! Expressions to quantities: SI value, dimension and the exact derivatives with respect to
 //! the design variables (forward mode: every operation applies its chain rule).
 
+mod finite;
+mod order;
+mod unknown;
+
+#[cfg(test)]
+mod deep_tests;
+
 use super::scope::Kind;
 use super::Elab;
 use crate::diag::Diagnostic;
+use crate::source::Span;
 use crate::suggest;
 use crate::syntax::ast::{self, BinOp, ExprKind, UnOp};
 use crate::units::{self, Dim};
+use finite::Op;
+use order::Node;
 
 /// A value in SI units with its dimension and d value / d design variable (sorted by id).
 #[derive(Clone, Debug, PartialEq)]
@@ -76,54 +86,18 @@ pub(crate) const OUTPUT_FUNCTIONS: &[&str] = &[
 
 impl<'a> Elab<'a> {
     /// Evaluates an expression in the scope of `module`. `None`: an error was reported.
+    /// Every value it gives is finite, and zero or a normal float (see `finite.rs`).
     pub(crate) fn eval(&mut self, e: &'a ast::Expr, module: usize) -> Option<Q> {
         match &e.kind {
-            ExprKind::Number { value, unit, .. } => {
-                let Some(u) = unit else {
-                    return Some(Q::plain(*value, Dim::NONE));
-                };
-                let mut scale = 1.0;
-                let mut dim = Dim::NONE;
-                let mut ok = true;
-                for f in &u.factors {
-                    match units::lookup(&f.name) {
-                        Some(def) => {
-                            scale *= def.scale.powi(f.exponent);
-                            dim = dim.times(def.dim.powi(f.exponent));
-                        }
-                        None => {
-                            ok = false;
-                            self.unknown_unit(f);
-                        }
-                    }
-                }
-                ok.then(|| Q::plain(value * scale, dim))
-            }
+            ExprKind::Number { value, unit, .. } => self.number(*value, unit.as_ref(), e),
             ExprKind::Name(path) => self.eval_name(path, module),
             ExprKind::Paren(inner) => self.eval(inner, module),
-            ExprKind::Unary(op, x) => {
-                let q = self.eval(x, module)?;
-                Some(match op {
-                    UnOp::Plus => q,
-                    UnOp::Neg => Q {
-                        v: -q.v,
-                        dim: q.dim,
-                        grad: q.scaled(-1.0),
-                    },
-                })
+            ExprKind::Unary { ops, operand } => {
+                let q = self.eval(operand, module)?;
+                Some(prefixed(ops, q))
             }
-            ExprKind::Binary(op, a, b) => {
-                let qa = self.eval(a, module);
-                let qb = if *op == BinOp::Pow {
-                    None
-                } else {
-                    self.eval(b, module)
-                };
-                match op {
-                    BinOp::Pow => self.power(qa?, b, module, e),
-                    _ => self.binary(*op, qa?, qb?, e, a, b),
-                }
-            }
+            ExprKind::Chain { first, rest } => self.chain(first, rest, module),
+            ExprKind::Power { base, exponents } => self.power_chain(base, exponents, module),
             ExprKind::Call { func, args } => self.call(func, args, module, e),
             ExprKind::Tuple(items) if items.is_empty() => None,
             ExprKind::Tuple(_) | ExprKind::List(_) | ExprKind::Range(..) | ExprKind::At { .. } => {
@@ -137,48 +111,45 @@ impl<'a> Elab<'a> {
         }
     }
 
-    fn unknown_unit(&mut self, f: &ast::UnitFactor) {
-        let names = units::suggestion_names();
-        // `Nm` is `N*m`: a product of two units written without its `*`.
-        let split = (1..f.name.len())
-            .filter(|&i| f.name.is_char_boundary(i))
-            .find(|&i| {
-                units::lookup(&f.name[..i]).is_some() && units::lookup(&f.name[i..]).is_some()
-            })
-            .map(|i| format!("{}*{}", &f.name[..i], &f.name[i..]));
-        let lower = f.name.to_lowercase();
-        let recased = names.iter().find(|n| n.to_lowercase() == lower).map(|_| ());
-        let closest = suggest::closest(&f.name, names.iter().map(String::as_str));
-        let hint = match recased {
-            Some(()) => closest,
-            None => split.or(closest),
+    /// A literal in SI: its value times the scale of its unit.
+    fn number(&mut self, value: f64, unit: Option<&ast::Unit>, e: &ast::Expr) -> Option<Q> {
+        if !(value.is_normal() || value == 0.0) {
+            // Too large or too small for a float: reported as such by the parser.
+            self.silent_failures += 1;
+            return None;
+        }
+        let Some(u) = unit else {
+            return Some(Q::plain(value, Dim::NONE));
         };
-        let is_name = self.scopes[0].contains_key(&f.name) || f.name == "pi";
-        let help = if is_name {
-            format!(
-                "a name after a number is read as a unit; to multiply, write `* {}`",
-                f.name
-            )
-        } else if let Some(h) = &hint {
-            format!("write `{h}`; units are case-sensitive (`mH`, `kN`, `MPa`)")
-        } else {
-            "units: m g t s min h A rad deg rev rpm Hz N J W VA Pa V ohm H %, with prefixes \
-             G M k c m u n (`drivec explain E0302` lists them)"
-                .to_string()
+        let mut scale = 1.0;
+        let mut dim = Some(Dim::NONE);
+        let mut ok = true;
+        for f in &u.factors {
+            if f.exponent.abs() > units::MAX_EXPONENT {
+                self.err(finite::unit_exponent_out_of_range(f));
+                ok = false;
+                continue;
+            }
+            match units::lookup(&f.name) {
+                Some(def) => {
+                    scale *= def.scale.powi(f.exponent);
+                    dim = dim.and_then(|d| d.checked_times(def.dim.checked_powi(f.exponent)?));
+                }
+                None => {
+                    ok = false;
+                    self.unknown_unit(f);
+                }
+            }
+        }
+        if !ok {
+            return None;
+        }
+        let Some(dim) = dim else {
+            self.err(finite::dimension_out_of_range(u.span, "this unit"));
+            return None;
         };
-        self.err(
-            Diagnostic::error(
-                "E0302",
-                format!(
-                    "unknown unit `{}`{}",
-                    f.name,
-                    hint.as_ref()
-                        .map_or(String::new(), |h| format!("; did you mean `{h}`?"))
-                ),
-            )
-            .primary(f.span, "not a unit")
-            .help(help),
-        );
+        let q = Q::plain(value * scale, dim);
+        self.finite(q, Op::Conversion, e.span, &[value, scale])
     }
 
     fn eval_name(&mut self, path: &'a ast::Path, module: usize) -> Option<Q> {
@@ -191,37 +162,20 @@ impl<'a> Elab<'a> {
                 self.silent_failures += 1;
                 return None;
             }
-            let candidates: Vec<&str> = self.scopes[module]
-                .iter()
-                .filter(|(_, s)| matches!(s.kind, Kind::Const | Kind::Design))
-                .map(|(k, _)| k.as_str())
-                .collect();
-            let hint = suggest::closest(&text, candidates.iter().copied());
-            let help = match &hint {
-                Some(h) => format!("write `{h}`, or declare `const {text} = ...`"),
-                None if units::lookup(&text).is_some() => {
-                    format!("`{text}` is a unit: a unit follows a number, as in `1 {text}`")
-                }
-                None => format!("declare it: `const {text} = ...` or `design {text} = ... in ...`"),
-            };
-            self.err(
-                Diagnostic::error(
-                    "E0201",
-                    format!(
-                        "unknown name `{text}`{}",
-                        hint.as_ref()
-                            .map_or(String::new(), |h| format!("; did you mean `{h}`?"))
-                    ),
-                )
-                .primary(path.span, "not declared")
-                .help(help),
-            );
+            self.unknown_name(path, module);
             return None;
         };
         self.used.insert((sym.module, sym.name.name.clone()));
         match sym.kind {
             Kind::Const => self.const_value(sym),
-            Kind::Design => self.design_value(sym.name),
+            Kind::Design => {
+                if let Some(&i) = self.design_ids.get(&sym.name.name) {
+                    if !self.designs[i].done && !self.designs[i].evaluating {
+                        self.evaluate_in_order(Node::Design(i));
+                    }
+                }
+                self.design_value(sym.name)
+            }
             other => {
                 self.err(
                     Diagnostic::error(
@@ -240,6 +194,10 @@ impl<'a> Elab<'a> {
     fn const_value(&mut self, sym: super::scope::Sym<'a>) -> Option<Q> {
         let key = (sym.module, sym.name.name.clone());
         if let Some(v) = self.consts.get(&key) {
+            if v.is_none() {
+                // Its error is reported at its declaration.
+                self.silent_failures += 1;
+            }
             return v.clone();
         }
         if self.in_progress.contains(&key) {
@@ -265,121 +223,171 @@ impl<'a> Elab<'a> {
             self.consts.insert(key, None);
             return None;
         }
-        let ast::EntryKind::Const { value, .. } = &sym.entry.kind else {
-            return None;
-        };
-        self.in_progress.push(key.clone());
-        let v = self.eval(value, sym.module);
-        self.in_progress.pop();
-        self.consts.entry(key).or_insert(v).clone()
+        self.evaluate_in_order(Node::Const(sym));
+        self.consts.get(&key).cloned().flatten()
     }
 
-    fn binary(
+    /// `first op rest[0] op rest[1] ...`, left to right. Every operand is evaluated, so that
+    /// each reports its own errors.
+    fn chain(
         &mut self,
-        op: BinOp,
-        a: Q,
-        b: Q,
-        e: &ast::Expr,
-        ea: &ast::Expr,
-        eb: &ast::Expr,
+        first: &'a ast::Expr,
+        rest: &'a [(BinOp, ast::Expr)],
+        module: usize,
     ) -> Option<Q> {
-        Some(match op {
-            BinOp::Add | BinOp::Sub => {
-                if a.dim != b.dim {
-                    let verb = if op == BinOp::Add { "add" } else { "subtract" };
-                    self.err(
-                        Diagnostic::error(
-                            "E0303",
-                            format!(
-                                "cannot {verb} {} and {}",
-                                a.dim.describe(),
-                                b.dim.describe()
-                            ),
-                        )
-                        .primary(e.span, "the two sides have different dimensions")
-                        .secondary(ea.span, a.dim.unit_text())
-                        .secondary(eb.span, b.dim.unit_text())
-                        .help("both sides of `+` and `-` need the same dimension"),
-                    );
-                    return None;
-                }
-                let s = if op == BinOp::Add { 1.0 } else { -1.0 };
-                Q {
-                    v: a.v + s * b.v,
-                    dim: a.dim,
-                    grad: a.combine(1.0, &b, s),
-                }
-            }
-            BinOp::Mul => Q {
-                v: a.v * b.v,
-                dim: a.dim.times(b.dim),
-                grad: a.combine(b.v, &b, a.v),
-            },
-            BinOp::Div => {
-                if b.v == 0.0 {
-                    self.err(
-                        Diagnostic::error("E0306", "division by zero")
-                            .primary(eb.span, "this is zero")
-                            .help("check the divisor"),
-                    );
-                    return None;
-                }
-                Q {
-                    v: a.v / b.v,
-                    dim: a.dim.per(b.dim),
-                    grad: a.combine(1.0 / b.v, &b, -a.v / (b.v * b.v)),
-                }
-            }
-            BinOp::Pow => return None,
+        let mut acc = self.eval(first, module);
+        let mut left = first.span;
+        for (op, e) in rest {
+            let right = self.eval(e, module);
+            let whole = left.to(e.span);
+            acc = match (acc, right) {
+                (Some(a), Some(b)) => self.binary(*op, a, b, [whole, left, e.span]),
+                _ => None,
+            };
+            left = whole;
+        }
+        acc
+    }
+
+    /// `a op b`; `spans` are those of the whole, of `a` and of `b`.
+    fn binary(&mut self, op: BinOp, a: Q, b: Q, spans: [Span; 3]) -> Option<Q> {
+        let operands = [a.v, b.v];
+        let (q, what) = match op {
+            BinOp::Add | BinOp::Sub => self.sum(op, a, b, spans)?,
+            BinOp::Mul => (self.product(a, b, spans[0])?, Op::Product),
+            BinOp::Div => (self.quotient(a, b, spans)?, Op::Quotient),
+        };
+        self.finite(q, what, spans[0], &operands)
+    }
+
+    fn sum(&mut self, op: BinOp, a: Q, b: Q, spans: [Span; 3]) -> Option<(Q, Op<'static>)> {
+        if a.dim != b.dim {
+            self.err(incompatible(op, &a, &b, spans));
+            return None;
+        }
+        let (s, what) = if op == BinOp::Add {
+            (1.0, Op::Sum)
+        } else {
+            (-1.0, Op::Difference)
+        };
+        let q = Q {
+            v: a.v + s * b.v,
+            dim: a.dim,
+            grad: a.combine(1.0, &b, s),
+        };
+        Some((q, what))
+    }
+
+    fn product(&mut self, a: Q, b: Q, whole: Span) -> Option<Q> {
+        let Some(dim) = a.dim.checked_times(b.dim) else {
+            self.err(finite::dimension_out_of_range(whole, "this product"));
+            return None;
+        };
+        Some(Q {
+            v: a.v * b.v,
+            dim,
+            grad: a.combine(b.v, &b, a.v),
         })
     }
 
-    fn power(&mut self, base: Q, exp: &'a ast::Expr, module: usize, e: &ast::Expr) -> Option<Q> {
-        let x = self.eval(exp, module)?;
+    fn quotient(&mut self, a: Q, b: Q, spans: [Span; 3]) -> Option<Q> {
+        if b.v == 0.0 {
+            self.err(
+                Diagnostic::error("E0306", "division by zero")
+                    .primary(spans[2], "this is zero")
+                    .help("check the divisor"),
+            );
+            return None;
+        }
+        let Some(dim) = a.dim.checked_per(b.dim) else {
+            self.err(finite::dimension_out_of_range(spans[0], "this quotient"));
+            return None;
+        };
+        Some(Q {
+            v: a.v / b.v,
+            dim,
+            grad: a.combine(1.0 / b.v, &b, -a.v / (b.v * b.v)),
+        })
+    }
+
+    /// `base ^ (e1 ^ (e2 ^ ...))`, folded from the right without recursion.
+    fn power_chain(
+        &mut self,
+        base: &'a ast::Expr,
+        exponents: &'a [ast::Exponent],
+        module: usize,
+    ) -> Option<Q> {
+        let end = exponents.last().map_or(base.span, |x| x.value.span);
+        // The exponent of the operand being folded: its value (or its error) and its span.
+        let mut right: Option<(Option<Q>, Span)> = None;
+        for x in exponents.iter().rev() {
+            let value = self.eval(&x.value, module);
+            let raised = match right {
+                None => value,
+                Some((exp, exp_span)) => match (value, exp) {
+                    (Some(b), Some(n)) => self.power(b, n, exp_span, x.value.span.to(end)),
+                    _ => None,
+                },
+            };
+            let from = x.ops.first().map_or(x.value.span, |&(_, s)| s);
+            right = Some((raised.map(|q| prefixed(&x.ops, q)), from.to(end)));
+        }
+        let (exp, exp_span) = right?;
+        let b = self.eval(base, module)?;
+        self.power(b, exp?, exp_span, base.span.to(end))
+    }
+
+    /// `base ^ x`: `x` a plain constant, and the result's dimension whole powers of units.
+    fn power(&mut self, base: Q, x: Q, exp_span: Span, whole: Span) -> Option<Q> {
         if !x.dim.is_none() || !x.grad.is_empty() {
             self.err(
                 Diagnostic::error("E0304", "an exponent must be a plain constant number")
-                    .primary(exp.span, format!("found {}", x.dim.describe()))
+                    .primary(exp_span, format!("found {}", x.dim.describe()))
                     .help("write the exponent as a number, such as `^2`"),
             );
             return None;
         }
         let n = x.v;
-        let whole = |e: i8| (f64::from(e) * n).fract() == 0.0;
-        let dim = if base.dim.is_none() {
-            Dim::NONE
-        } else if n.abs() <= 64.0 && base.dim.0.iter().all(|&e| whole(e)) {
-            Dim(base.dim.0.map(|e| (f64::from(e) * n) as i8))
-        } else {
-            self.err(
-                Diagnostic::error(
-                    "E0304",
-                    format!("{} cannot be raised to the power {n}", base.dim.describe()),
-                )
-                .primary(e.span, "the result would have no unit")
-                .help("only plain numbers take any power; a quantity takes powers that leave whole powers of its units"),
-            );
-            return None;
-        };
-        let v = base.v.powf(n);
-        if !v.is_finite() {
-            self.err(
-                Diagnostic::error("E0306", "this power is not a finite number")
-                    .primary(e.span, format!("{} ^ {}", base.v, n))
-                    .help("check the base and the exponent"),
-            );
-            return None;
-        }
+        let dim = self.power_dim(base.dim, n, whole)?;
         let d = if n == 0.0 {
             0.0
         } else {
             n * base.v.powf(n - 1.0)
         };
-        Some(Q {
-            v,
+        let q = Q {
+            v: base.v.powf(n),
             dim,
             grad: base.scaled(d),
-        })
+        };
+        self.finite(q, Op::Power, whole, &[base.v, n])
+    }
+
+    /// The dimension of a quantity of dimension `dim` to the power `n`: whole powers of its
+    /// units, within the exponents' range.
+    fn power_dim(&mut self, dim: Dim, n: f64, whole: Span) -> Option<Dim> {
+        if dim.is_none() {
+            return Some(Dim::NONE);
+        }
+        let exponents = dim.0.map(|e| f64::from(e) * n);
+        if exponents.iter().any(|e| e.fract() != 0.0) {
+            self.err(
+                Diagnostic::error(
+                    "E0304",
+                    format!("{} cannot be raised to the power {n}", dim.describe()),
+                )
+                .primary(whole, "the result would have no unit")
+                .help("only plain numbers take any power; a quantity takes powers that leave whole powers of its units"),
+            );
+            return None;
+        }
+        if exponents
+            .iter()
+            .any(|e| e.abs() > f64::from(units::MAX_EXPONENT))
+        {
+            self.err(finite::dimension_out_of_range(whole, "this power"));
+            return None;
+        }
+        Some(Dim(exponents.map(|e| e as i8)))
     }
 
     fn call(
@@ -526,20 +534,44 @@ impl<'a> Elab<'a> {
                 return Some(if first { x.clone() } else { y.clone() });
             }
         };
-        if !v.is_finite() {
-            self.err(
-                Diagnostic::error("E0306", format!("`{name}` gives no finite number here"))
-                    .primary(e.span, "not finite")
-                    .help("check the argument"),
-            );
-            return None;
-        }
-        Some(Q {
+        let q = Q {
             v,
             dim,
             grad: x.scaled(d),
-        })
+        };
+        self.finite(q, Op::Function(name), e.span, &[x.v])
     }
+}
+
+/// `q` under the prefix operators `ops` (outermost first).
+fn prefixed(ops: &[(UnOp, Span)], q: Q) -> Q {
+    let negations = ops.iter().filter(|(op, _)| *op == UnOp::Neg).count();
+    if negations % 2 == 0 {
+        q
+    } else {
+        Q {
+            v: -q.v,
+            dim: q.dim,
+            grad: q.scaled(-1.0),
+        }
+    }
+}
+
+/// `+` or `-` of two dimensions; `spans` are those of the whole, of `a` and of `b`.
+fn incompatible(op: BinOp, a: &Q, b: &Q, spans: [Span; 3]) -> Diagnostic {
+    let verb = if op == BinOp::Add { "add" } else { "subtract" };
+    Diagnostic::error(
+        "E0303",
+        format!(
+            "cannot {verb} {} and {}",
+            a.dim.describe(),
+            b.dim.describe()
+        ),
+    )
+    .primary(spans[0], "the two sides have different dimensions")
+    .secondary(spans[1], a.dim.unit_text())
+    .secondary(spans[2], b.dim.unit_text())
+    .help("both sides of `+` and `-` need the same dimension")
 }
 
 /// How a non-number value reads in a message.

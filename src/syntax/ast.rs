@@ -54,11 +54,12 @@ pub enum EntryKind {
         name: Ident,
         value: Expr,
     },
+    /// Boxed: the three values would make every entry (most are properties) twice as large.
     Design {
         name: Ident,
-        nominal: Expr,
-        lower: Expr,
-        upper: Expr,
+        nominal: Box<Expr>,
+        lower: Box<Expr>,
+        upper: Box<Expr>,
     },
     /// `key = value`
     Property {
@@ -128,7 +129,6 @@ pub enum BinOp {
     Sub,
     Mul,
     Div,
-    Pow,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -143,6 +143,9 @@ pub struct Expr {
     pub span: Span,
 }
 
+/// Operators are kept flat: a chain of one precedence level is one node holding a list, so
+/// no walk of the tree (evaluation, `Drop`, `Clone`, `PartialEq`, `Debug`) recurses once per
+/// term, and the tree is only as deep as the brackets of the source (which the parser bounds).
 #[derive(Clone, Debug, PartialEq)]
 pub enum ExprKind {
     /// A number with its unit as written (`2.1e5 N*m/rad`).
@@ -156,8 +159,23 @@ pub enum ExprKind {
         func: Ident,
         args: Vec<Arg>,
     },
-    Unary(UnOp, Box<Expr>),
-    Binary(BinOp, Box<Expr>, Box<Expr>),
+    /// `-x`, `- +x`: prefix operators on one operand, outermost first.
+    Unary {
+        ops: Vec<(UnOp, Span)>,
+        operand: Box<Expr>,
+    },
+    /// `a + b - c` or `a * b / c`: left-associative operators of one precedence level,
+    /// `((first op1 rest[0]) op2 rest[1]) ...`. Never mixes the two levels.
+    Chain {
+        first: Box<Expr>,
+        rest: Vec<(BinOp, Expr)>,
+    },
+    /// `a ^ b ^ -c`: right-associative, `base ^ (e1 ^ (e2 ^ ...))`, each exponent with the
+    /// prefix operators written before it (`-c` above: `^` binds tighter than the `-`).
+    Power {
+        base: Box<Expr>,
+        exponents: Vec<Exponent>,
+    },
     Paren(Box<Expr>),
     Tuple(Vec<Expr>),
     List(Vec<Expr>),
@@ -169,6 +187,13 @@ pub enum ExprKind {
         time: Box<Expr>,
         duration: Option<Box<Expr>>,
     },
+}
+
+/// One exponent of a [`ExprKind::Power`] chain: `ops` apply to `value ^ (the rest)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Exponent {
+    pub ops: Vec<(UnOp, Span)>,
+    pub value: Expr,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -190,4 +215,15 @@ pub struct UnitFactor {
     /// The exponent, negative for factors after `/`.
     pub exponent: i32,
     pub span: Span,
+}
+
+#[cfg(test)]
+mod tests {
+    /// An entry is allocated for every element and every property of a file: 272 bytes on a
+    /// 64-bit target, where unboxed `design` values made it 344.
+    #[cfg(target_pointer_width = "64")]
+    #[test]
+    fn an_entry_stays_small() {
+        assert!(std::mem::size_of::<super::Entry>() <= 272);
+    }
 }

@@ -223,7 +223,7 @@ fn closer_of(open: u8) -> (char, &'static str) {
 }
 
 /// `/*` without its `*/`.
-fn block_comment_unclosed(text: &str, source: SourceId) -> Option<Diagnostic> {
+pub(super) fn block_comment_unclosed(text: &str, source: SourceId) -> Option<Diagnostic> {
     let mut depth = 0usize;
     let mut first_open = None;
     let b = text.as_bytes();
@@ -404,6 +404,7 @@ pub(super) fn unexpected_after(text: &str, source: SourceId, pos: usize) -> Diag
 
 pub(super) fn bad_number(span: Span, text: &str) -> Diagnostic {
     let small = text.contains("e-") || text.contains("E-");
+    let text = crate::suggest::clip(text);
     Diagnostic::error(
         "E0103",
         format!(
@@ -414,10 +415,35 @@ pub(super) fn bad_number(span: Span, text: &str) -> Diagnostic {
     .primary(
         span,
         if small {
-            "rounds to zero"
+            "below the smallest normal 64-bit float, about 2.2e-308"
         } else {
             "not a finite number"
         },
     )
-    .help("numbers must fit a 64-bit float (about 1e-308 to 1.8e308); check the exponent")
+    .help("numbers must fit a 64-bit float (about 2.2e-308 to 1.8e308); check the exponent")
+}
+
+pub(super) fn bad_index(span: Span, text: &str) -> Diagnostic {
+    let text = crate::suggest::clip(text);
+    Diagnostic::error("E0103", format!("the index `{text}` is too large"))
+        .primary(span, "not an index of any node")
+        .help("interior nodes and planets are numbered from 1: `s1[2]`, `p1.planet[1]`")
+}
+
+/// Syntax errors past the limit: said once, where the first unreported one begins.
+pub(super) fn too_many(span: Span, reported: usize, more: usize) -> Diagnostic {
+    let (entries, verb, label) = if more == 1 {
+        ("entry", "does", "it starts here")
+    } else {
+        ("entries", "do", "the first of them starts here")
+    };
+    Diagnostic::error(
+        "E0109",
+        format!(
+            "{more} more {entries} {verb} not parse, not reported after the first {reported} \
+             syntax errors"
+        ),
+    )
+    .primary(span, label)
+    .help("fix the first errors and check again: many of the others may be their follow-ons")
 }

@@ -3,7 +3,12 @@
 
 pub mod ast;
 mod build;
+mod chars;
 mod errors;
+mod expr;
+mod scan;
+
+pub use scan::MAX_NESTING;
 
 use crate::diag::Sink;
 use crate::source::{SourceDb, SourceId};

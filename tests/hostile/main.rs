@@ -10,6 +10,9 @@ mod reject;
 mod failures;
 mod files;
 
+mod deep;
+mod text;
+
 /// The tutorial drive: a motor, a coupling, a fan; its simulation takes a few milliseconds.
 pub const TWO_INERTIA: &str = include_str!("../../examples/two_inertia.drive");
 /// The paper's study drive: double cage, safety shaft, helical and planetary stages.
