@@ -40,7 +40,7 @@ pub fn run(args: &Args, out: Output) -> Result<(), Stop> {
             }
             Format::Human => {
                 out.diagnostics(&db, &checked.diagnostics);
-                let name = path.display();
+                let name = super::shown(path);
                 match &checked.model {
                     Some(m) => io::print(|w| {
                         writeln!(w, "{name}: ok: {}{}", contents(m), warning_count(warnings))

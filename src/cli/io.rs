@@ -11,7 +11,7 @@
 //! - Standard output: a write failure is exit 2 with a message; a closed pipe (`| head -1`)
 //!   ends the run quietly, as other Unix tools do.
 
-use super::Stop;
+use super::{shown, Stop};
 use std::io::{Read, Write};
 use std::path::{Component, Path, PathBuf};
 
@@ -29,7 +29,7 @@ pub struct Input {
 /// Reads an input (`what` names it in messages: "the model", "the overlay").
 pub fn read_input(path: &Path, what: &str) -> Result<(Input, Vec<u8>), Stop> {
     let fail = |why: String| {
-        say!("error: cannot read {what} {}: {why}", path.display());
+        say!("error: cannot read {what} {}: {why}", shown(path));
         Stop::USAGE
     };
     let meta = std::fs::metadata(path).map_err(|e| fail(e.to_string()))?;
@@ -131,7 +131,7 @@ fn resolve(path: &Path) -> PathBuf {
 /// Checks that `outputs` can be written without touching `inputs`; before any computation.
 pub fn check_outputs(inputs: &[&Input], outputs: &[PathBuf]) -> Result<(), Stop> {
     let refuse = |out: &Path, why: String| {
-        say!("error: will not write {}: {why}", out.display());
+        say!("error: will not write {}: {why}", shown(out));
         Stop::USAGE
     };
     let mut resolved: Vec<PathBuf> = Vec::new();
@@ -147,7 +147,7 @@ pub fn check_outputs(inputs: &[&Input], outputs: &[PathBuf]) -> Result<(), Stop>
                 out,
                 format!(
                     "it is the input {}; choose another name",
-                    input.path.display()
+                    shown(&input.path)
                 ),
             ));
         }
@@ -160,7 +160,7 @@ pub fn check_outputs(inputs: &[&Input], outputs: &[PathBuf]) -> Result<(), Stop>
                     out,
                     format!(
                         "it is another name of the input {}; choose another name",
-                        input.path.display()
+                        shown(&input.path)
                     ),
                 ));
             }
@@ -171,7 +171,7 @@ pub fn check_outputs(inputs: &[&Input], outputs: &[PathBuf]) -> Result<(), Stop>
         if let Some(blocker) = non_directory_ancestor(out) {
             return Err(refuse(
                 out,
-                format!("{} is not a directory", blocker.display()),
+                format!("{} is not a directory", shown(&blocker)),
             ));
         }
         if let Some(k) = resolved.iter().position(|p| *p == r) {
@@ -179,7 +179,7 @@ pub fn check_outputs(inputs: &[&Input], outputs: &[PathBuf]) -> Result<(), Stop>
                 out,
                 format!(
                     "it is also another output of this run ({}); give them different names",
-                    outputs[k].display()
+                    shown(&outputs[k])
                 ),
             ));
         }
@@ -285,7 +285,7 @@ pub fn write_set(inputs: &[&Input], files: Vec<(PathBuf, Writer<'_>)>) -> Result
         undo.roll_back();
         say!(
             "error: cannot write {}: {e}; no output was written",
-            path.display()
+            shown(path)
         );
         Stop::USAGE
     };

@@ -40,8 +40,8 @@ pub fn run(args: &Args, out: Output) -> Result<(), Stop> {
         writeln!(
             w,
             "{}: wrote {count} files to {} ({} coordinates)",
-            args.file.display(),
-            args.out.display(),
+            super::shown(&args.file),
+            super::shown(&args.out),
             sys.len()
         )
     })

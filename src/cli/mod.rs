@@ -30,6 +30,12 @@ use drivec::source::SourceDb;
 use std::io::IsTerminal;
 use std::path::Path;
 
+/// A path as messages show it: control characters escaped, so a file name cannot drive the
+/// terminal.
+pub fn shown(p: &Path) -> String {
+    drivec::source::escape_text(&p.display().to_string()).into_owned()
+}
+
 /// Why a command ended before its report: the exit code, its message already printed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Stop(pub u8);
@@ -138,7 +144,7 @@ pub fn checked_model(
         let text = String::from_utf8(bytes).map_err(|e| {
             say!(
                 "error: cannot read the overlay {}: byte {} is not UTF-8",
-                o.display(),
+                shown(o),
                 e.utf8_error().valid_up_to()
             );
             Stop::USAGE
@@ -181,7 +187,7 @@ pub fn pick<'m, T>(
         say!(
             "error: no `{kind}{}` block in {}; it has: {}",
             name.map_or(String::new(), |n| format!(" {n}")),
-            path.display(),
+            shown(path),
             if names.is_empty() {
                 "none".to_string()
             } else {
