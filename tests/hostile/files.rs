@@ -263,6 +263,15 @@ fn inputs_that_are_not_files() -> Vec<Case> {
             .args("check big.drive")
             .exit(2)
             .timeout(10),
+        io("a missing file named with an escape sequence")
+            .argv(&["check", "no\u{1b}[31m.drive"])
+            .exit(2)
+            .stderr_lacks("\u{1b}"),
+        io("an output named with an escape sequence onto the model")
+            .symlink("x\u{1b}[2J.svg", "m.drive")
+            .argv(&["simulate", "m.drive", "--svg", "x\u{1b}[2J.svg"])
+            .exit(2)
+            .stderr_lacks("\u{1b}"),
         io("check a file that does not exist")
             .args("check nothing.drive")
             .exit(2),
