@@ -191,7 +191,7 @@ impl<'a> Elab<'a> {
         }
     }
 
-    fn const_value(&mut self, sym: super::scope::Sym<'a>) -> Option<Q> {
+    pub(super) fn const_value(&mut self, sym: super::scope::Sym<'a>) -> Option<Q> {
         let key = (sym.module, sym.name.name.clone());
         if let Some(v) = self.consts.get(&key) {
             if v.is_none() {

@@ -236,6 +236,7 @@ impl<'a> Elab<'a> {
         self.unsized_gears();
         self.undercut_gears();
         self.lower_analyses();
+        self.evaluate_unused_constants();
         self.topology();
         self.unused_warnings();
         Some(std::mem::replace(&mut self.m, empty_model()))
@@ -389,6 +390,24 @@ impl<'a> Elab<'a> {
                 .help(format!("write one of {list}")),
         );
         None
+    }
+
+    /// A constant nothing uses is still checked: `const x = 1 m + 1 s` is an error whether or
+    /// not a parameter names it.
+    fn evaluate_unused_constants(&mut self) {
+        let mut unused: Vec<scope::Sym<'a>> = self.scopes[0]
+            .values()
+            .filter(|s| {
+                s.kind == Kind::Const
+                    && s.module == 0
+                    && !self.consts.contains_key(&(0, s.name.name.clone()))
+            })
+            .copied()
+            .collect();
+        unused.sort_by_key(|s| s.name.span.start);
+        for sym in unused {
+            let _ = self.const_value(sym);
+        }
     }
 
     fn unused_warnings(&mut self) {

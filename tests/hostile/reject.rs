@@ -419,6 +419,32 @@ fn timing_cases() -> Vec<Case> {
     ]
 }
 
+fn unused_constant_cases() -> Vec<Case> {
+    let with = |decl: &str| format!("{decl}\n") + &drive(&chain());
+    vec![
+        error(
+            "an unused constant adding metres and seconds",
+            "E0303",
+            with("const x = 1 m + 1 s"),
+        ),
+        error(
+            "an unused constant naming nothing",
+            "E0201",
+            with("const x = 2 * nothing"),
+        ),
+        error(
+            "an unused constant that overflows",
+            "E0306",
+            with("const x = 1e300 * 1e300"),
+        ),
+        warning(
+            "an unused constant that is fine",
+            "W0402",
+            with("const x = 1 m + 2 mm"),
+        ),
+    ]
+}
+
 fn shaft_and_design_cases() -> Vec<Case> {
     let shafts = |d2: &str, l2: &str| {
         drive(&format!(
@@ -517,6 +543,7 @@ fn models_that_cannot_be_built() {
         motor_cases(),
         timing_cases(),
         shaft_and_design_cases(),
+        unused_constant_cases(),
     ]
     .into_iter()
     .flatten()
