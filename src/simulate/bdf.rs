@@ -83,8 +83,9 @@ pub enum FirstStep {
 pub enum Failure {
     /// The step size fell below round-off of the time.
     StepTooSmall { t: f64, h: f64 },
-    /// The Newton matrix is singular in unknown `index`.
-    Singular { t: f64, index: usize },
+    /// The Newton matrix is singular in unknown `index` (none: not finite, or no unknown to
+    /// blame).
+    Singular { t: f64, index: Option<usize> },
     /// The right-hand side is not finite.
     NotFinite { t: f64 },
     /// The run took its `max_steps` accepted steps before its end, at step size `h`.

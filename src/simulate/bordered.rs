@@ -139,7 +139,7 @@ pub struct Bordered {
     /// The `c` that A, X and `f` are for, and one at which A was singular (the full
     /// factorization decides then).
     c: Option<f64>,
-    failed_c: Option<f64>,
+    failed_c: Option<(f64, Singular)>,
     s: DenseLu,
     bi_rhs: Vec<f64>,
     bb_rhs: Vec<f64>,
@@ -245,8 +245,10 @@ impl Bordered {
         if self.c == Some(c) {
             return Ok(());
         }
-        if self.failed_c == Some(c) {
-            return Err(Singular { index: 0 });
+        if let Some((failed, why)) = self.failed_c {
+            if failed == c {
+                return Err(why);
+            }
         }
         self.c = None;
         let (ni, nb) = (self.interior.len(), self.border.len());
@@ -274,18 +276,20 @@ impl Bordered {
             });
         }
         if let Err(Singular { index }) = self.a.factor(&self.a_values) {
-            self.failed_c = Some(c);
-            return Err(Singular {
-                index: self.interior[index],
-            });
+            let why = Singular {
+                index: index.map(|i| self.interior[i]),
+            };
+            self.failed_c = Some((c, why));
+            return Err(why);
         }
         self.a.solve_many(&mut self.x, self.coupled.len());
         // The sparse LU reports structural zeros only; a numerically singular A shows here.
         if let Some(k) = self.x.iter().position(|v| !v.is_finite()) {
-            self.failed_c = Some(c);
-            return Err(Singular {
-                index: self.interior[k % ni],
-            });
+            let why = Singular {
+                index: Some(self.interior[k % ni]),
+            };
+            self.failed_c = Some((c, why));
+            return Err(why);
         }
         for (&(b, i), &v) in self.bi_pos.iter().zip(&self.bi) {
             for (&k, x) in self.coupled.iter().zip(self.x.chunks_exact(ni)) {
@@ -311,7 +315,7 @@ impl Bordered {
             k += 1;
         });
         self.s.factor().map_err(|Singular { index }| Singular {
-            index: self.border[index],
+            index: index.map(|i| self.border[i]),
         })
     }
 
@@ -470,6 +474,6 @@ mod tests {
         let pos: Vec<(usize, usize)> = fixed.iter().map(|&(i, j, _)| (i, j)).collect();
         let mut b = Bordered::new(n, &pos, &[(0, 0)]).expect("a small border");
         let r = b.prepare(1.0, |out| fixed.iter().for_each(|&(i, j, v)| out(i, j, v)));
-        assert_eq!(r, Err(Singular { index: 17 }));
+        assert_eq!(r, Err(Singular { index: Some(17) }));
     }
 }

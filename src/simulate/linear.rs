@@ -12,10 +12,12 @@ use faer::{Conj, MatMut, Par};
 /// Up to this many unknowns the dense LU is used.
 pub const DENSE_MAX: usize = 24;
 
-/// A zero pivot: the Newton matrix is singular in unknown `index` (after pivoting).
+/// A failed factorization: the Newton matrix is singular in unknown `index` (after
+/// pivoting), or, with no index, it holds a value that is not finite or the solver could not
+/// tell which unknown.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Singular {
-    pub index: usize,
+    pub index: Option<usize>,
 }
 
 enum Kind {
@@ -157,7 +159,7 @@ impl Newton {
                 *ready = false;
                 matrix.val_mut().copy_from_slice(values);
                 if values.iter().any(|v| !v.is_finite()) {
-                    return Err(Singular { index: 0 });
+                    return Err(Singular { index: None });
                 }
                 symbolic
                     .factorize_numeric_lu(
@@ -169,9 +171,9 @@ impl Newton {
                     )
                     .map_err(|e| match e {
                         faer::sparse::linalg::LuError::SymbolicSingular { index } => {
-                            Singular { index }
+                            Singular { index: Some(index) }
                         }
-                        faer::sparse::linalg::LuError::Generic(_) => Singular { index: 0 },
+                        faer::sparse::linalg::LuError::Generic(_) => Singular { index: None },
                     })?;
                 *ready = true;
                 Ok(())
@@ -231,7 +233,9 @@ fn dense_lu(n: usize, a: &mut [f64], perm: &mut [usize]) -> Result<(), Singular>
         }
         // Also catches a NaN pivot.
         if best.is_nan() || best <= scale * f64::EPSILON * 1e-3 {
-            return Err(Singular { index: perm[p] });
+            return Err(Singular {
+                index: Some(perm[p]),
+            });
         }
         if p != k {
             for j in 0..n {
@@ -343,6 +347,6 @@ mod tests {
         let mut v = vec![0.0; p.nnz()];
         p.slots(&e).add(&mut v, &e, 1.0);
         let mut s = Newton::new(p);
-        assert_eq!(s.factor(&v), Err(Singular { index: 1 }));
+        assert_eq!(s.factor(&v), Err(Singular { index: Some(1) }));
     }
 }

@@ -428,8 +428,12 @@ fn watch_peaks(
 /// A cause in the drive's terms: the coordinate a singular matrix fails on.
 fn describe(model: &Model, sys: &assemble::System, c: &Coupled, f: &Failure) -> String {
     match f {
-        Failure::Singular { index, .. } => {
-            let i = *index;
+        Failure::Singular { index: None, .. } => "it holds values that are not finite or is \
+             singular to rounding, with no one coordinate to blame (values many orders of \
+             magnitude apart?)"
+            .into(),
+        Failure::Singular { index: Some(i), .. } => {
+            let i = *i;
             if i < c.ne {
                 let m = c
                     .motors
@@ -437,7 +441,7 @@ fn describe(model: &Model, sys: &assemble::System, c: &Coupled, f: &Failure) -> 
                     .find(|m| i >= m.offset && i < m.offset + m.mx.n);
                 format!(
                     "in the currents of motor `{}` (check its inductances)",
-                    m.map_or("?", |m| m.name.as_str())
+                    m.map_or("", |m| m.name.as_str())
                 )
             } else {
                 let d = (i - c.ne) % c.n;

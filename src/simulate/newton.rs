@@ -264,7 +264,7 @@ impl Reduced {
         lu.factor(&self.values)
             .map_err(|Singular { index }| Singular {
                 // Reduced index -> full state index (velocities follow the coordinates).
-                index: if index < cp.ne { index } else { index + cp.n },
+                index: index.map(|i| if i < cp.ne { i } else { i + cp.n }),
             })
     }
 

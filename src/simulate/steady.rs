@@ -329,13 +329,12 @@ impl Jacobian {
     }
 }
 
-fn singular(cs: &Coupled, index: usize, size: usize) -> NoSteadyState {
-    let what = if index < cs.ne {
-        "in the motor circuits"
-    } else if index + 1 == size {
-        "in the speed"
-    } else {
-        "in the mechanical coordinates"
+fn singular(cs: &Coupled, index: Option<usize>, size: usize) -> NoSteadyState {
+    let what = match index {
+        None => "or not finite",
+        Some(i) if i < cs.ne => "in the motor circuits",
+        Some(i) if i + 1 == size => "in the speed",
+        Some(_) => "in the mechanical coordinates",
     };
     NoSteadyState(format!(
         "the steady equations are singular {what} (a drive that cannot turn, or torque curves that touch)"
