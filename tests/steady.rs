@@ -176,3 +176,72 @@ fn no_steady_operating_point_is_a_typed_error() {
         }
     }
 }
+
+/// The tutorial (examples/two_inertia.drive, a fan at the motor's rated point) started steady
+/// over its own 3 s and other lengths, with its two sensitivities. Its first step was 1e-12 of
+/// the run (the angles' slope, 153 rad/s, against their tolerance) and Newton's corrections at
+/// round-off, 1e-28 of the tolerance and each 2.7 times the last, were refused until the step
+/// collapsed at t = 2.4e-7 s for 3 s; 2 s took 33 steps. Nothing moves: a few steps suffice.
+#[test]
+fn the_tutorial_starts_steady_for_any_length() {
+    let text = std::fs::read_to_string("examples/two_inertia.drive")
+        .unwrap()
+        .replacen("until = 3 s ", "until = 3 s, initial = steady ", 1);
+    let m = model(&text);
+    let mut sim = first_simulation(&m).clone();
+    let mut compared = 0;
+    for until in [1.0, 2.0, 2.5, 3.0, 4.0, 10.0, 60.0] {
+        sim.until = until;
+        let run = simulate::simulate(&m, &sim, &Settings::default())
+            .unwrap_or_else(|e| panic!("until = {until} s: {e}"));
+        let speed = series(&run, "speed(impeller)");
+        let drift = speed
+            .iter()
+            .map(|w| (w / speed[0] - 1.0).abs())
+            .fold(0.0, f64::max);
+        eprintln!("until = {until} s: {:?}, drift {drift:.1e}", run.stats);
+        assert!(run.stats.steps <= 25, "until = {until} s: {:?}", run.stats);
+        assert!(drift < 1e-9, "until = {until} s: drift {drift:.1e}");
+        compared += 1;
+    }
+    assert_eq!(compared, 7);
+}
+
+/// A 315 kW double-cage motor (`motors.dc315_690v`) driving a fan at its rated point through
+/// a coupling, started steady for 20 ms. At rtol 1e-7 and 1e-8 Newton failed 436 times at
+/// t = 0 on corrections at round-off, the first step was 8.6e-144 s, and the 20 ms took 399
+/// and 415 steps with 560 and 583 Newton failures.
+#[test]
+fn a_double_cage_motor_starts_steady_with_full_steps() {
+    let text = "import motors.dc315_690v
+        drive d {
+            rigid rotor { inertia = 5 kg*m^2 }
+            rigid drum { inertia = 20 kg*m^2 }
+            spring coupling: rotor -- drum { torsion = 1e6 N*m/rad, damping = 200 N*m*s/rad }
+            motor m1: dc315_690v { rotor = rotor }
+            load fan on drum { fan = 2025.5 N*m at 1485.06 rpm }
+        }
+        simulate run { until = 20 ms, initial = steady, outputs = [torque(coupling), speed(rotor)] }";
+    let m = model(text);
+    let sim = first_simulation(&m).clone();
+    assert_eq!(sim.grid, None, "every step is an output");
+    let mut compared = 0;
+    for rtol in [1e-6, 1e-7, 1e-8] {
+        let settings = Settings {
+            rtol: Some(rtol),
+            ..Settings::default()
+        };
+        let run = simulate::simulate(&m, &sim, &settings).unwrap();
+        let first = run.times[1] - run.times[0];
+        eprintln!("rtol {rtol:e}: first step {first:.1e} s, {:?}", run.stats);
+        assert!(first >= 1e-6, "rtol {rtol:e}: first step {first:e} s");
+        assert!(run.stats.steps <= 15, "rtol {rtol:e}: {:?}", run.stats);
+        assert!(
+            run.stats.newton_failures <= 3,
+            "rtol {rtol:e}: {:?}",
+            run.stats
+        );
+        compared += 1;
+    }
+    assert_eq!(compared, 3);
+}

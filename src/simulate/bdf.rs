@@ -17,6 +17,8 @@
 use super::linear::Singular;
 
 mod history;
+#[cfg(test)]
+mod tests;
 
 pub const MAX_ORDER: usize = 5;
 const NEWTON_MAXITER: usize = 4;
@@ -51,6 +53,12 @@ pub trait Ode {
     fn param_scale(&self, k: usize) -> f64;
     /// The weight (inverse tolerance) of each error component for a state near `y`.
     fn weights(&self, y: &[f64], w: &mut Vec<f64>);
+    /// The states whose derivative is another state (coordinates, `q' = v`): a steady
+    /// rotation moves them at constant speed, which every order integrates exactly, so
+    /// their slope does not bound the first step.
+    fn kinematic(&self) -> std::ops::Range<usize> {
+        0..0
+    }
     /// The RMS of `scale e` with the weights `w` (1 is the tolerance).
     fn norm(&self, w: &[f64], e: &[f64], scale: f64) -> f64;
     /// The norms of `e`, `lo + e` and `e - hi` with the scales, each as [`Ode::norm`] gives
@@ -176,6 +184,8 @@ pub struct Bdf {
     lu_c: Option<f64>,
     k: Coefficients,
     newton_tol: f64,
+    /// [`roundoff`] at the run's `rtol`.
+    roundoff: f64,
     /// The order and step-size factor chosen after the last step, applied before the next
     /// (so the last step's interpolant stays valid in between).
     pending: Option<(usize, f64)>,
@@ -205,9 +215,14 @@ pub struct Bdf {
 /// steps, each failure halving the step. A thousandth of the tolerance leaves the Newton
 /// error far below the local error it serves (CVODES converges to about a tenth).
 fn newton_tol(rtol: f64) -> f64 {
-    (10.0 * f64::EPSILON / rtol)
-        .max(0.03f64.min(rtol.sqrt()))
-        .max(1e-3)
+    roundoff(rtol).max(0.03f64.min(rtol.sqrt())).max(1e-3)
+}
+
+/// The round-off of a state in the error norm, with a margin: `eps |y|` against a weight of at
+/// most `1 / (rtol |y|)` is `eps / rtol`. A Newton correction below it cannot be told from
+/// the round-off of the residual it comes from.
+fn roundoff(rtol: f64) -> f64 {
+    10.0 * f64::EPSILON / rtol
 }
 
 /// Where a history pass leaves the predictor at `order` for a state of length `state`, with
@@ -284,6 +299,7 @@ impl Bdf {
             lu_c: None,
             k: Coefficients::new(),
             newton_tol: newton_tol(rtol),
+            roundoff: roundoff(rtol),
             pending: None,
             tol: Vec::new(),
             stats: Stats::default(),
@@ -309,7 +325,12 @@ impl Bdf {
             FirstStep::Given(h) => h,
             FirstStep::Auto { span } => {
                 // The slope's size against the tolerance: a first order step of error 0.01.
-                let d1 = ode.norm(&b.tol, &slope[..n], 1.0);
+                // Without the coordinates' slope (the velocities, zero at rest): at a steady
+                // start the angles turn at 150 rad/s against a tolerance of 1e-8 rad, which
+                // asked for a first step of 1e-12 of the run.
+                let mut rates = slope[..n].to_vec();
+                rates[ode.kinematic()].iter_mut().for_each(|v| *v = 0.0);
+                let d1 = ode.norm(&b.tol, &rates, 1.0);
                 let h = if d1 < 1e-10 { 1e-6 * span } else { 0.01 / d1 };
                 h.clamp(1e-12 * span, 1e-3 * span)
             }
@@ -566,7 +587,15 @@ impl Bdf {
             if let Some(rate) = rate {
                 let left = (NEWTON_MAXITER - k) as i32;
                 if rate >= 1.0 || rate.powi(left) / (1.0 - rate) * dy_norm > self.newton_tol {
-                    return None;
+                    // Corrections at the state's own round-off have no meaningful ratio: at a
+                    // steady start they were 1e-31 of the tolerance, each twice the last, and
+                    // every step size was refused down to 1e-143 s.
+                    if dy_norm > self.roundoff {
+                        return None;
+                    }
+                    axpy(1.0, &w.r, &mut w.y);
+                    axpy(1.0, &w.r, &mut self.dvec[..n]);
+                    return Some(k + 1);
                 }
             }
             axpy(1.0, &w.r, &mut w.y);

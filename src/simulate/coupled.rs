@@ -408,6 +408,10 @@ impl Ode for Coupled {
         self.ne + 2 * self.n
     }
 
+    fn kinematic(&self) -> std::ops::Range<usize> {
+        self.ne..self.ne + self.n
+    }
+
     fn params(&self) -> usize {
         self.sens.len()
     }
