@@ -281,6 +281,65 @@ it is open: say it with `direction = positive` or `direction = negative`.",
 have: bearing forces and displacements need `dofs = planar` or `spatial`.",
     ),
     c(
+        "E0450",
+        "the matrices cannot be built",
+        "`drivec modes` could not assemble the mass and stiffness matrices of the model in the DOF
+set asked for. A model that `drivec check` accepts always assembles; the code is kept for
+programs that call the library with systems of their own.",
+    ),
+    c(
+        "E0451",
+        "a matrix cannot be factored",
+        "The modes need the mass matrix (the dense solver) or the stiffness plus the mass matrix
+(the sparse one) factored. That fails when a coordinate has no inertia, or when the inertias span
+more than double precision resolves (about 1e15): a principal inertia of 1 kg*m^2 beside one of
+1e300 kg*m^2 in a turned body is lost in the other axis. The message names the coordinate where
+it failed and where the largest inertia sits. Check the values against their units; a part that
+heavy does not move in the modes, so fasten it to the ground instead.",
+    ),
+    c(
+        "E0452",
+        "stiffness over inertia overflows",
+        "A coordinate's stiffness divided by its inertia (its frequency squared) is beyond the
+largest double, about 1.8e308: a 1e9 N*m/rad spring on 1e-300 kg*m^2. The message names the
+coordinate. Check both values against their units.",
+    ),
+    c(
+        "E0453",
+        "too many coordinates for the dense solver",
+        "The dense eigensolver, which `drivec modes` uses when a third of the modes or more are
+asked for, handles at most 6,000 coordinates (its cost grows with their cube). Ask for fewer
+modes with `--count` (or the block's `count`) so that the sparse solver is used.",
+    ),
+    c(
+        "E0454",
+        "the eigensolver did not converge",
+        "The dense solver's iteration, or the sparse solver's shift-invert Lanczos iteration, did
+not converge. The sparse solver finds one mode of each frequency: where frequencies are equal (a
+round shaft bends alike in y and z in the planar set, identical parallel branches) it cannot find
+the second of a pair. Ask for fewer modes, or for a third of the coordinates or more, which the
+dense solver computes.",
+    ),
+    c(
+        "E0455",
+        "a mode is not a finite number",
+        "A mode's energy shares or eigenvalue sensitivities overflowed: an inertia of 1e-300
+kg*m^2 gives shape components of 1e150, and a sensitivity to it squares them. The message names
+the mode and the coordinate where its shape peaks. Check the inertias and stiffnesses there
+against their units.",
+    ),
+    c(
+        "W0430",
+        "modes that rounding reaches",
+        "The frequencies of some modes may be off by more than a millionth of their value, as the
+message estimates (from each mode's residual over the computed modes). The cause is a coordinate
+whose stiffness over its inertia is far above those modes' eigenvalues, by 1e20 or more: an
+element far stiffer than the rest (a mesh of 1e32 N/m), or a part far lighter. drivec refines
+the lowest modes against each element's own deflections, which keeps them exact up to such
+ratios; beyond, rounding reaches them. Give the element its real stiffness, or join the parts it
+connects into one.",
+    ),
+    c(
         "E0418",
         "bad overlay",
         "An overlay (`--overlay FILE`, as `drivec optimize` writes) holds only `design`

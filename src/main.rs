@@ -626,10 +626,15 @@ fn modes(
     let result = match drivec::modal::modes(&model, set, n) {
         Ok(r) => r,
         Err(e) => {
-            eprintln!("error: {e}");
+            eprintln!("error[{}]: {e}\n  = help: {}", e.code(), e.hint());
             return ExitCode::from(1);
         }
     };
+    if format == Format::Human {
+        for w in &result.warnings {
+            eprintln!("warning[{}]: {w}\n  = help: {}", w.code(), w.hint());
+        }
+    }
     if let Some(path) = svg {
         let mut which: Vec<usize> = block.map(|b| b.plot.clone()).unwrap_or_default();
         if which.is_empty() {

@@ -718,3 +718,256 @@ fn sparse_and_dense_solvers_agree() {
         }
     }
 }
+
+/// The number of rigid-body modes follows from the connections, per DOF set: free parts turn
+/// on their own, a ground spring holds one, a mesh joins two rotations, a free shaft keeps
+/// its three translations and rotations the DOF set allows (planar: y, z, torsion and the two
+/// tilts; spatial: all six), and bearings hold its translations and tilts.
+#[test]
+fn rigid_body_modes_follow_the_connections() {
+    let shaft = |set: &str, bearings: &str| {
+        format!(
+            "import materials.steel
+             drive d {{ dofs = {set}
+               rigid a {{ inertia = 1 kg*m^2, mass = 5 kg, inertia_y = 1 kg*m^2, inertia_z = 1 kg*m^2 }}
+               rigid b {{ inertia = 1 kg*m^2, mass = 5 kg, inertia_y = 1 kg*m^2, inertia_z = 1 kg*m^2 }}
+               shaft s: a -- b {{ length = 1.5 m, diameter = 60 mm, material = steel, elements = 6 }}
+               {bearings} }}"
+        )
+    };
+    let bearings = "bearing ba on a { radial = 1e9 N/m, axial = 1e9 N/m }
+                    bearing bb on b { radial = 1e9 N/m }";
+    let cases = [
+        (
+            "drive d { rigid a { inertia = 1 kg*m^2 } rigid b { inertia = 2 kg*m^2 }
+             rigid c { inertia = 1 kg*m^2 } rigid e { inertia = 3 kg*m^2 }
+             spring s1: a -- b { torsion = 1e5 N*m/rad } spring s2: c -- e { torsion = 1e5 N*m/rad } }"
+                .to_string(),
+            DofSet::Torsional,
+            2,
+        ),
+        (
+            "drive d { rigid a { inertia = 1 kg*m^2 } rigid b { inertia = 2 kg*m^2 }
+             spring s1: a -- b { torsion = 1e5 N*m/rad } spring g: b -- ground { torsion = 1e3 N*m/rad } }"
+                .to_string(),
+            DofSet::Torsional,
+            0,
+        ),
+        (
+            "drive d { rigid a { inertia = 0.4 kg*m^2 } rigid b { inertia = 6 kg*m^2 }
+             gear z1 on a { radius = 0.1 m, pressure_angle = 20 deg } gear z2 on b { radius = 0.35 m }
+             mesh m: z1 -- z2 { stiffness = 1.2e9 N/m } }"
+                .to_string(),
+            DofSet::Torsional,
+            1,
+        ),
+        (shaft("planar", ""), DofSet::Planar, 5),
+        (shaft("spatial", ""), DofSet::Spatial, 6),
+        (shaft("planar", bearings), DofSet::Planar, 1),
+        (shaft("spatial", bearings), DofSet::Spatial, 1),
+    ];
+    let mut compared = 0;
+    for (text, set, rigid) in &cases {
+        let ms = modal::modes(&model(text), *set, 12).unwrap();
+        assert_eq!(ms.rigid_body_modes, *rigid, "{set:?}: {text}");
+        let flagged = ms.modes.iter().filter(|m| m.rigid_body).count();
+        assert_eq!(flagged, *rigid, "{set:?}: {text}");
+        assert!(
+            ms.modes[*rigid].frequency > 1.0,
+            "the first elastic mode of {text}"
+        );
+        compared += 1;
+    }
+    let paper = std::fs::read_to_string("examples/paper_study.drive").unwrap();
+    assert_eq!(
+        modal::modes(&model(&paper), DofSet::Torsional, 4)
+            .unwrap()
+            .rigid_body_modes,
+        1
+    );
+    assert_eq!(compared, 7);
+}
+
+/// The free two-inertia torsional oscillator, `f = sqrt(k (1/J1 + 1/J2)) / (2 pi)` (textbook,
+/// e.g. Rao, Mechanical Vibrations, two-degree-of-freedom systems), with a spring from 1e5 to
+/// 1e18 N*m/rad; and a soft spring to a third inertia beside a stiff pair, against the roots of
+/// its characteristic polynomial `J1 J2 J3 l^2 - (k1 J3 (J1 + J2) + k2 J1 (J2 + J3)) l + k1 k2
+/// (J1 + J2 + J3) = 0` (the pair's own rotation factored out), whose lower root tends to the
+/// two-inertia formula with the pair as one inertia. A threshold relative to the largest
+/// eigenvalue called the 3-inertia system's 52 Hz mode rigid beyond 1e15.
+#[test]
+fn a_stiff_spring_leaves_the_soft_mode_exact() {
+    let (j1, j2, j3, k2) = (0.4f64, 6.0f64, 1.0f64, 1e5f64);
+    let mut compared = 0;
+    for p in [0, 4, 8, 10, 12, 14, 16, 18, 20] {
+        let k1 = k2 * 10f64.powi(p);
+        let two = model(&format!(
+            "drive d {{ rigid a {{ inertia = {j1} kg*m^2 }} rigid b {{ inertia = {j2} kg*m^2 }}
+             spring s1: a -- b {{ torsion = {k1:e} N*m/rad }} }}"
+        ));
+        let f = freqs(&two, DofSet::Torsional, 2);
+        let w2 = k1 * (1.0 / j1 + 1.0 / j2);
+        assert!(
+            close(f[1], w2.sqrt() / (2.0 * PI), 1e-12),
+            "k1 = {k1:e}: {}",
+            f[1]
+        );
+        let three = model(&format!(
+            "drive d {{ rigid a {{ inertia = {j1} kg*m^2 }} rigid b {{ inertia = {j2} kg*m^2 }}
+             rigid c {{ inertia = {j3} kg*m^2 }} spring s1: a -- b {{ torsion = {k1:e} N*m/rad }}
+             spring s2: b -- c {{ torsion = {k2:e} N*m/rad }} }}"
+        ));
+        let ms = modal::modes(&three, DofSet::Torsional, 3).unwrap();
+        let (a, b, c) = (
+            j1 * j2 * j3,
+            k1 * j3 * (j1 + j2) + k2 * j1 * (j2 + j3),
+            k1 * k2 * (j1 + j2 + j3),
+        );
+        let low = 2.0 * c / (b + (b * b - 4.0 * a * c).sqrt());
+        assert_eq!(ms.rigid_body_modes, 1);
+        assert!(!ms.modes[1].rigid_body, "k1 = {k1:e}");
+        assert!(
+            close(ms.modes[1].lambda, low, 1e-12),
+            "k1 = {k1:e}: {} vs {low}",
+            ms.modes[1].lambda
+        );
+        assert!(ms.warnings.is_empty(), "k1 = {k1:e}: {:?}", ms.warnings);
+        compared += 1;
+    }
+    // The limit: the pair turns as one inertia J1 + J2 against J3.
+    let joined = k2 * (1.0 / (j1 + j2) + 1.0 / j3);
+    let stiffest = modal::modes(
+        &model(&format!(
+            "drive d {{ rigid a {{ inertia = {j1} kg*m^2 }} rigid b {{ inertia = {j2} kg*m^2 }}
+             rigid c {{ inertia = {j3} kg*m^2 }} spring s1: a -- b {{ torsion = 1e25 N*m/rad }}
+             spring s2: b -- c {{ torsion = {k2:e} N*m/rad }} }}"
+        )),
+        DofSet::Torsional,
+        3,
+    )
+    .unwrap();
+    assert!(close(stiffest.modes[1].lambda, joined, 1e-12));
+    assert_eq!(compared, 9);
+}
+
+/// A geared pair meshed at 1e18 N/m driving a third inertia through a soft spring: the pair
+/// turns as one with the pinion's inertia reflected through the ratio, `J_b + J_a (r_b /
+/// r_a)^2` (textbook reflected inertia), so `f = sqrt(k (1 / J_eq + 1 / J_c)) / (2 pi)`
+/// = 52.5872 Hz, to 1e-10 from 1e18 to 1e26 N/m (the finite mesh moves it by 1e-13).
+#[test]
+fn a_stiff_mesh_reflects_the_pinion_inertia() {
+    let (ja, jb, jc, k) = (0.4f64, 6.0f64, 1.0f64, 1e5f64);
+    let ratio = 0.35f64 / 0.1;
+    let reflected = k * (1.0 / (jb + ja * ratio * ratio) + 1.0 / jc);
+    let mut compared = 0;
+    for stiffness in ["1e18", "1e22", "1e26"] {
+        let m = model(&format!(
+            "drive d {{ rigid a {{ inertia = {ja} kg*m^2 }} rigid b {{ inertia = {jb} kg*m^2 }}
+             rigid c {{ inertia = {jc} kg*m^2 }}
+             gear z1 on a {{ radius = 0.1 m, pressure_angle = 20 deg }} gear z2 on b {{ radius = 0.35 m }}
+             mesh m: z1 -- z2 {{ stiffness = {stiffness} N/m }}
+             spring s: b -- c {{ torsion = {k:e} N*m/rad }} }}"
+        ));
+        let ms = modal::modes(&m, DofSet::Torsional, 3).unwrap();
+        assert_eq!(ms.rigid_body_modes, 1);
+        assert!(
+            close(ms.modes[1].lambda, reflected, 1e-10),
+            "{stiffness} N/m: {} against {reflected}",
+            ms.modes[1].lambda
+        );
+        assert!(ms.warnings.is_empty(), "{stiffness} N/m: {:?}", ms.warnings);
+        compared += 1;
+    }
+    assert_eq!(compared, 3);
+}
+
+/// The paper study with its stage-1 mesh at 1e18 N/m (issue 13: its 3.27 Hz mode was
+/// reported as a second rigid-body mode), and at 1e32 N/m, where rounding finally reaches it:
+/// a coded warning whose estimate is within a factor of three of the actual error (against
+/// the mode at 1e20 N/m, which differs from the limit by 1e-11).
+#[test]
+fn the_paper_study_keeps_its_modes_beside_a_stiff_mesh() {
+    let paper = std::fs::read_to_string("examples/paper_study.drive").unwrap();
+    let at = |k: &str| {
+        let text = paper.replace(
+            "design k_m12 = 2.4e9 N/m",
+            &format!("design k_m12 = {k} N/m"),
+        );
+        assert_ne!(text, paper);
+        modal::modes(&model(&text), DofSet::Torsional, 4).unwrap()
+    };
+    let reference = at("1e20");
+    assert!(reference.warnings.is_empty());
+    let f = reference.modes[1].frequency;
+    assert!(close(f, 3.268058, 1e-6), "{f}");
+    let stiff = at("1e18");
+    assert_eq!(stiff.rigid_body_modes, 1);
+    assert!(!stiff.modes[1].rigid_body);
+    assert!(close(stiff.modes[1].frequency, f, 1e-9));
+    assert!(stiff.warnings.is_empty());
+    let extreme = at("1e32");
+    let actual = (extreme.modes[1].frequency - f).abs() / f;
+    let estimate = extreme.modes[1].frequency_error;
+    eprintln!("1e32 N/m: error {actual:.2e}, estimated {estimate:.2e}");
+    assert!(actual > 1e-7, "rounding reaches the mode: {actual:e}");
+    assert!(
+        estimate > actual / 3.0 && estimate < 3.0 * actual,
+        "{estimate:e} vs {actual:e}"
+    );
+    let [drivec::modal::ModalWarning::Inaccurate { worst, element, .. }] = &extreme.warnings[..]
+    else {
+        panic!("{:?}", extreme.warnings)
+    };
+    assert_eq!((*worst, element.as_str()), (2, "m12"));
+}
+
+/// A round shaft bends alike in y and z: its planar modes come in pairs. faer's divide and
+/// conquer left 100 elements' pairs 3.6 % apart and a rigid-body mode at 0 Hz called elastic;
+/// the refinement's estimate catches it and the QR algorithm solves it.
+#[test]
+fn a_round_shaft_bends_in_equal_pairs() {
+    let m = model(
+        "import materials.steel
+         drive d { dofs = planar rigid a { inertia = 1 kg*m^2, mass = 1 kg }
+         rigid b { inertia = 1 kg*m^2, mass = 1 kg }
+         shaft s: a -- b { length = 4 m, diameter = 100 mm, material = steel, elements = 100 } }",
+    );
+    let ms = modal::modes(&m, DofSet::Planar, 13).unwrap();
+    assert_eq!(ms.rigid_body_modes, 5);
+    assert!(ms.warnings.is_empty(), "{:?}", ms.warnings);
+    let f: Vec<f64> = ms.modes.iter().map(|m| m.frequency).collect();
+    let mut compared = 0;
+    // After the five rigid-body modes: two bending pairs, the first torsion mode, a pair.
+    for (a, b) in [(5, 6), (7, 8), (10, 11)] {
+        assert!(close(f[a], f[b], 1e-9), "{} and {}", f[a], f[b]);
+        compared += 1;
+    }
+    assert_eq!(compared, 3);
+}
+
+/// A part of 1e-300 kg*m^2 at the end of a chain moves with its neighbour: the chain's mode is
+/// that of the two others, `sqrt(k (1/J_a + 1/J_b)) / (2 pi)`, its shares finite and summing
+/// to one. Before, the dense solver fixed the light part in place (65.76 Hz for 61.64 Hz),
+/// and shares of 1e-320 kg*m^2 parts came out as NaN.
+#[test]
+fn a_part_without_inertia_follows_its_neighbour() {
+    let m = model(
+        "drive d { rigid a { inertia = 1 kg*m^2 } rigid b { inertia = 2 kg*m^2 }
+         rigid c { inertia = 1e-300 kg*m^2 }
+         spring s: a -- b { torsion = 1e5 N*m/rad } spring s2: b -- c { torsion = 1e5 N*m/rad } }",
+    );
+    let ms = modal::modes(&m, DofSet::Torsional, 3).unwrap();
+    let w2: f64 = 1e5 * (1.0 + 0.5);
+    assert!(close(ms.modes[1].frequency, w2.sqrt() / (2.0 * PI), 1e-12));
+    let mut compared = 0;
+    for mode in &ms.modes {
+        let ke: f64 = mode.kinetic_energy.iter().map(|x| x.1).sum();
+        assert!(close(ke, 1.0, 1e-12), "{ke}");
+        if !mode.rigid_body {
+            let se: f64 = mode.strain_energy.iter().map(|x| x.1).sum();
+            assert!(close(se, 1.0, 1e-12), "{se}");
+        }
+        compared += 1;
+    }
+    assert_eq!(compared, 3);
+}

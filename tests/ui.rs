@@ -2,7 +2,9 @@
 //! diagnostics compared with `tests/ui/*.stderr`. A case must produce an error, except the
 //! `warn_*` cases, which must produce warnings and no error. `BLESS=1 cargo test --test ui` rewrites the
 //! snapshots; review the diff before committing. A case `NAME.drive` with a `NAME.overlay` beside
-//! it is checked with that overlay.
+//! it is checked with that overlay. A case `modes_NAME.drive` (or `warn_modes_NAME.drive`) must
+//! check clean; its first `modes` block is then run, and its failure (or its warnings) rendered
+//! as `drivec modes` prints them, with code and help line, is the snapshot.
 
 use drivec::elab::{self, Options, Overlay};
 use drivec::source::SourceDb;
@@ -28,6 +30,48 @@ fn render(path: &Path) -> (String, Vec<drivec::diag::Diagnostic>) {
     (out, checked.diagnostics)
 }
 
+/// Codes no input that checks clean can produce, with the reason: each is still documented
+/// and has its own test.
+const UNREACHABLE: &[(&str, &str)] = &[(
+    "E0450",
+    "assembling a checked model cannot fail (modal::error's tests raise it)",
+)];
+
+/// `modes_*` cases: the first `modes` block's failure, or its warnings, as `drivec modes`
+/// renders them; the codes they carry; whether the run failed.
+fn run_modes(path: &Path) -> (String, Vec<&'static str>, bool) {
+    let text = std::fs::read_to_string(path).expect("readable test file");
+    let mut db = SourceDb::new();
+    let id = db.add("case.drive", text);
+    let checked = elab::check(&mut db, id, &Options::default());
+    let model = checked
+        .model
+        .unwrap_or_else(|| panic!("{} must check clean", path.display()));
+    let block = model
+        .analyses
+        .iter()
+        .find_map(|a| match a {
+            drivec::model::Analysis::Modes(m) => Some(m),
+            _ => None,
+        })
+        .unwrap_or_else(|| panic!("{} needs a modes block", path.display()));
+    match drivec::modal::modes(&model, block.dofs, block.count) {
+        Err(e) => (
+            format!("error[{}]: {e}\n  = help: {}\n", e.code(), e.hint()),
+            vec![e.code()],
+            true,
+        ),
+        Ok(r) => {
+            let out = r
+                .warnings
+                .iter()
+                .map(|w| format!("warning[{}]: {w}\n  = help: {}\n", w.code(), w.hint()))
+                .collect();
+            (out, r.warnings.iter().map(|w| w.code()).collect(), false)
+        }
+    }
+}
+
 #[test]
 fn golden_diagnostics() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/ui");
@@ -46,6 +90,19 @@ fn golden_diagnostics() {
     let mut failures = Vec::new();
     let mut codes_seen = std::collections::BTreeSet::new();
     for f in &files {
+        let name = f.file_name().unwrap_or_default().to_string_lossy();
+        let modes_case = name.starts_with("modes_") || name.starts_with("warn_modes_");
+        if modes_case {
+            let (out, codes, failed) = run_modes(f);
+            assert!(!codes.is_empty(), "{} gives no diagnostic", f.display());
+            assert_eq!(failed, name.starts_with("modes_"), "{}", f.display());
+            for c in codes {
+                assert!(drivec::codes::lookup(c).is_some(), "undocumented code {c}");
+                codes_seen.insert(c);
+            }
+            compare(f, &out, bless, &mut failures);
+            continue;
+        }
         let (out, diags) = render(f);
         let warn_case = f
             .file_name()
@@ -84,29 +141,34 @@ fn golden_diagnostics() {
                 d.code
             );
         }
-        let snap = f.with_extension("stderr");
-        if bless {
-            std::fs::write(&snap, &out).expect("write snapshot");
-            continue;
-        }
-        match std::fs::read_to_string(&snap) {
-            Ok(expected) if expected == out => {}
-            Ok(expected) => failures.push(format!(
-                "{}: output differs\n--- expected\n{expected}\n--- found\n{out}",
-                f.display()
-            )),
-            Err(_) => failures.push(format!(
-                "{}: no snapshot; run with BLESS=1\n{out}",
-                f.display()
-            )),
-        }
+        compare(f, &out, bless, &mut failures);
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
     // Every documented code is exercised by some case.
     let missing: Vec<&str> = drivec::codes::CODES
         .iter()
         .map(|c| c.code)
-        .filter(|c| !codes_seen.contains(c))
+        .filter(|c| !codes_seen.contains(c) && !UNREACHABLE.iter().any(|u| u.0 == *c))
         .collect();
     assert!(missing.is_empty(), "codes without a ui case: {missing:?}");
+}
+
+/// Compares `out` with the case's snapshot (or writes it when blessing).
+fn compare(f: &Path, out: &str, bless: bool, failures: &mut Vec<String>) {
+    let snap = f.with_extension("stderr");
+    if bless {
+        std::fs::write(&snap, out).expect("write snapshot");
+        return;
+    }
+    match std::fs::read_to_string(&snap) {
+        Ok(expected) if expected == out => {}
+        Ok(expected) => failures.push(format!(
+            "{}: output differs\n--- expected\n{expected}\n--- found\n{out}",
+            f.display()
+        )),
+        Err(_) => failures.push(format!(
+            "{}: no snapshot; run with BLESS=1\n{out}",
+            f.display()
+        )),
+    }
 }

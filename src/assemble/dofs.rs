@@ -11,6 +11,8 @@ pub struct DofMap {
     /// The node and axis of each coordinate, in order.
     pub dofs: Vec<(NodeId, Axis)>,
     index: Vec<[Option<usize>; 6]>,
+    /// Every node's name, so that what reads the matrices can name a coordinate.
+    names: Vec<String>,
 }
 
 impl DofMap {
@@ -37,7 +39,25 @@ impl DofMap {
                 }
             }
         }
-        DofMap { set, dofs, index }
+        let names = model.nodes.iter().map(|n| n.name.clone()).collect();
+        DofMap {
+            set,
+            dofs,
+            index,
+            names,
+        }
+    }
+
+    /// Coordinate `i` in words: "`rotor` (torsion)".
+    pub fn describe(&self, i: usize) -> String {
+        match self.dofs.get(i) {
+            Some(&(node, axis)) => format!("`{}` ({})", self.node_name(node), axis.name()),
+            None => format!("coordinate {i}"),
+        }
+    }
+
+    pub fn node_name(&self, node: NodeId) -> &str {
+        self.names.get(node.0).map_or("?", String::as_str)
     }
 
     pub fn len(&self) -> usize {

@@ -5,8 +5,8 @@
 //! residual `|K v - lambda M v|` is small against `|K v| + |lambda M v|`; the subspace grows
 //! until the requested modes converge.
 
-use super::ModalError;
-use crate::assemble::Entries;
+use super::{ModalError, Pairs};
+use crate::assemble::{Entries, System};
 use faer::linalg::solvers::Solve;
 use faer::{Mat, Side};
 
@@ -56,12 +56,8 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// The `count` lowest eigenpairs (lambda ascending, M-normalized vectors).
-pub fn lowest(
-    n: usize,
-    k: &Entries,
-    m: &Entries,
-    count: usize,
-) -> Result<Vec<(f64, Vec<f64>)>, ModalError> {
+pub fn lowest(sys: &System, count: usize) -> Result<Vec<(f64, Vec<f64>)>, ModalError> {
+    let (n, k, m) = (sys.len(), &sys.k, &sys.m);
     let kc = Csr::new(n, k);
     let mc = Csr::new(n, m);
     // The shift: below every eigenvalue, small against the first elastic ones of a drive.
@@ -71,9 +67,9 @@ pub fn lowest(
         .0
         .extend(m.0.iter().map(|&(i, j, v)| (i, j, -sigma * v)));
     let a = shifted.to_sparse(n)?;
-    let llt = a.sp_cholesky(Side::Lower).map_err(|_| {
-        ModalError::Eigen("K - sigma M is not positive definite: a coordinate without mass, or a negative stiffness".into())
-    })?;
+    let llt = a
+        .sp_cholesky(Side::Lower)
+        .map_err(|_| factor_failure(sys))?;
     let solve = |rhs: Vec<f64>| -> Vec<f64> {
         let mut x = Mat::<f64>::from_fn(n, 1, |i, _| rhs[i]);
         llt.solve_in_place(x.as_mut());
@@ -89,15 +85,21 @@ pub fn lowest(
             return Ok(pairs);
         }
         if dim == cap {
-            return Err(ModalError::Eigen(format!(
-                "the Lanczos iteration did not converge on {count} modes within a subspace of {dim}"
-            )));
+            return Err(ModalError::LanczosStalled {
+                count,
+                dim,
+                dofs: n,
+            });
         }
         dim = (2 * dim).min(cap);
     }
 }
 
-type Pairs = Vec<(f64, Vec<f64>)>;
+/// Why `K - sigma M` has no Cholesky factor: inertias further apart than double precision
+/// resolves, else the shifted matrix itself.
+fn factor_failure(sys: &System) -> ModalError {
+    super::mass_range(sys, None).unwrap_or(ModalError::ShiftNotDefinite)
+}
 
 fn run(
     n: usize,

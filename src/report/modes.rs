@@ -108,6 +108,8 @@ struct JsonMode<'a> {
     frequency_hz: f64,
     lambda: f64,
     rigid_body: bool,
+    /// Estimated relative error of the frequency from rounding.
+    frequency_error: f64,
     shape: &'a [f64],
     strain_energy: Vec<JsonShare<'a>>,
     kinetic_energy: Vec<JsonShare<'a>>,
@@ -115,11 +117,20 @@ struct JsonMode<'a> {
 }
 
 #[derive(Serialize)]
+struct JsonWarning {
+    code: &'static str,
+    message: String,
+    help: String,
+}
+
+#[derive(Serialize)]
 struct JsonModes<'a> {
     drive: &'a str,
     dofs: &'a str,
     coordinates: Vec<JsonCoordinate<'a>>,
+    rigid_body_modes: usize,
     modes: Vec<JsonMode<'a>>,
+    warnings: Vec<JsonWarning>,
 }
 
 pub fn json(model: &Model, modes: &Modes, out: &mut dyn Write) -> io::Result<()> {
@@ -134,6 +145,7 @@ pub fn json(model: &Model, modes: &Modes, out: &mut dyn Write) -> io::Result<()>
                 axis: a.name(),
             })
             .collect(),
+        rigid_body_modes: modes.rigid_body_modes,
         modes: modes
             .modes
             .iter()
@@ -143,6 +155,7 @@ pub fn json(model: &Model, modes: &Modes, out: &mut dyn Write) -> io::Result<()>
                 frequency_hz: m.frequency,
                 lambda: m.lambda,
                 rigid_body: m.rigid_body,
+                frequency_error: m.frequency_error,
                 shape: &m.shape,
                 strain_energy: m
                     .strain_energy
@@ -166,6 +179,15 @@ pub fn json(model: &Model, modes: &Modes, out: &mut dyn Write) -> io::Result<()>
                         relative_frequency: relative(model, m.lambda, d.0, *dl),
                     })
                     .collect(),
+            })
+            .collect(),
+        warnings: modes
+            .warnings
+            .iter()
+            .map(|w| JsonWarning {
+                code: w.code(),
+                message: w.to_string(),
+                help: w.hint(),
             })
             .collect(),
     };
