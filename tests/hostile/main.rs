@@ -5,6 +5,7 @@
 
 #[allow(dead_code)] // each class uses its part of the builder
 mod harness;
+mod numerics;
 
 /// The tutorial drive: a motor, a coupling, a fan; its simulation takes a few milliseconds.
 pub const TWO_INERTIA: &str = include_str!("../../examples/two_inertia.drive");
