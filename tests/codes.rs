@@ -65,10 +65,10 @@ fn codes_are_unique_and_explained() {
     assert!(count >= 50);
     for c in drivec::codes::RUN_CODES {
         assert!(
-            ["E045", "E046", "E05", "E06", "W06"]
+            ["E045", "E046", "E05", "E06", "W043", "W06"]
                 .iter()
                 .any(|p| c.code.starts_with(p)),
-            "{} is a run code outside E045x, E046x, E05xx, E06xx, W06xx",
+            "{} is a run code outside E045x, E046x, E05xx, E06xx, W043x, W06xx",
             c.code
         );
     }

@@ -1,7 +1,6 @@
 //! `drivec modes FILE`: natural frequencies and mode shapes.
 
 use super::{checked_model, failure, io, pick, Format, Output, Stop};
-use drivec::modal::ModalError;
 use drivec::model::{Analysis, DofSet};
 use std::path::PathBuf;
 
@@ -39,15 +38,11 @@ pub fn run(args: &Args, out: Output) -> Result<(), Stop> {
     io::check_planned(&checked.inputs(), &planned)?;
     let set = args.dofs.or(block.map(|b| b.dofs)).unwrap_or(model.dofs);
     let count = args.count.or(block.map(|b| b.count)).unwrap_or(10);
-    let result = drivec::modal::modes(model, set, count).map_err(|e| {
-        failure::report(
-            out,
-            "modes",
-            modal_code(&e),
-            &e.to_string(),
-            &modal_hint(&e),
-        )
-    })?;
+    let result = drivec::modal::modes(model, set, count)
+        .map_err(|e| failure::report(out, "modes", e.code(), &e.to_string(), &e.hint()))?;
+    for w in &result.warnings {
+        failure::warn(out, w.code(), &w.to_string(), &w.hint());
+    }
     let mut plot: Vec<usize> = block.map(|b| b.plot.clone()).unwrap_or_default();
     if plot.is_empty() {
         plot = (1..=result.modes.len())
@@ -62,26 +57,4 @@ pub fn run(args: &Args, out: Output) -> Result<(), Stop> {
         Format::Human => drivec::report::modes::table(model, &result, w),
         Format::Json => drivec::report::modes::json(model, &result, w),
     })
-}
-
-fn modal_code(e: &ModalError) -> &'static str {
-    match e {
-        ModalError::Assemble(a) => a.code(),
-        ModalError::MassSingular { .. } => "E0450",
-        ModalError::TooLarge { .. } => "E0451",
-        ModalError::Eigen(_) => "E0452",
-    }
-}
-
-fn modal_hint(e: &ModalError) -> String {
-    match e {
-        ModalError::Assemble(_) => {
-            "this part of the model cannot be assembled by this version".into()
-        }
-        ModalError::MassSingular { .. } => "every coordinate needs mass or inertia".into(),
-        ModalError::TooLarge { .. } => "ask for fewer modes".into(),
-        ModalError::Eigen(_) => {
-            "check the model's stiffness and mass values against their units".into()
-        }
-    }
 }

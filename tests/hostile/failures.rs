@@ -98,12 +98,12 @@ fn simulation_failures() -> Vec<Case> {
         .code("E0507")
         .stderr_lacks("inductances"),
         case(
-            "simulate: a load beyond what the steps resolve",
+            "simulate: a load at the edge of the numbers runs away",
             study_with("fan = 144 N*m at 1459 rpm", "torque = -1e300 N*m"),
         )
         .args("simulate m.drive")
         .exit(1)
-        .code("E0503"),
+        .code("E0507"),
         case(
             "simulate --sens: a sensitivity to an event's time",
             study_with(

@@ -5,12 +5,12 @@
 
 #[allow(dead_code)] // each class uses its part of the builder
 mod harness;
-mod reject;
-
-mod failures;
-mod files;
 
 mod deep;
+mod failures;
+mod files;
+mod numerics;
+mod reject;
 mod text;
 
 /// The tutorial drive: a motor, a coupling, a fan; its simulation takes a few milliseconds.
