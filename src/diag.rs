@@ -16,7 +16,7 @@ pub enum Severity {
     Error,
 }
 
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Label {
     pub span: Span,
     pub message: String,
@@ -25,7 +25,7 @@ pub struct Label {
 
 /// A finding about the source: a code from [`crate::codes`], a message, a primary span,
 /// secondary labels, notes and one help line saying what to do.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Diagnostic {
     pub severity: Severity,
     pub code: &'static str,

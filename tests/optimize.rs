@@ -10,7 +10,18 @@ use drivec::source::SourceDb;
 
 const STUDY: &str = "examples/paper_study.drive";
 
-fn optimize(text: &str, model: &Model, name: &str) -> OptimizationResult {
+/// The study's model and its parsed source.
+fn study(text: &str) -> (Model, elab::Parsed) {
+    let mut db = SourceDb::new();
+    let id = db.add(STUDY, text.to_string());
+    let c = elab::check(&mut db, id, &Options::default());
+    (
+        c.model.expect("the study checks"),
+        c.parsed.expect("parsed"),
+    )
+}
+
+fn optimize(parsed: &elab::Parsed, model: &Model, name: &str) -> OptimizationResult {
     let block = model
         .analyses
         .iter()
@@ -19,16 +30,16 @@ fn optimize(text: &str, model: &Model, name: &str) -> OptimizationResult {
             _ => None,
         })
         .unwrap();
-    drive::optimize(STUDY, text, model, block, &mut |_| {}, &mut |_| {}).unwrap()
+    drive::optimize(parsed, model, block, &mut |_| {}, &mut |_| {}).unwrap()
 }
 
 #[test]
 fn the_papers_study_lowers_the_worst_peak_most_with_all_three_variables() {
     let text = std::fs::read_to_string(STUDY).unwrap();
-    let model = common::model(&text);
+    let (model, parsed) = study(&text);
     let mut worst = Vec::new();
     for name in ["safety_shaft", "motor_parameters", "together"] {
-        let r = optimize(&text, &model, name);
+        let r = optimize(&parsed, &model, name);
         eprintln!(
             "{name}: largest safety-shaft torque peak {:.1} -> {:.1} N*m ({:+.1} %) in {} simulations: {}",
             r.worst_before,
@@ -96,4 +107,44 @@ fn the_papers_study_lowers_the_worst_peak_most_with_all_three_variables() {
         let v = m.designs.iter().find(|v| v.name == d.name).unwrap();
         assert_eq!(v.nominal, d.optimum, "{} round trip", d.name);
     }
+}
+
+/// A design point gives the same model as the overlay that `drivec optimize` writes for it:
+/// the same values, derivatives and bindings, byte for byte in JSON.
+#[test]
+fn the_model_at_a_design_point_is_the_model_with_its_overlay() {
+    let text = std::fs::read_to_string(STUDY).unwrap();
+    let (model, parsed) = study(&text);
+    let vary: Vec<DesignId> = ["k_safety", "Lm", "Rr", "J_z2"]
+        .iter()
+        .map(|n| DesignId(model.designs.iter().position(|d| &d.name == n).unwrap()))
+        .collect();
+    let point: Vec<f64> = vary
+        .iter()
+        .map(|d| {
+            let v = &model.designs[d.0];
+            v.lower + 0.37 * (v.upper - v.lower)
+        })
+        .collect();
+    let mut db = SourceDb::new();
+    let id = db.add(STUDY, text.clone());
+    let opts = Options {
+        overlay: Some(Overlay {
+            name: "point.drive".into(),
+            text: drive::overlay_text(&model, &vary, &point, "test"),
+        }),
+        ..Default::default()
+    };
+    let from_text = elab::check(&mut db, id, &opts)
+        .model
+        .expect("overlay applies");
+    let pairs: Vec<(DesignId, f64)> = vary.iter().copied().zip(point.iter().copied()).collect();
+    let direct = parsed.model_at(&pairs).expect("the point checks");
+    let json = |m: &Model| serde_json::to_string(m).unwrap();
+    assert_eq!(json(&direct), json(&from_text));
+    assert_ne!(json(&direct), json(&model), "the point moved the model");
+    // Outside its bounds a value is refused with the bounds' code, as the overlay would be.
+    let k = &model.designs[vary[0].0];
+    let err = parsed.model_at(&[(vary[0], 2.0 * k.upper)]).unwrap_err();
+    assert!(err.iter().any(|d| d.code == "E0403"), "{err:?}");
 }

@@ -114,8 +114,10 @@ impl Output {
 pub struct Checked {
     pub model: Model,
     pub inputs: Vec<io::Input>,
-    /// The model's text, as checked.
-    pub source: String,
+    /// The parsed sources, which give the model at other design points.
+    pub parsed: elab::Parsed,
+    /// The sources' texts, for diagnostics at other design points.
+    pub db: SourceDb,
 }
 
 impl Checked {
@@ -157,13 +159,14 @@ pub fn checked_model(
     let mut db = SourceDb::new();
     let checked = elab::check_bytes(&mut db, &path.display().to_string(), &bytes, &opts);
     out.diagnostics(&db, &checked.diagnostics);
-    match checked.model {
-        Some(model) => Ok(Checked {
+    match (checked.model, checked.parsed) {
+        (Some(model), Some(parsed)) => Ok(Checked {
             model,
             inputs,
-            source: String::from_utf8_lossy(&bytes).into_owned(),
+            parsed,
+            db,
         }),
-        None => Err(Stop::ERRORS),
+        _ => Err(Stop::ERRORS),
     }
 }
 

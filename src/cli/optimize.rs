@@ -50,8 +50,7 @@ pub fn run(args: &Args, out: Output) -> Result<(), Stop> {
     let terminal = std::io::stderr().is_terminal();
     let mut progress = Progress::new(&sim.name, sim.until);
     let result = drive::optimize(
-        &path.display().to_string(),
-        &checked.source,
+        &checked.parsed,
         model,
         block,
         &mut |step| {
@@ -66,6 +65,9 @@ pub fn run(args: &Args, out: Output) -> Result<(), Stop> {
     );
     progress.done();
     let result = result.map_err(|e| {
+        if let drive::OptError::Model { diagnostics, .. } = &e {
+            out.diagnostics(&checked.db, diagnostics);
+        }
         failure::report(
             out,
             &format!("optimization `{name}`"),

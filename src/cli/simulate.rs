@@ -87,7 +87,7 @@ pub fn run(args: &Args, out: Output) -> Result<(), Stop> {
     io::write_planned(&checked.inputs(), planned, |part| -> io::Writer<'_> {
         match part {
             Part::Csv => Box::new(|w: &mut dyn Write| report::csv(&run, w)),
-            Part::Json => Box::new(|w: &mut dyn Write| report::json(&run, w)),
+            Part::Json => Box::new(|w: &mut dyn Write| report::json(model, &run, w)),
             Part::SensitivityCsv => {
                 Box::new(|w: &mut dyn Write| report::sensitivity_csv(model, &run, w))
             }
@@ -98,6 +98,6 @@ pub fn run(args: &Args, out: Output) -> Result<(), Stop> {
     })?;
     io::print(|w| match out.format {
         Format::Human => report::summary(model, &run, w),
-        Format::Json => report::json(&run, w),
+        Format::Json => report::json(model, &run, w),
     })
 }

@@ -189,6 +189,12 @@ impl<'a> Elab<'a> {
         self.designs[i].done = true;
         let lo = self.bound(lower, nom.as_ref());
         let hi = self.bound(upper, nom.as_ref());
+        // A design point replaces the value, never the bounds: percent bounds stay relative
+        // to the declared nominal.
+        let nom = nom.map(|q| match self.point.get(&name.name) {
+            Some(&v) => Q { v, ..q },
+            None => q,
+        });
         let relative = is_percent(lower) || is_percent(upper);
         if relative && nom.as_ref().is_some_and(|q| q.v == 0.0 && !q.dim.is_none()) {
             self.err(

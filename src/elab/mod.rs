@@ -55,6 +55,39 @@ pub struct Overlay {
 pub struct Checked {
     pub model: Option<Model>,
     pub diagnostics: Vec<Diagnostic>,
+    /// The parsed source, when it gave a model: it gives the model at other design points.
+    pub parsed: Option<Parsed>,
+}
+
+/// A parsed source that checked, kept so that the model at another design point is one
+/// elaboration of the same syntax trees with other design values: no text is written or
+/// parsed again, and what fails comes back as diagnostics on the original sources.
+pub struct Parsed {
+    modules: Vec<Module>,
+    overlay: Option<ast::File>,
+    opts: Options,
+    /// The model's design variables, in `Model::designs` order.
+    designs: Vec<String>,
+}
+
+impl Parsed {
+    /// The model with design variable `id` at `value` for each pair of `point` (the others at
+    /// their nominals). Each value replaces the nominal; the bounds stay as declared.
+    pub fn model_at(&self, point: &[(DesignId, f64)]) -> Result<Model, Vec<Diagnostic>> {
+        let values = point
+            .iter()
+            .map(|(d, v)| (self.designs[d.0].clone(), *v))
+            .collect();
+        let mut e = Elab::new(&self.modules, &self.opts, false);
+        e.overlay = self.overlay.as_ref();
+        e.point = values;
+        let model = e.run();
+        let sink = std::mem::replace(&mut e.sink, Sink::new());
+        match model {
+            Some(m) if !sink.has_errors() => Ok(m),
+            _ => Err(sink.into_sorted()),
+        }
+    }
 }
 
 impl Checked {
@@ -91,6 +124,7 @@ pub fn check_bytes(db: &mut SourceDb, name: &str, bytes: &[u8], opts: &Options) 
             Checked {
                 model: None,
                 diagnostics: vec![d],
+                parsed: None,
             }
         }
     }
@@ -117,10 +151,17 @@ pub fn check(db: &mut SourceDb, main: SourceId, opts: &Options) -> Checked {
         sink.append(e.sink);
         model
     };
-    let has_errors = sink.has_errors();
+    let model = if sink.has_errors() { None } else { model };
+    let parsed = model.as_ref().map(|m| Parsed {
+        designs: m.designs.iter().map(|d| d.name.clone()).collect(),
+        modules,
+        overlay,
+        opts: opts.clone(),
+    });
     Checked {
-        model: if has_errors { None } else { model },
+        model,
         diagnostics: sink.into_sorted(),
+        parsed,
     }
 }
 
@@ -136,6 +177,8 @@ pub(crate) struct Elab<'a> {
     pub opts: &'a Options,
     /// The overlay's declarations, when there is one.
     pub overlay: Option<&'a ast::File>,
+    /// Design values that replace the nominals (a design point), by name.
+    pub point: HashMap<String, f64>,
     pub sink: Sink,
     pub scopes: Vec<HashMap<String, Sym<'a>>>,
     pub consts: HashMap<(usize, String), Option<Q>>,
@@ -186,6 +229,7 @@ impl<'a> Elab<'a> {
             mods,
             opts,
             overlay: None,
+            point: HashMap::new(),
             sink: Sink::new(),
             scopes: Vec::new(),
             consts: HashMap::new(),

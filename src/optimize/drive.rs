@@ -1,20 +1,24 @@
-//! The min-max optimization of a drive (MODEL.md section 6): each evaluation elaborates the
-//! source again with the trial values as an overlay (so every parameter bound through any
+//! The min-max optimization of a drive: each evaluation elaborates the parsed source again
+//! with the trial values in place of the nominals (so every parameter bound through any
 //! expression follows), simulates with the sensitivities to the varied variables, and finds
 //! the objective's peaks again.
 
 use super::slp::{self, Objective, Peak, Termination};
-use crate::elab::{self, Options, Overlay};
+use crate::diag::Diagnostic;
+use crate::elab::Parsed;
 use crate::model::*;
 use crate::objective::{self, ObjectivePeak};
 use crate::simulate::{self, Run, SimError};
-use crate::source::SourceDb;
 use std::fmt;
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum OptError {
-    /// The source with trial values does not check (rendered diagnostics).
-    Model(String),
+    /// The source does not check at a trial point (`point` as for `Simulation`); the
+    /// diagnostics point into the sources that were checked.
+    Model {
+        point: Vec<(String, f64, String)>,
+        diagnostics: Vec<Diagnostic>,
+    },
     /// A simulation failed, at the start values or at a trial point (`point`: each varied
     /// variable's name, value and unit).
     Simulation {
@@ -33,16 +37,23 @@ pub enum OptError {
 impl fmt::Display for OptError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            OptError::Model(d) => write!(f, "the model does not check at the trial values:\n{d}"),
+            OptError::Model { point, diagnostics } => {
+                let first = diagnostics.iter().find(|d| d.is_error());
+                write!(
+                    f,
+                    "the model does not check at the trial point {}: {}",
+                    shown_point(point),
+                    first.map_or("(no message)".to_string(), |d| format!(
+                        "{}: {}",
+                        d.code, d.message
+                    ))
+                )
+            }
             OptError::Simulation {
                 point,
                 start,
                 error,
             } => {
-                let values: Vec<String> = point
-                    .iter()
-                    .map(|(name, v, unit)| format!("{name} = {v:e} {unit}").trim_end().to_string())
-                    .collect();
                 let at = if *start {
                     "at the start values"
                 } else {
@@ -51,7 +62,7 @@ impl fmt::Display for OptError {
                 write!(
                     f,
                     "the simulation failed {at} {}: {error}",
-                    values.join(", ")
+                    shown_point(point)
                 )
             }
             OptError::NoPeaks { window, .. } => write!(
@@ -67,7 +78,7 @@ impl OptError {
     /// The diagnostic code `drivec explain` knows: a failed simulation keeps its own.
     pub fn code(&self) -> &'static str {
         match self {
-            OptError::Model(_) => "E0601",
+            OptError::Model { .. } => "E0601",
             OptError::Simulation { error, .. } => error.code(),
             OptError::NoPeaks { .. } => "E0602",
         }
@@ -76,9 +87,11 @@ impl OptError {
     /// What to do about it, for the actual cause.
     pub fn hint(&self) -> String {
         match self {
-            OptError::Model(_) => "every value within the design bounds must give a valid model: \
+            OptError::Model { .. } => {
+                "every value within the design bounds must give a valid model: \
                  narrow the bounds to the values the model accepts"
-                .into(),
+                    .into()
+            }
             OptError::Simulation {
                 start: true, error, ..
             } => format!(
@@ -106,6 +119,15 @@ impl OptError {
 }
 
 impl std::error::Error for OptError {}
+
+/// `k = 2e5 N*m/rad, Lm = 0.0143 H`.
+fn shown_point(point: &[(String, f64, String)]) -> String {
+    let values: Vec<String> = point
+        .iter()
+        .map(|(name, v, unit)| format!("{name} = {v:e} {unit}").trim_end().to_string())
+        .collect();
+    values.join(", ")
+}
 
 /// One design variable's start and optimum.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -200,8 +222,7 @@ impl Evaluation {
 
 /// The drive as an SLP objective.
 struct Drive<'a> {
-    name: &'a str,
-    text: &'a str,
+    parsed: &'a Parsed,
     base: &'a Model,
     block: &'a Optimize,
     evaluations: Vec<Evaluation>,
@@ -209,19 +230,33 @@ struct Drive<'a> {
 }
 
 impl Drive<'_> {
+    /// Each varied variable's name, value at `b` and unit, for messages.
+    fn point(&self, b: &[f64]) -> Vec<(String, f64, String)> {
+        self.block
+            .vary
+            .iter()
+            .zip(b)
+            .map(|(d, v)| {
+                let dv = &self.base.designs[d.0];
+                (dv.name.clone(), *v, dv.unit.clone())
+            })
+            .collect()
+    }
+
     fn model_at(&self, b: &[f64]) -> Result<Model, OptError> {
-        let mut db = SourceDb::new();
-        let id = db.add(self.name, self.text.to_string());
-        let opts = Options {
-            overlay: Some(Overlay {
-                name: "trial values".into(),
-                text: overlay_text(self.base, &self.block.vary, b, ""),
-            }),
-            ..Default::default()
-        };
-        let c = elab::check(&mut db, id, &opts);
-        c.model
-            .ok_or_else(|| OptError::Model(crate::diag::render_plain(&db, &c.diagnostics)))
+        let point: Vec<(DesignId, f64)> = self
+            .block
+            .vary
+            .iter()
+            .copied()
+            .zip(b.iter().copied())
+            .collect();
+        self.parsed
+            .model_at(&point)
+            .map_err(|diagnostics| OptError::Model {
+                point: self.point(b),
+                diagnostics,
+            })
     }
 }
 
@@ -242,16 +277,7 @@ impl Objective for Drive<'_> {
             .min(obj.window.1 + 0.02 * (obj.window.1 - obj.window.0));
         let run = simulate::simulate_with(&model, &sim, &Default::default(), self.progress)
             .map_err(|error| OptError::Simulation {
-                point: self
-                    .block
-                    .vary
-                    .iter()
-                    .zip(b)
-                    .map(|(d, v)| {
-                        let dv = &self.base.designs[d.0];
-                        (dv.name.clone(), *v, dv.unit.clone())
-                    })
-                    .collect(),
+                point: self.point(b),
                 start: self.evaluations.is_empty(),
                 error,
             })?;
@@ -285,10 +311,9 @@ impl Objective for Drive<'_> {
     }
 }
 
-/// Runs optimization `block` of the model elaborated from `text` (named `name`).
+/// Runs optimization `block` of `model`, which was elaborated from `parsed`.
 pub fn optimize(
-    name: &str,
-    text: &str,
+    parsed: &Parsed,
     model: &Model,
     block: &Optimize,
     log: &mut dyn FnMut(&Step),
@@ -313,8 +338,7 @@ pub fn optimize(
         tolerance: block.tolerance,
     };
     let mut drive = Drive {
-        name,
-        text,
+        parsed,
         base: model,
         block,
         evaluations: Vec::new(),

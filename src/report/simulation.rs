@@ -36,13 +36,10 @@ pub fn csv(run: &Run, out: &mut dyn Write) -> io::Result<()> {
 pub fn sensitivity_csv(model: &Model, run: &Run, out: &mut dyn Write) -> io::Result<()> {
     write!(out, "t [s]")?;
     for s in &run.outputs {
-        for name in &run.designs {
-            let unit = model
-                .designs
-                .iter()
-                .find(|d| &d.name == name)
-                .map_or("1", |d| d.unit.as_str());
-            write!(out, ",d({})/d{name} [{}/({unit})]", s.label, s.unit)?;
+        for d in &run.designs {
+            let d = &model.designs[d.0];
+            let unit = if d.unit.is_empty() { "1" } else { &d.unit };
+            write!(out, ",d({})/d{} [{}/({unit})]", s.label, d.name, s.unit)?;
         }
     }
     writeln!(out)?;
@@ -58,9 +55,27 @@ pub fn sensitivity_csv(model: &Model, run: &Run, out: &mut dyn Write) -> io::Res
     Ok(())
 }
 
-pub fn json(run: &Run, out: &mut dyn Write) -> io::Result<()> {
-    serde_json::to_writer_pretty(&mut *out, run)?;
+/// The run as JSON, its sensitivities' design variables by name.
+pub fn json(model: &Model, run: &Run, out: &mut dyn Write) -> io::Result<()> {
+    #[derive(serde::Serialize)]
+    struct Named<'a> {
+        #[serde(flatten)]
+        run: &'a Run,
+        designs: Vec<&'a str>,
+    }
+    let named = Named {
+        run,
+        designs: design_names(model, run),
+    };
+    serde_json::to_writer_pretty(&mut *out, &named)?;
     writeln!(out)
+}
+
+fn design_names<'a>(model: &'a Model, run: &Run) -> Vec<&'a str> {
+    run.designs
+        .iter()
+        .map(|d| model.designs[d.0].name.as_str())
+        .collect()
 }
 
 fn range(v: &[f64]) -> (f64, f64) {
@@ -117,7 +132,7 @@ pub fn summary(model: &Model, run: &Run, out: &mut dyn Write) -> io::Result<()> 
             "relative sensitivities (b/P) dP/db of each output's largest peak:"
         )?;
         write!(out, "{:<24}", "output")?;
-        for d in &run.designs {
+        for d in design_names(model, run) {
             write!(out, " {d:>10}")?;
         }
         writeln!(out)?;
@@ -126,12 +141,8 @@ pub fn summary(model: &Model, run: &Run, out: &mut dyn Write) -> io::Result<()> 
                 continue;
             };
             write!(out, "{:<24}", s.label)?;
-            for (k, name) in run.designs.iter().enumerate() {
-                let b = model
-                    .designs
-                    .iter()
-                    .find(|d| &d.name == name)
-                    .map_or(1.0, |d| d.nominal);
+            for (k, d) in run.designs.iter().enumerate() {
+                let b = model.designs[d.0].nominal;
                 // dpsi/db = 2 P dP/db
                 let rel = p.gradient[k] / (2.0 * p.value) * b / p.value;
                 write!(out, " {rel:>10.4}")?;
@@ -147,7 +158,7 @@ pub fn summary(model: &Model, run: &Run, out: &mut dyn Write) -> io::Result<()> 
         st.steps, st.rejected_steps, st.rhs_evaluations, st.factorizations, st.solves
     )?;
     if !run.designs.is_empty() {
-        writeln!(out, "{}", leading_errors(run))?;
+        writeln!(out, "{}", leading_errors(model, run))?;
     }
     Ok(())
 }
@@ -155,10 +166,13 @@ pub fn summary(model: &Model, run: &Run, out: &mut dyn Write) -> io::Result<()> 
 /// Which error set the step size, in shares of the accepted steps: with sensitivities in
 /// the error test, one of them often takes several times the steps the state alone would,
 /// and the engineer can then decide whether that variable is worth its cost.
-fn leading_errors(run: &Run) -> String {
+fn leading_errors(model: &Model, run: &Run) -> String {
     let steps = run.leading_errors.iter().sum::<usize>().max(1);
-    let names = std::iter::once("the state".to_string())
-        .chain(run.designs.iter().map(|d| format!("d/d{d}")));
+    let names = std::iter::once("the state".to_string()).chain(
+        design_names(model, run)
+            .into_iter()
+            .map(|d| format!("d/d{d}")),
+    );
     let shares: Vec<String> = names
         .zip(&run.leading_errors)
         .map(|(name, &n)| format!("{name} {:.0} %", 100.0 * n as f64 / steps as f64))

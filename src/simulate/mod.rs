@@ -138,8 +138,9 @@ pub struct Run {
     pub analysis: String,
     pub times: Vec<f64>,
     pub outputs: Vec<Series>,
-    /// The design variables of the sensitivities, by name.
-    pub designs: Vec<String>,
+    /// The design variables of the sensitivities (reports name them from the model).
+    #[serde(skip)]
+    pub designs: Vec<DesignId>,
     pub stats: Stats,
     /// For the state and then each sensitivity, the accepted steps whose error was the
     /// largest of them: which one set the step size (a sensitivity's often does, and then
@@ -244,10 +245,7 @@ pub fn simulate_with(
                 sens: vec![Vec::new(); p],
             })
             .collect(),
-        designs: sens
-            .iter()
-            .map(|d| model.designs[d.0].name.clone())
-            .collect(),
+        designs: sens.clone(),
         stats: Stats::default(),
         leading_errors: vec![0; 1 + p],
         peaks: vec![Vec::new(); probes.len()],
