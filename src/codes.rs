@@ -421,6 +421,37 @@ odd number of external meshes between them). A motor drives its rotor in the pos
 their torques oppose. Connect them so that the rotors turn the same way, or drive with one.",
     ),
     c(
+        "E0430",
+        "a constraint that cannot be read",
+        "A `require` statement of an `optimize` block bounds one measure of the drive:
+`peak(OUTPUT)`, `crossing(OUTPUT, LEVEL)`, `final(OUTPUT)`, `steady(OUTPUT)`, `frequency(MODE)`
+or `frequencies`, by `<=` or `>=` with one limit, or by `in` or `outside` with a band
+`LOWER .. UPPER`. `frequencies` (every elastic mode) only takes `outside`. A mode number is a
+whole number from 1, as `drivec modes` numbers the modes, rigid-body modes included.",
+    ),
+    c(
+        "E0431",
+        "a limit without its measure's unit",
+        "A constraint's limit carries the unit of what it limits: a current in A, a run-up time in
+s, a frequency in Hz. A bare number is refused, since the same number means different things in
+different units; a percentage is relative to the measure's value at the start point
+(`require crossing(speed(n1), 1411 rpm) <= 110 %`: the run-up at most 10 % longer).",
+    ),
+    c(
+        "E0432",
+        "verification in the optimization's own DOF set",
+        "`verify = planar` simulates the start and the optimum again on a fuller model than the
+one the optimization runs on (the paper optimizes on the torsional model and verifies on the
+transverse-torsional one). A set that is the simulation's own, or a smaller one, verifies
+nothing: name a fuller set, or leave `verify` out.",
+    ),
+    c(
+        "E0433",
+        "a steady operating point without a motor",
+        "`steady(OUTPUT)` is the output at the operating point where the motors carry the load at
+constant speed. A drive without a motor has none: bound the run's `final(OUTPUT)` instead.",
+    ),
+    c(
         "W0401",
         "unused design variable",
         "A design variable binds no parameter: varying it changes nothing, and its
@@ -682,6 +713,32 @@ anything happens: the motors are switched on after it. Move or widen the window,
 numerical failure of the solver). The result is the best point found before it, and it is
 reported, but it is not an optimum. Rerun with a smaller `move_limit`, or check that the design
 variables' nominal values and bounds have sensible scales.",
+    ),
+    c(
+        "E0603",
+        "no feasible design point",
+        "The start breaks a constraint and the optimization could not restore it: no step within
+the move limits and the design bounds lowered the most violated constraint any further (or the
+iteration limit came first). The result shown is the point nearest to feasibility that was found,
+and its constraints say which limits still fail. Relax those limits, widen the design bounds,
+vary more design variables, or raise `max_iterations`.",
+    ),
+    c(
+        "E0604",
+        "a constraint that cannot be measured",
+        "A constraint's measure has no value at the start point: the run never reaches a
+`crossing`'s level before it ends, or the model has fewer modes than `frequency(N)` asks for.
+Lengthen the simulation, choose a level the output reaches, or number the mode as `drivec
+modes` lists them.",
+    ),
+    c(
+        "W0603",
+        "the verification disagrees",
+        "`verify = planar` simulated the start and the optimum again on the fuller model, and the
+optimum is worse there than the start, or breaks a constraint there. The reduced model the
+optimization ran on misses what drives that result (lateral motion of the shafts and bearings,
+the gear meshes' lateral compliance): optimize on the fuller DOF set, or constrain what the
+verification shows.",
     ),
 ];
 

@@ -594,4 +594,58 @@ pub struct Optimize {
     pub move_limit: f64,
     /// Stop when every move limit is below this (relative).
     pub tolerance: f64,
+    /// `require` statements, in the order written.
+    pub constraints: Vec<Constraint>,
+    /// `verify = planar`: the start and the optimum simulated again in this DOF set.
+    pub verify: Option<DofSet>,
+}
+
+/// A `require` statement: a measure of the drive kept within a limit.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Constraint {
+    /// The measure as written, normalized: `steady(current(m1))`.
+    pub label: String,
+    pub measure: Measure,
+    pub bound: Bound,
+    /// The SI unit of the measure and its limits.
+    pub unit: String,
+}
+
+/// What a constraint measures, at each design point.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Measure {
+    /// The largest |P| of an output over the run.
+    Peak(Output),
+    /// The time at which an output first reaches `level` (from the side it starts on).
+    Crossing { output: Output, level: f64 },
+    /// The output at the end of the run.
+    Final(Output),
+    /// The output at the steady operating point.
+    Steady(Output),
+    /// The natural frequency of mode `mode` (1-based, rigid-body modes counted, as `drivec
+    /// modes` numbers them) in the simulation's DOF set, in Hz.
+    Frequency { mode: usize },
+    /// Every elastic natural frequency in the simulation's DOF set (an `outside` band).
+    Frequencies,
+}
+
+/// The allowed values of a measure.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Bound {
+    AtMost(Limit),
+    AtLeast(Limit),
+    /// Not strictly between the two.
+    Outside(Limit, Limit),
+    /// From the first to the second.
+    Within(Limit, Limit),
+}
+
+/// A limit in SI, or relative to the measure's value at the start point (1.1 = 110 %).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Limit {
+    Value(f64),
+    OfStart(f64),
 }

@@ -13,6 +13,12 @@ pub fn report(out: Output, what: &str, code: &'static str, message: &str, help: 
     Stop::ERRORS
 }
 
+/// Prints an error about a result that was still produced (and written).
+pub fn error(out: Output, code: &'static str, message: &str, help: &str) {
+    let d = Diagnostic::error(code, message).help(help);
+    out.diagnostics(&SourceDb::new(), &[d]);
+}
+
 /// Prints a warning about a result that was still produced.
 pub fn warn(out: Output, code: &'static str, message: &str, help: &str) {
     let d = Diagnostic::warning(code, message).help(help);

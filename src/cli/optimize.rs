@@ -76,14 +76,34 @@ pub fn run(args: &Args, out: Output) -> Result<(), Stop> {
             &e.hint(),
         )
     })?;
-    if let Some(code) = result.termination_code {
-        failure::warn(
+    let infeasible = !result.feasible;
+    match result.termination_code {
+        Some(code) if infeasible => failure::error(
+            out,
+            code,
+            &format!("optimization `{name}` {}", result.termination),
+            "the result is the point nearest to feasibility that was found: relax the \
+             constraints that stay violated, widen the design bounds, or vary more variables",
+        ),
+        Some(code) => failure::warn(
             out,
             code,
             &format!("optimization `{name}` {}", result.termination),
             "the result is the best point found before the LP failed; rerun with a smaller \
              `move_limit` or check the design variables' scales",
-        );
+        ),
+        None => {}
+    }
+    if let Some(v) = &result.verification {
+        for d in &v.disagreements {
+            failure::warn(
+                out,
+                "W0603",
+                &format!("the verification of optimization `{name}` disagrees: {d}"),
+                "the reduced model misses what drives this: optimize on the fuller DOF set \
+                 (`dofs` of the simulation), or constrain what the verification shows",
+            );
+        }
     }
     let optimum: Vec<f64> = result.designs.iter().map(|d| d.optimum).collect();
     let overlay = drive::overlay_text(
@@ -106,5 +126,9 @@ pub fn run(args: &Args, out: Output) -> Result<(), Stop> {
     io::print(|w| match out.format {
         Format::Human => report::table(&result, w),
         Format::Json => report::json(&result, w),
-    })
+    })?;
+    if infeasible {
+        return Err(Stop::ERRORS);
+    }
+    Ok(())
 }

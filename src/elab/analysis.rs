@@ -56,8 +56,14 @@ const OPTIMIZE_KEYS: &[Key] = &[
         "tolerance",
         "the smallest move limit, relative, such as 0.1 %",
     ),
+    key(
+        "verify",
+        "the DOF set the start and the optimum are simulated again in: `planar` or `spatial`",
+    ),
 ];
-const STATEMENTS: &[&str] = &["@vary", "@minimize"];
+/// The statements each kind of analysis block takes.
+const SIMULATE_STATEMENTS: &[&str] = &["@vary"];
+const OPTIMIZE_STATEMENTS: &[&str] = &["@vary", "@minimize", "@require"];
 
 impl<'a> Elab<'a> {
     fn analysis_blocks(&self) -> Vec<&'a ast::Block> {
@@ -84,7 +90,7 @@ impl<'a> Elab<'a> {
         for b in self.analysis_blocks() {
             for e in Self::body_of(b) {
                 if let ast::EntryKind::Property { key, value } = &e.kind {
-                    if key.name == "dofs" {
+                    if key.name == "dofs" || (key.name == "verify" && b.kind.name == "optimize") {
                         if let ast::ExprKind::Name(p) = &value.kind {
                             let d = match p.text().as_str() {
                                 "torsional" => DofSet::Torsional,
@@ -135,8 +141,13 @@ impl<'a> Elab<'a> {
         }
     }
 
-    fn analysis_props(&mut self, b: &'a ast::Block, keys: &'static [Key]) -> Props<'a> {
-        self.block_props(b, keys, STATEMENTS)
+    fn analysis_props(
+        &mut self,
+        b: &'a ast::Block,
+        keys: &'static [Key],
+        statements: &'static [&'static str],
+    ) -> Props<'a> {
+        self.block_props(b, keys, statements)
     }
 
     fn dofs_setting(&mut self, p: &mut Props<'a>) -> Option<DofSet> {
@@ -181,7 +192,7 @@ impl<'a> Elab<'a> {
 
     fn simulate(&mut self, b: &'a ast::Block) -> Option<Simulate> {
         b.body.as_ref()?;
-        let mut p = self.analysis_props(b, SIMULATE_KEYS);
+        let mut p = self.analysis_props(b, SIMULATE_KEYS, SIMULATE_STATEMENTS);
         let dofs = self.dofs_setting(&mut p);
         let until = match self.num(&mut p, "until", Dim::TIME, Check::Positive) {
             Got::Ok(v) => Some(v.value),
@@ -277,7 +288,7 @@ impl<'a> Elab<'a> {
 
     fn modes(&mut self, b: &'a ast::Block) -> Option<Modes> {
         b.body.as_ref()?;
-        let mut p = self.analysis_props(b, MODES_KEYS);
+        let mut p = self.analysis_props(b, MODES_KEYS, &[]);
         let dofs = self.dofs_setting(&mut p);
         let count = match self.int(&mut p, "count", 1) {
             Got::Absent => Some(10),
@@ -379,7 +390,7 @@ impl<'a> Elab<'a> {
         count: usize,
     ) -> Option<Sensitivity> {
         b.body.as_ref()?;
-        let mut p = self.analysis_props(b, SENSITIVITY_KEYS);
+        let mut p = self.analysis_props(b, SENSITIVITY_KEYS, SIMULATE_STATEMENTS);
         let sim = self.which_simulation(&mut p, sims, count);
         let objective = match p.find("objective") {
             Some((_, value, _)) => self.peaks(value, sim),
@@ -413,7 +424,7 @@ impl<'a> Elab<'a> {
         count: usize,
     ) -> Option<Optimize> {
         b.body.as_ref()?;
-        let mut p = self.analysis_props(b, OPTIMIZE_KEYS);
+        let mut p = self.analysis_props(b, OPTIMIZE_KEYS, OPTIMIZE_STATEMENTS);
         let sim = self.which_simulation(&mut p, sims, count);
         let minimize: Vec<&'a ast::Expr> = Self::body_of(b)
             .iter()
@@ -457,6 +468,8 @@ impl<'a> Elab<'a> {
                     .help("say which design variables to choose: `vary k_safety, Lm`"),
             );
         }
+        let verify = self.verify_setting(&mut p, sim);
+        let constraints = self.constraints(b, sim);
         self.finish(p);
         let vary = vary.filter(|v| !v.is_empty());
         Some(Optimize {
@@ -467,6 +480,8 @@ impl<'a> Elab<'a> {
             max_iterations: max_iterations? as usize,
             move_limit: move_limit?,
             tolerance: tolerance?,
+            constraints: constraints?,
+            verify: verify?,
         })
     }
 

@@ -362,7 +362,7 @@ fn reordered(
     ))
 }
 
-fn is_percent(e: &ast::Expr) -> bool {
+pub(super) fn is_percent(e: &ast::Expr) -> bool {
     match &e.kind {
         ast::ExprKind::Number { unit: Some(u), .. } => {
             u.factors.len() == 1 && u.factors[0].name == "%"

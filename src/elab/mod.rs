@@ -5,6 +5,7 @@
 //! invented to continue. A [`Model`] is returned only when there is no error.
 
 mod analysis;
+mod constraints;
 mod design;
 mod eval;
 mod gear;

@@ -258,12 +258,14 @@ impl<'a> Elab<'a> {
                     }
                     ast::EntryKind::Minimize { .. } if sections.contains(&"@minimize") => {}
                     ast::EntryKind::Vary { .. } if sections.contains(&"@vary") => {}
+                    ast::EntryKind::Require { .. } if sections.contains(&"@require") => {}
                     ast::EntryKind::Minimize { keyword, .. }
-                    | ast::EntryKind::Vary { keyword, .. } => {
+                    | ast::EntryKind::Vary { keyword, .. }
+                    | ast::EntryKind::Require { keyword, .. } => {
                         self.err(
                             Diagnostic::error("E0414", format!("this statement does not belong in {owner}"))
                                 .primary(*keyword, "not allowed here")
-                                .help("`minimize` belongs in `optimize`; `vary` in `simulate`, `sensitivity` and `optimize`"),
+                                .help("`minimize` and `require` belong in `optimize`; `vary` in `simulate`, `sensitivity` and `optimize`"),
                         );
                     }
                     ast::EntryKind::Import(_) => {}

@@ -3,131 +3,14 @@
 //! expression follows), simulates with the sensitivities to the varied variables, and finds
 //! the objective's peaks again.
 
-use super::slp::{self, Objective, Peak, Termination};
-use crate::diag::Diagnostic;
+use super::constraints::{self, Measured};
+pub use super::error::OptError;
+use super::evaluate::{Drive, Evaluation};
+use super::slp::{self, Termination};
 use crate::elab::Parsed;
 use crate::model::*;
-use crate::objective::{self, ObjectivePeak};
-use crate::simulate::{self, Run, SimError};
-use std::fmt;
-
-#[derive(Clone, Debug, PartialEq)]
-pub enum OptError {
-    /// The source does not check at a trial point (`point` as for `Simulation`); the
-    /// diagnostics point into the sources that were checked.
-    Model {
-        point: Vec<(String, f64, String)>,
-        diagnostics: Vec<Diagnostic>,
-    },
-    /// A simulation failed, at the start values or at a trial point (`point`: each varied
-    /// variable's name, value and unit).
-    Simulation {
-        point: Vec<(String, f64, String)>,
-        start: bool,
-        error: SimError,
-    },
-    /// The start has no peak in the objective's window; `switch_on` is the earliest time a
-    /// motor is switched on, when that is not before the window's end.
-    NoPeaks {
-        window: (f64, f64),
-        switch_on: Option<f64>,
-    },
-}
-
-impl fmt::Display for OptError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            OptError::Model { point, diagnostics } => {
-                let first = diagnostics.iter().find(|d| d.is_error());
-                write!(
-                    f,
-                    "the model does not check at the trial point {}: {}",
-                    shown_point(point),
-                    first.map_or("(no message)".to_string(), |d| format!(
-                        "{}: {}",
-                        d.code, d.message
-                    ))
-                )
-            }
-            OptError::Simulation {
-                point,
-                start,
-                error,
-            } => {
-                let at = if *start {
-                    "at the start values"
-                } else {
-                    "at the trial point"
-                };
-                write!(
-                    f,
-                    "the simulation failed {at} {}: {error}",
-                    shown_point(point)
-                )
-            }
-            OptError::NoPeaks { window, .. } => write!(
-                f,
-                "the objective has no peak in its window {} s .. {} s",
-                window.0, window.1
-            ),
-        }
-    }
-}
-
-impl OptError {
-    /// The diagnostic code `drivec explain` knows: a failed simulation keeps its own.
-    pub fn code(&self) -> &'static str {
-        match self {
-            OptError::Model { .. } => "E0601",
-            OptError::Simulation { error, .. } => error.code(),
-            OptError::NoPeaks { .. } => "E0602",
-        }
-    }
-
-    /// What to do about it, for the actual cause.
-    pub fn hint(&self) -> String {
-        match self {
-            OptError::Model { .. } => {
-                "every value within the design bounds must give a valid model: \
-                 narrow the bounds to the values the model accepts"
-                    .into()
-            }
-            OptError::Simulation {
-                start: true, error, ..
-            } => format!(
-                "{} (the start values fail, so `drivec simulate` on the file fails the same way)",
-                simulate::hint(error)
-            ),
-            OptError::Simulation { error, .. } => format!(
-                "the start values simulate, this trial point does not: narrow the design bounds \
-                 around the start, or: {}",
-                simulate::hint(error)
-            ),
-            OptError::NoPeaks {
-                window,
-                switch_on: Some(t),
-            } => format!(
-                "the motors are switched on at {t} s, not before the window ends at {} s: \
-                 move the window after the switch-on",
-                window.1
-            ),
-            OptError::NoPeaks { .. } => "the objective's outputs have no local maximum in the \
-                 window: widen it, or check with `drivec simulate` that they move in it"
-                .into(),
-        }
-    }
-}
-
-impl std::error::Error for OptError {}
-
-/// `k = 2e5 N*m/rad, Lm = 0.0143 H`.
-fn shown_point(point: &[(String, f64, String)]) -> String {
-    let values: Vec<String> = point
-        .iter()
-        .map(|(name, v, unit)| format!("{name} = {v:e} {unit}").trim_end().to_string())
-        .collect();
-    values.join(", ")
-}
+use crate::objective::ObjectivePeak;
+use crate::simulate::Run;
 
 /// One design variable's start and optimum.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -153,6 +36,56 @@ pub struct Step {
     pub move_limit: f64,
     pub accepted: bool,
     pub peaks: usize,
+    /// The largest constraint at the trial point, relative to its limit (above 0: violated);
+    /// absent without constraints.
+    pub excess: Option<f64>,
+    /// A step that restores feasibility from an infeasible point.
+    pub restoring: bool,
+}
+
+/// A constraint's value at one point, as the report shows it: for `frequencies`, the mode
+/// nearest to (or deepest in) the band.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct ConstraintState {
+    pub value: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub t: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mode: Option<usize>,
+    pub satisfied: bool,
+    /// Within 1 % of a limit: the constraint holds the design there.
+    pub active: bool,
+}
+
+/// One `require` statement before and after.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct ConstraintResult {
+    pub label: String,
+    pub unit: String,
+    /// `<=`, `>=`, `outside` or `in`.
+    pub relation: &'static str,
+    /// The limits in SI (a limit in % of the start resolved).
+    pub lower: Option<f64>,
+    pub upper: Option<f64>,
+    pub before: ConstraintState,
+    pub after: ConstraintState,
+}
+
+/// The start and the optimum simulated again on the complete model (`verify = planar`).
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Verification {
+    pub dofs: &'static str,
+    pub peaks_before: Vec<ObjectivePeak>,
+    pub peaks_after: Vec<ObjectivePeak>,
+    pub worst_before: f64,
+    pub worst_after: f64,
+    pub constraints: Vec<ConstraintResult>,
+    /// Where the verification disagrees with the optimization (empty when it agrees).
+    pub disagreements: Vec<String>,
+    #[serde(skip)]
+    pub run_before: Option<Run>,
+    #[serde(skip)]
+    pub run_after: Option<Run>,
 }
 
 #[derive(Clone, Debug, serde::Serialize)]
@@ -171,6 +104,12 @@ pub struct OptimizationResult {
     pub termination_code: Option<&'static str>,
     /// Whether the run ended at a (first-order) optimum rather than at a limit.
     pub converged: bool,
+    pub constraints: Vec<ConstraintResult>,
+    /// Whether the start and the result satisfy every constraint.
+    pub feasible_start: bool,
+    pub feasible: bool,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub verification: Option<Verification>,
     pub evaluations: usize,
     #[serde(skip)]
     pub run_before: Option<Run>,
@@ -202,113 +141,6 @@ pub fn overlay_text(model: &Model, vary: &[DesignId], values: &[f64], header: &s
         ));
     }
     s
-}
-
-/// One simulation at trial values: the values, the objective's peaks, the run, and the pairs'
-/// indices among its outputs.
-#[derive(Clone)]
-struct Evaluation {
-    b: Vec<f64>,
-    peaks: Vec<ObjectivePeak>,
-    run: Run,
-    pairs: Vec<usize>,
-}
-
-impl Evaluation {
-    fn worst(&self) -> f64 {
-        self.peaks.iter().fold(0.0f64, |m, p| m.max(p.psi))
-    }
-}
-
-/// The drive as an SLP objective.
-struct Drive<'a> {
-    parsed: &'a Parsed,
-    base: &'a Model,
-    block: &'a Optimize,
-    evaluations: Vec<Evaluation>,
-    progress: &'a mut dyn FnMut(f64),
-}
-
-impl Drive<'_> {
-    /// Each varied variable's name, value at `b` and unit, for messages.
-    fn point(&self, b: &[f64]) -> Vec<(String, f64, String)> {
-        self.block
-            .vary
-            .iter()
-            .zip(b)
-            .map(|(d, v)| {
-                let dv = &self.base.designs[d.0];
-                (dv.name.clone(), *v, dv.unit.clone())
-            })
-            .collect()
-    }
-
-    fn model_at(&self, b: &[f64]) -> Result<Model, OptError> {
-        let point: Vec<(DesignId, f64)> = self
-            .block
-            .vary
-            .iter()
-            .copied()
-            .zip(b.iter().copied())
-            .collect();
-        self.parsed
-            .model_at(&point)
-            .map_err(|diagnostics| OptError::Model {
-                point: self.point(b),
-                diagnostics,
-            })
-    }
-}
-
-impl Objective for Drive<'_> {
-    type Error = OptError;
-
-    fn evaluate(&mut self, b: &[f64]) -> Result<Vec<Peak>, OptError> {
-        let model = self.model_at(b)?;
-        let Analysis::Simulate(sim) = &model.analyses[self.block.simulation] else {
-            unreachable!("the elaborator points an optimize block at a simulate block")
-        };
-        let obj = &self.block.objective;
-        let (mut sim, index) = objective::simulation_for(sim, obj, &self.block.vary);
-        // Nothing after the window matters; a little beyond it lets a peak near its end be
-        // seen falling.
-        sim.until = sim
-            .until
-            .min(obj.window.1 + 0.02 * (obj.window.1 - obj.window.0));
-        let run = simulate::simulate_with(&model, &sim, &Default::default(), self.progress)
-            .map_err(|error| OptError::Simulation {
-                point: self.point(b),
-                start: self.evaluations.is_empty(),
-                error,
-            })?;
-        let peaks = objective::peaks(&run, obj, &index);
-        let out = peaks
-            .iter()
-            .map(|p| Peak {
-                value: p.psi,
-                gradient: p.gradient.clone(),
-            })
-            .collect();
-        self.evaluations.push(Evaluation {
-            b: b.to_vec(),
-            peaks,
-            run,
-            pairs: index,
-        });
-        // Only the start and the best so far are reported: keep their runs, drop the rest.
-        if self.evaluations.len() > 2 {
-            let last = self.evaluations.len() - 1;
-            let keep = if self.evaluations[last].worst() < self.evaluations[1].worst() {
-                last
-            } else {
-                1
-            };
-            let kept = self.evaluations.swap_remove(keep);
-            self.evaluations.truncate(1);
-            self.evaluations.push(kept);
-        }
-        Ok(out)
-    }
 }
 
 /// Runs optimization `block` of `model`, which was elaborated from `parsed`.
@@ -343,7 +175,10 @@ pub fn optimize(
         block,
         evaluations: Vec::new(),
         progress,
+        limits: Vec::new(),
+        last_rows: Vec::new(),
     };
+    let constrained = !block.constraints.is_empty();
     let mut steps = Vec::new();
     let outcome = slp::minimize_max(&mut drive, &vars, &settings, &mut |it| {
         let step = Step {
@@ -355,6 +190,8 @@ pub fn optimize(
             move_limit: it.move_limit,
             accepted: it.accepted,
             peaks: it.peaks,
+            excess: constrained.then_some(it.excess),
+            restoring: it.restoring,
         };
         log(&step);
         steps.push(step);
@@ -375,12 +212,14 @@ pub fn optimize(
     let after = match evaluations.pop() {
         Some(e) if &e.b == best => e,
         _ if best == start => before.clone(),
-        // Not kept (it cannot happen when every accepted step lowers the worst peak, but
-        // the report must not depend on that): simulate it again.
-        _ => {
-            drive.evaluate(best)?;
-            drive.evaluations.pop().expect("just evaluated")
-        }
+        // Not kept (the drive keeps the best point by the SLP's own order, but the report
+        // must not depend on that): simulate it again.
+        _ => drive.evaluation(best, None)?,
+    };
+    drive.evaluations = vec![before.clone()];
+    let verification = match block.verify {
+        Some(set) => Some(verify(&mut drive, set, start, best)?),
+        None => None,
     };
     let designs = block
         .vary
@@ -398,21 +237,128 @@ pub fn optimize(
             }
         })
         .collect();
+    let termination = match (&outcome.termination, outcome.feasible_best) {
+        (t, true) => t.clone(),
+        (Termination::NoFeasiblePoint, false) => Termination::NoFeasiblePoint,
+        // Stopped by a limit before feasibility was restored: no feasible point either.
+        (_, false) => Termination::NoFeasiblePoint,
+    };
     Ok(OptimizationResult {
         name: block.name.clone(),
         simulation: before.run.analysis.clone(),
         designs,
         worst_before: outcome.worst_start.max(0.0).sqrt(),
         worst_after: outcome.worst_best.max(0.0).sqrt(),
+        constraints: results(&drive, &before, &after),
+        feasible_start: outcome.feasible_start,
+        feasible: outcome.feasible_best,
+        verification,
         peaks_before: before.peaks,
         peaks_after: after.peaks,
         steps,
-        converged: matches!(outcome.termination, Termination::Converged),
-        termination: outcome.termination.to_string(),
-        termination_code: outcome.termination.code(),
+        converged: matches!(termination, Termination::Converged),
+        termination: termination.to_string(),
+        termination_code: termination.code(),
         evaluations: outcome.evaluations,
         run_before: Some(before.run),
         run_after: Some(after.run),
         pairs: before.pairs,
+    })
+}
+
+/// Within this fraction of a limit a constraint counts as active.
+const ACTIVE: f64 = 0.01;
+
+/// Each constraint of `before` and `after`, side by side.
+fn results(drive: &Drive, before: &Evaluation, after: &Evaluation) -> Vec<ConstraintResult> {
+    drive
+        .block
+        .constraints
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let (lower, upper) = drive.limits[i];
+            let start = &drive.evaluations[0].measured[i];
+            let state = |m: &[Measured]| {
+                // The value with the largest (least satisfied) row decides.
+                let (g, m) = m
+                    .iter()
+                    .map(|x| {
+                        let g =
+                            constraints::rows(i, c, (lower, upper), start, std::slice::from_ref(x))
+                                .iter()
+                                .map(|r| r.value)
+                                .fold(f64::NEG_INFINITY, f64::max);
+                        (g, x)
+                    })
+                    .max_by(|a, b| a.0.total_cmp(&b.0))
+                    .map_or((f64::NEG_INFINITY, None), |(g, x)| (g, Some(x)));
+                ConstraintState {
+                    value: m.map_or(f64::NAN, |m| m.value),
+                    t: m.and_then(|m| m.t),
+                    mode: m.and_then(|m| m.mode),
+                    satisfied: g <= 0.0,
+                    active: g.abs() <= ACTIVE,
+                }
+            };
+            ConstraintResult {
+                label: c.label.clone(),
+                unit: c.unit.clone(),
+                relation: match c.bound {
+                    Bound::AtMost(_) => "<=",
+                    Bound::AtLeast(_) => ">=",
+                    Bound::Outside(..) => "outside",
+                    Bound::Within(..) => "in",
+                },
+                lower,
+                upper,
+                before: state(&before.measured[i]),
+                after: state(&after.measured[i]),
+            }
+        })
+        .collect()
+}
+
+/// The start and the optimum simulated again in `set`, and where that disagrees: the
+/// optimum's worst peak above the start's, or a constraint the optimum breaks there.
+fn verify(
+    drive: &mut Drive,
+    set: DofSet,
+    start: &[f64],
+    best: &[f64],
+) -> Result<Verification, OptError> {
+    let before = drive.evaluation(start, Some(set))?;
+    let after = drive.evaluation(best, Some(set))?;
+    let worst = |e: &Evaluation| e.peaks.iter().fold(0.0f64, |m, p| m.max(p.value.abs()));
+    let (worst_before, worst_after) = (worst(&before), worst(&after));
+    let constraints = results(drive, &before, &after);
+    let mut disagreements = Vec::new();
+    if worst_after > worst_before {
+        disagreements.push(format!(
+            "the optimum's largest peak is {worst_after:.6e} in the {} model, above the start's \
+             {worst_before:.6e}",
+            set.name()
+        ));
+    }
+    for c in constraints.iter().filter(|c| !c.after.satisfied) {
+        disagreements.push(format!(
+            "the optimum breaks `{} {}` in the {} model ({:.6e} {})",
+            c.label,
+            c.relation,
+            set.name(),
+            c.after.value,
+            c.unit
+        ));
+    }
+    Ok(Verification {
+        dofs: set.name(),
+        worst_before,
+        worst_after,
+        constraints,
+        disagreements,
+        peaks_before: before.peaks,
+        peaks_after: after.peaks,
+        run_before: Some(before.run),
+        run_after: Some(after.run),
     })
 }

@@ -2,6 +2,10 @@
 //! programming (MODEL.md, section 6). [`slp`] drives the iterations against a black-box
 //! objective; [`lp`] solves each linearized problem with clarabel.
 
+pub mod constraints;
 pub mod drive;
+mod error;
+mod evaluate;
 pub mod lp;
 pub mod slp;
+mod step;

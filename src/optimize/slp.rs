@@ -1,25 +1,32 @@
-//! Sequential linear programming for `min_b max_j psi_j(b)` with adaptive move limits.
+//! Sequential linear programming for `min_b max_j psi_j(b)` subject to `g_i(b) <= 0`, with
+//! adaptive move limits.
 //!
-//! Each iteration linearizes every current peak and solves, in the scaled step `d` (`b = s x`,
-//! `s` the variables' nominal magnitudes),
-//!
-//! ```text
-//! min tau   s.t.   (psi_j + grad psi_j . (s d) - worst) / f - tau <= 0,   j = 1..k
-//!                  max(-rho_i, (lo_i - b_i)/s_i) <= d_i <= min(rho_i, (hi_i - b_i)/s_i)
-//! ```
-//!
-//! The shift by the current worst peak and the division by the problem's magnitude `f` keep the
-//! LP near unit size, whatever the units of `psi`. The objective is a black box that is asked
-//! again at every trial point, so peaks may appear or vanish between iterations.
+//! Each iteration linearizes every current peak and constraint and solves an LP in the scaled
+//! step (`step.rs`). From a feasible point it lowers the largest peak and keeps the
+//! constraints; from an infeasible one it first restores feasibility, lowering the largest
+//! constraint whatever the peaks do. The objective is a black box that is asked again at every
+//! trial point, so peaks may appear or vanish between iterations.
 
 use std::cmp::Ordering;
 use std::fmt;
 
-use super::lp::{LpOutcome, LpProblem, LpSolver};
+use super::lp::LpSolver;
+use super::step::{self, Linearization};
+use std::collections::HashMap;
 
 /// One peak `psi_j` at the evaluated point, with `d psi_j / d b` in the variables' own units.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Peak {
+    pub value: f64,
+    pub gradient: Vec<f64>,
+}
+
+/// A constraint `g(b) <= 0` at the evaluated point, normalized so that 1 is its own scale
+/// (the magnitude of its limit), with `dg/db` in the variables' own units. `key` names the
+/// constraint across points (the same key is the same constraint).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Row {
+    pub key: usize,
     pub value: f64,
     pub gradient: Vec<f64>,
 }
@@ -29,6 +36,10 @@ pub trait Objective {
     type Error;
     /// The peaks at `b` (one entry per design variable, in [`Variable`] order).
     fn evaluate(&mut self, b: &[f64]) -> Result<Vec<Peak>, Self::Error>;
+    /// The constraints at the point last evaluated; none by default.
+    fn constraints(&self) -> Vec<Row> {
+        Vec::new()
+    }
 }
 
 /// A design variable. The run starts at `nominal`, and steps are measured relative to it.
@@ -81,6 +92,8 @@ pub enum Termination {
     LpInfeasible,
     LpUnbounded,
     LpFailed(String),
+    /// Restoration stalled with constraints still violated.
+    NoFeasiblePoint,
 }
 
 impl fmt::Display for Termination {
@@ -111,6 +124,11 @@ impl fmt::Display for Termination {
                 "stopped: the linearized problem is unbounded (were any peaks found?)"
             ),
             Termination::LpFailed(why) => write!(f, "stopped: the LP solver failed: {why}"),
+            Termination::NoFeasiblePoint => write!(
+                f,
+                "stopped: no step within the move limits and bounds lowers the largest \
+                 violated constraint: no feasible point was found"
+            ),
         }
     }
 }
@@ -123,6 +141,7 @@ impl Termination {
             Termination::LpInfeasible | Termination::LpUnbounded | Termination::LpFailed(_) => {
                 Some("W0601")
             }
+            Termination::NoFeasiblePoint => Some("E0603"),
             _ => None,
         }
     }
@@ -148,6 +167,11 @@ pub struct Iteration {
     pub accepted: bool,
     /// How many peaks the trial point has.
     pub peaks: usize,
+    /// The largest constraint `g` at the trial point (`-inf` without constraints): above 0
+    /// the point is infeasible.
+    pub excess: f64,
+    /// Whether the step was a restoration step (from an infeasible point).
+    pub restoring: bool,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -158,6 +182,9 @@ pub struct Outcome {
     pub worst_best: f64,
     pub peaks_start: Vec<Peak>,
     pub peaks_best: Vec<Peak>,
+    /// Whether the start and the returned point satisfy every constraint.
+    pub feasible_start: bool,
+    pub feasible_best: bool,
     pub iterations: Vec<Iteration>,
     pub termination: Termination,
     /// Calls of [`Objective::evaluate`].
@@ -180,8 +207,54 @@ const ACTIVE: f64 = 0.99;
 /// cannot send the next step far outside where the peaks were found.
 const GROWTH_CAP: f64 = 4.0;
 
-/// Minimizes the largest peak from the variables' nominal values. The returned point is never
-/// worse than the start: only steps that lower the largest peak are accepted.
+/// A point with what was evaluated there.
+#[derive(Clone)]
+struct Point {
+    b: Vec<f64>,
+    peaks: Vec<Peak>,
+    rows: Vec<Row>,
+    worst: f64,
+    /// The largest constraint, `-inf` without constraints.
+    excess: f64,
+}
+
+impl Point {
+    fn new(b: Vec<f64>, peaks: Vec<Peak>, rows: Vec<Row>) -> Point {
+        let excess = rows
+            .iter()
+            .map(|r| r.value)
+            .fold(f64::NEG_INFINITY, |m, v| {
+                if v.is_nan() {
+                    f64::NAN
+                } else {
+                    m.max(v)
+                }
+            });
+        Point {
+            worst: worst_of(&peaks),
+            b,
+            peaks,
+            rows,
+            excess,
+        }
+    }
+
+    /// Every constraint holds (a NaN does not).
+    fn feasible(&self) -> bool {
+        self.excess <= 0.0
+    }
+}
+
+fn evaluate<O: Objective>(objective: &mut O, b: Vec<f64>) -> Result<Point, O::Error> {
+    let peaks = objective.evaluate(&b)?;
+    let rows = objective.constraints();
+    Ok(Point::new(b, peaks, rows))
+}
+
+/// Minimizes the largest peak from the variables' nominal values, keeping the constraints.
+/// From a feasible start the returned point is never worse than the start: only feasible steps
+/// that lower the largest peak are accepted. From an infeasible start, steps that lower the
+/// largest violated constraint are accepted until every constraint holds.
 pub fn minimize_max<O: Objective>(
     objective: &mut O,
     vars: &[Variable],
@@ -189,15 +262,14 @@ pub fn minimize_max<O: Objective>(
     log: &mut dyn FnMut(&Iteration),
 ) -> Result<Outcome, O::Error> {
     let scale: Vec<f64> = vars.iter().map(Variable::scale).collect();
-    let start: Vec<f64> = vars.iter().map(|v| v.nominal).collect();
-    let peaks_start = objective.evaluate(&start)?;
-    let worst_start = worst_of(&peaks_start);
+    let start = evaluate(objective, vars.iter().map(|v| v.nominal).collect())?;
     let mut evaluations = 1;
-    let (mut b, mut peaks, mut worst) = (start.clone(), peaks_start.clone(), worst_start);
+    let mut cur = start.clone();
     let mut rho = vec![settings.move_limit; vars.len()];
     let rho_max = settings.move_limit * GROWTH_CAP;
     let mut lp = LpSolver::new();
     let mut iterations = Vec::new();
+    let mut backoff: HashMap<usize, f64> = HashMap::new();
     let mut lps = 0;
     let mut stalled = 0;
     let termination = loop {
@@ -208,45 +280,74 @@ pub fn minimize_max<O: Objective>(
             break Termination::MoveLimitBelowTolerance;
         }
         lps += 1;
-        let step = match linearized_step(&mut lp, vars, &scale, &b, &peaks, worst, &rho) {
+        let restoring = !cur.feasible();
+        let at = Linearization {
+            vars,
+            scale: &scale,
+            b: &cur.b,
+            rho: &rho,
+        };
+        let step = if restoring {
+            step::restore(&mut lp, &at, &cur.rows)
+        } else {
+            let backoff = |r: &Row| backoff.get(&r.key).copied().unwrap_or(0.0);
+            step::descend(&mut lp, &at, &cur.peaks, cur.worst, &cur.rows, &backoff)
+        };
+        let step = match step {
             Ok(step) => step,
             Err(stop) => break stop,
         };
-        let predicted = worst - step.model;
+        let merit = if restoring { cur.excess } else { cur.worst };
+        let predicted = merit - step.model;
         if !above(predicted, CONVERGED * step.magnitude) {
-            break Termination::Converged;
+            break if restoring {
+                Termination::NoFeasiblePoint
+            } else {
+                Termination::Converged
+            };
         }
         let trial: Vec<f64> = (0..vars.len())
-            .map(|i| (b[i] + scale[i] * step.d[i]).clamp(vars[i].lower, vars[i].upper))
+            .map(|i| (cur.b[i] + scale[i] * step.d[i]).clamp(vars[i].lower, vars[i].upper))
             .collect();
-        let trial_peaks = objective.evaluate(&trial)?;
+        let tp = evaluate(objective, trial)?;
         evaluations += 1;
-        let trial_worst = worst_of(&trial_peaks);
-        let actual = worst - trial_worst;
-        let accepted = trial_worst < worst;
+        let (accepted, actual) = if restoring {
+            (tp.excess < cur.excess, cur.excess - tp.excess)
+        } else {
+            (tp.feasible() && tp.worst < cur.worst, cur.worst - tp.worst)
+        };
+        if !restoring && !tp.feasible() {
+            learn_backoff(
+                &mut backoff,
+                &step::predicted(&at, &cur.rows, &step.d),
+                &tp.rows,
+            );
+        }
         // Rejections are answered by shrinking the move limits, which ends on the tolerance;
         // stalling is an accepted step that gains nothing measurable, or a step too short to
         // move the point at all.
         if accepted && actual > NEGLIGIBLE * step.magnitude {
             stalled = 0;
-        } else if accepted || trial == b {
+        } else if accepted || tp.b == cur.b {
             stalled += 1;
         }
         let move_limit = rho.iter().copied().fold(0.0, f64::max);
         adapt(&mut rho, &step.d, accepted, actual / predicted, rho_max);
         let record = Iteration {
             index: lps,
-            b: trial.clone(),
-            worst: trial_worst,
-            incumbent: if accepted { trial_worst } else { worst },
+            b: tp.b.clone(),
+            worst: tp.worst,
+            incumbent: if accepted { tp.worst } else { cur.worst },
             predicted,
             actual,
             move_limit,
             accepted,
-            peaks: trial_peaks.len(),
+            peaks: tp.peaks.len(),
+            excess: tp.excess,
+            restoring,
         };
         if accepted {
-            (b, peaks, worst) = (trial, trial_peaks, trial_worst);
+            cur = tp;
         }
         log(&record);
         iterations.push(record);
@@ -255,16 +356,32 @@ pub fn minimize_max<O: Objective>(
         }
     };
     Ok(Outcome {
-        start,
-        best: b,
-        worst_start,
-        worst_best: worst,
-        peaks_start,
-        peaks_best: peaks,
+        feasible_start: start.feasible(),
+        feasible_best: cur.feasible(),
+        start: start.b,
+        best: cur.b,
+        worst_start: start.worst,
+        worst_best: cur.worst,
+        peaks_start: start.peaks,
+        peaks_best: cur.peaks,
         iterations,
         termination,
         evaluations,
     })
+}
+
+/// A trial point the linearization promised feasible violates some constraints: the next
+/// LPs keep each of them back from its limit by what the linearization missed (at least its
+/// violation), so that a curved constraint cannot reject step after step at the same place.
+fn learn_backoff(backoff: &mut HashMap<usize, f64>, promised: &[(usize, f64)], actual: &[Row]) {
+    for r in actual.iter().filter(|r| r.value > 0.0) {
+        let missed = promised
+            .iter()
+            .find(|(k, _)| *k == r.key)
+            .map_or(r.value, |(_, p)| r.value - p.min(0.0));
+        let b = backoff.entry(r.key).or_insert(0.0);
+        *b = b.max(missed.max(r.value));
+    }
 }
 
 /// `value < limit`, where a NaN is below too: it must never keep the run going.
@@ -286,88 +403,6 @@ fn worst_of(peaks: &[Peak]) -> f64 {
         .iter()
         .map(|p| p.value)
         .fold(f64::NEG_INFINITY, f64::max)
-}
-
-struct Step {
-    /// Scaled step, `delta b_i = s_i d_i`.
-    d: Vec<f64>,
-    /// The linearized largest peak at the step, computed from `d` itself rather than the LP's
-    /// objective so that it carries no solver tolerance.
-    model: f64,
-    /// The size of the peaks and of their scaled gradients, the unit of "negligible".
-    magnitude: f64,
-}
-
-fn linearized_step(
-    lp: &mut LpSolver,
-    vars: &[Variable],
-    scale: &[f64],
-    b: &[f64],
-    peaks: &[Peak],
-    worst: f64,
-    rho: &[f64],
-) -> Result<Step, Termination> {
-    let n = vars.len();
-    if let Some(p) = peaks.iter().find(|p| p.gradient.len() != n) {
-        return Err(Termination::LpFailed(format!(
-            "a peak has {} derivatives for {n} design variables",
-            p.gradient.len()
-        )));
-    }
-    let scaled: Vec<Vec<f64>> = peaks
-        .iter()
-        .map(|p| p.gradient.iter().zip(scale).map(|(g, s)| g * s).collect())
-        .collect();
-    let magnitude = peaks
-        .iter()
-        .map(|p| p.value.abs())
-        .chain(scaled.iter().flatten().map(|g| g.abs()))
-        .fold(0.0, f64::max);
-    let f = if magnitude > 0.0 && magnitude.is_finite() {
-        magnitude
-    } else {
-        1.0
-    };
-    let rows = scaled
-        .iter()
-        .map(|g| g.iter().map(|g| g / f).chain([-1.0]).collect())
-        .collect();
-    let rhs = peaks.iter().map(|p| (worst - p.value) / f).collect();
-    let mut c = vec![0.0; n];
-    c.push(1.0);
-    let lower = (0..n)
-        .map(|i| (-rho[i]).max((vars[i].lower - b[i]) / scale[i]))
-        .chain([f64::NEG_INFINITY])
-        .collect();
-    let upper = (0..n)
-        .map(|i| rho[i].min((vars[i].upper - b[i]) / scale[i]))
-        .chain([f64::INFINITY])
-        .collect();
-    let problem = LpProblem {
-        c,
-        rows,
-        rhs,
-        lower,
-        upper,
-    };
-    match lp.solve(&problem) {
-        LpOutcome::Optimal { mut x, .. } => {
-            x.truncate(n);
-            let model = peaks
-                .iter()
-                .zip(&scaled)
-                .map(|(p, g)| p.value + g.iter().zip(&x).map(|(g, d)| g * d).sum::<f64>())
-                .fold(f64::NEG_INFINITY, f64::max);
-            Ok(Step {
-                d: x,
-                model,
-                magnitude: f,
-            })
-        }
-        LpOutcome::Infeasible => Err(Termination::LpInfeasible),
-        LpOutcome::Unbounded => Err(Termination::LpUnbounded),
-        LpOutcome::Failed(why) => Err(Termination::LpFailed(why)),
-    }
 }
 
 /// Trust-region style update of the relative move limits from `ratio = actual / predicted`.

@@ -8,11 +8,21 @@ use std::io::{self, Write};
 
 /// One line per SLP step.
 pub fn step_line(s: &Step) -> String {
+    let excess = match s.excess {
+        Some(e) if e > 0.0 => format!(", a constraint {:.3} % beyond its limit", 100.0 * e),
+        Some(_) => ", constraints hold".to_string(),
+        None => String::new(),
+    };
     format!(
-        "step {:>3}: largest peak |P| {:.6e}, {}, move limit {:.3} %, {} peaks",
+        "step {:>3}: largest peak |P| {:.6e}, {}, move limit {:.3} %, {} peaks{excess}",
         s.index,
         s.worst,
-        if s.accepted { "accepted" } else { "rejected" },
+        match (s.accepted, s.restoring) {
+            (true, true) => "accepted (restoring)",
+            (true, false) => "accepted",
+            (false, true) => "rejected (restoring)",
+            (false, false) => "rejected",
+        },
         100.0 * s.move_limit,
         s.peaks
     )
@@ -84,7 +94,12 @@ pub fn table(r: &OptimizationResult, out: &mut dyn Write) -> io::Result<()> {
         r.worst_before,
         r.worst_after,
         100.0 * (r.worst_after / r.worst_before - 1.0)
-    )
+    )?;
+    super::constraints::table("constraints:", &r.constraints, out)?;
+    match &r.verification {
+        Some(v) => super::constraints::verification(r, v, out),
+        None => Ok(()),
+    }
 }
 
 pub fn json(r: &OptimizationResult, out: &mut dyn Write) -> io::Result<()> {

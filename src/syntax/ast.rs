@@ -77,8 +77,25 @@ pub enum EntryKind {
         keyword: Span,
         names: Vec<Ident>,
     },
+    /// `require measure <= limit` (also `>=`, `outside a .. b`, `in a .. b`)
+    Require {
+        keyword: Span,
+        measure: Expr,
+        relation: Relation,
+        relation_span: Span,
+        limit: Expr,
+    },
     /// Text that did not parse; its syntax error has been reported.
     Error,
+}
+
+/// How a `require` statement bounds its measure.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Relation {
+    AtMost,
+    AtLeast,
+    Outside,
+    Within,
 }
 
 #[derive(Clone, Debug, PartialEq)]

@@ -193,10 +193,34 @@ impl Builder<'_> {
                     .collect();
                 EntryKind::Vary { keyword, names }
             }
+            Rule::require_stmt => self.require(rest, span),
             Rule::block => EntryKind::Block(self.block(rest)),
             _ => EntryKind::Error,
         };
         Entry { docs, kind, span }
+    }
+
+    /// `require MEASURE RELATION LIMIT`: the keyword, the measure, the relation, the limit.
+    fn require(&self, rest: Vec<Pair<Rule>>, span: Span) -> EntryKind {
+        let mut it = rest.into_iter();
+        let keyword = it.next().map_or(span, |k| self.span(&k));
+        let measure = self.expr_opt(it.next(), span);
+        let rel = it.next();
+        let relation_span = rel.as_ref().map_or(span, |r| self.span(r));
+        let relation = match rel.and_then(|r| r.into_inner().next()).map(|r| r.as_rule()) {
+            Some(Rule::at_least) => Relation::AtLeast,
+            Some(Rule::kw_outside) => Relation::Outside,
+            Some(Rule::kw_in) => Relation::Within,
+            _ => Relation::AtMost,
+        };
+        let limit = self.value_opt(it.next(), span);
+        EntryKind::Require {
+            keyword,
+            measure,
+            relation,
+            relation_span,
+            limit,
+        }
     }
 
     fn import(&self, rest: Vec<Pair<Rule>>) -> EntryKind {

@@ -33,6 +33,9 @@ fn word(rule: Rule) -> Option<&'static str> {
         Rule::import_all => "`*`",
         Rule::kw_on | Rule::attach => "`on`",
         Rule::kw_in => "`in`",
+        Rule::relation | Rule::at_most | Rule::at_least | Rule::kw_outside => {
+            "`<=`, `>=`, `outside` or `in`"
+        }
         Rule::kw_at => "`at`",
         Rule::kw_for => "`for`",
         Rule::kw_fixed | Rule::fixed => "`fixed`",
@@ -46,9 +49,12 @@ fn word(rule: Rule) -> Option<&'static str> {
         | Rule::design_decl
         | Rule::block
         | Rule::strict_top => "a declaration",
-        Rule::property | Rule::strict_entry | Rule::minimize_stmt | Rule::vary_stmt => {
-            "a property or declaration"
-        }
+        Rule::property
+        | Rule::strict_entry
+        | Rule::minimize_stmt
+        | Rule::vary_stmt
+        | Rule::require_stmt
+        | Rule::kw_require => "a property or declaration",
         Rule::EOI => "end of file",
         _ => return None,
     })

@@ -1,0 +1,204 @@
+//! The linearized problem of one SLP iteration, in the scaled step `d` (`delta b = s d`):
+//!
+//! ```text
+//! descend:  min tau    s.t.  (psi_j + grad psi_j . s d - worst) / f - tau <= 0    every peak
+//!                            g_i + grad g_i . s d <= -beta_i                      every constraint
+//! restore:  min sigma  s.t.  g_i + grad g_i . s d - sigma <= 0                    every constraint
+//!           and in both      max(-rho_i, (lo_i - b_i)/s_i) <= d_i <= min(rho_i, (hi_i - b_i)/s_i)
+//! ```
+//!
+//! Constraints come normalized (`g <= 0`, 1 is their own scale), so only the peaks are shifted
+//! and divided by their magnitude `f`. `beta_i` is a back-off learnt from trial points that
+//! the linearization promised feasible and were not; it never exceeds the current slack, so
+//! `d = 0` stays feasible and the descent LP always has a solution.
+
+use super::lp::{LpOutcome, LpProblem, LpSolver};
+use super::slp::{Peak, Row, Termination, Variable};
+
+pub(super) struct Step {
+    /// Scaled step, `delta b_i = s_i d_i`.
+    pub d: Vec<f64>,
+    /// The linearized merit at the step (the largest peak when descending, the largest
+    /// constraint when restoring), computed from `d` itself rather than the LP's objective so
+    /// that it carries no solver tolerance.
+    pub model: f64,
+    /// The size of the merit and of its scaled gradients, the unit of "negligible".
+    pub magnitude: f64,
+}
+
+/// The current point as the LPs see it.
+pub(super) struct Linearization<'a> {
+    pub vars: &'a [Variable],
+    pub scale: &'a [f64],
+    pub b: &'a [f64],
+    pub rho: &'a [f64],
+}
+
+impl Linearization<'_> {
+    fn n(&self) -> usize {
+        self.vars.len()
+    }
+
+    fn scaled(&self, gradient: &[f64]) -> Vec<f64> {
+        gradient
+            .iter()
+            .zip(self.scale)
+            .map(|(g, s)| g * s)
+            .collect()
+    }
+
+    /// The move limits and bounds of `d`, and a free last variable.
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        let n = self.n();
+        let lower = (0..n)
+            .map(|i| (-self.rho[i]).max((self.vars[i].lower - self.b[i]) / self.scale[i]))
+            .chain([f64::NEG_INFINITY])
+            .collect();
+        let upper = (0..n)
+            .map(|i| self.rho[i].min((self.vars[i].upper - self.b[i]) / self.scale[i]))
+            .chain([f64::INFINITY])
+            .collect();
+        (lower, upper)
+    }
+
+    fn check(&self, gradients: impl Iterator<Item = usize>) -> Result<(), Termination> {
+        let n = self.n();
+        for len in gradients {
+            if len != n {
+                return Err(Termination::LpFailed(format!(
+                    "a peak or constraint has {len} derivatives for {n} design variables"
+                )));
+            }
+        }
+        Ok(())
+    }
+}
+
+fn solved(lp: &mut LpSolver, problem: &LpProblem, n: usize) -> Result<Vec<f64>, Termination> {
+    match lp.solve(problem) {
+        LpOutcome::Optimal { mut x, .. } => {
+            x.truncate(n);
+            Ok(x)
+        }
+        LpOutcome::Infeasible => Err(Termination::LpInfeasible),
+        LpOutcome::Unbounded => Err(Termination::LpUnbounded),
+        LpOutcome::Failed(why) => Err(Termination::LpFailed(why)),
+    }
+}
+
+fn linear(value: f64, g: &[f64], d: &[f64]) -> f64 {
+    value + g.iter().zip(d).map(|(g, d)| g * d).sum::<f64>()
+}
+
+/// The descent step: lower the largest peak, keep every constraint.
+pub(super) fn descend(
+    lp: &mut LpSolver,
+    at: &Linearization,
+    peaks: &[Peak],
+    worst: f64,
+    rows: &[Row],
+    backoff: &dyn Fn(&Row) -> f64,
+) -> Result<Step, Termination> {
+    at.check(
+        peaks
+            .iter()
+            .map(|p| p.gradient.len())
+            .chain(rows.iter().map(|r| r.gradient.len())),
+    )?;
+    let n = at.n();
+    let scaled: Vec<Vec<f64>> = peaks.iter().map(|p| at.scaled(&p.gradient)).collect();
+    let magnitude = peaks
+        .iter()
+        .map(|p| p.value.abs())
+        .chain(scaled.iter().flatten().map(|g| g.abs()))
+        .fold(0.0, f64::max);
+    let f = if magnitude > 0.0 && magnitude.is_finite() {
+        magnitude
+    } else {
+        1.0
+    };
+    let mut a: Vec<Vec<f64>> = scaled
+        .iter()
+        .map(|g| g.iter().map(|g| g / f).chain([-1.0]).collect())
+        .collect();
+    let mut rhs: Vec<f64> = peaks.iter().map(|p| (worst - p.value) / f).collect();
+    for r in rows {
+        a.push(at.scaled(&r.gradient).into_iter().chain([0.0]).collect());
+        let slack = (-r.value).max(0.0);
+        rhs.push(-r.value - backoff(r).clamp(0.0, slack));
+    }
+    let mut c = vec![0.0; n];
+    c.push(1.0);
+    let (lower, upper) = at.bounds();
+    let problem = LpProblem {
+        c,
+        rows: a,
+        rhs,
+        lower,
+        upper,
+    };
+    let d = solved(lp, &problem, n)?;
+    let model = peaks
+        .iter()
+        .zip(&scaled)
+        .map(|(p, g)| linear(p.value, g, &d))
+        .fold(f64::NEG_INFINITY, f64::max);
+    Ok(Step {
+        d,
+        model,
+        magnitude: f,
+    })
+}
+
+/// The restoration step: lower the largest constraint, whatever the peaks do.
+pub(super) fn restore(
+    lp: &mut LpSolver,
+    at: &Linearization,
+    rows: &[Row],
+) -> Result<Step, Termination> {
+    at.check(rows.iter().map(|r| r.gradient.len()))?;
+    let n = at.n();
+    let scaled: Vec<Vec<f64>> = rows.iter().map(|r| at.scaled(&r.gradient)).collect();
+    let magnitude = rows
+        .iter()
+        .map(|r| r.value.abs())
+        .chain(scaled.iter().flatten().map(|g| g.abs()))
+        .fold(0.0, f64::max);
+    let a = scaled
+        .iter()
+        .map(|g| g.iter().copied().chain([-1.0]).collect())
+        .collect();
+    let rhs = rows.iter().map(|r| -r.value).collect();
+    let mut c = vec![0.0; n];
+    c.push(1.0);
+    let (lower, upper) = at.bounds();
+    let problem = LpProblem {
+        c,
+        rows: a,
+        rhs,
+        lower,
+        upper,
+    };
+    let d = solved(lp, &problem, n)?;
+    let model = rows
+        .iter()
+        .zip(&scaled)
+        .map(|(r, g)| linear(r.value, g, &d))
+        .fold(f64::NEG_INFINITY, f64::max);
+    Ok(Step {
+        d,
+        model,
+        magnitude: if magnitude > 0.0 && magnitude.is_finite() {
+            magnitude
+        } else {
+            1.0
+        },
+    })
+}
+
+/// Each row's value at `d` by its linearization at the current point.
+pub(super) fn predicted(at: &Linearization, rows: &[Row], d: &[f64]) -> Vec<(usize, f64)> {
+    rows.iter()
+        .map(|r| (r.key, linear(r.value, &at.scaled(&r.gradient), d)))
+        .collect()
+}
