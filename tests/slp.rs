@@ -5,7 +5,7 @@ use std::convert::Infallible;
 
 use drivec::optimize::lp::{self, LpOutcome, LpProblem, LpSolver};
 use drivec::optimize::slp::{
-    minimize_max, Iteration, Objective, Outcome, Peak, Settings, Termination, Variable,
+    minimize_max, Iteration, Objective, Outcome, Peak, Row, Settings, Termination, Variable,
 };
 
 fn var(name: &str, nominal: f64, lower: f64, upper: f64) -> Variable {
@@ -418,4 +418,148 @@ fn the_lp_solver_is_reused_while_the_shape_holds() {
     };
     assert!(matches!(solver.solve(&wider), LpOutcome::Optimal { .. }));
     assert_eq!(solver.builds(), 2);
+}
+
+/// Peaks and constraints from closures; the constraints are those of the point last
+/// evaluated, as the drive gives them.
+struct Constrained<F, G> {
+    peaks: F,
+    rows: G,
+    last: Vec<f64>,
+}
+
+impl<F, G> Objective for Constrained<F, G>
+where
+    F: FnMut(&[f64]) -> Vec<Peak>,
+    G: Fn(&[f64]) -> Vec<Row>,
+{
+    type Error = Infallible;
+    fn evaluate(&mut self, b: &[f64]) -> Result<Vec<Peak>, Infallible> {
+        self.last = b.to_vec();
+        Ok((self.peaks)(b))
+    }
+    fn constraints(&self) -> Vec<Row> {
+        (self.rows)(&self.last)
+    }
+}
+
+/// `|b|^2 <= r^2`, normalized by `r^2`.
+fn inside_circle(r: f64) -> impl Fn(&[f64]) -> Vec<Row> {
+    move |b| {
+        vec![Row {
+            key: 0,
+            value: (b[0] * b[0] + b[1] * b[1]) / (r * r) - 1.0,
+            gradient: vec![2.0 * b[0] / (r * r), 2.0 * b[1] / (r * r)],
+        }]
+    }
+}
+
+fn constrained_run(
+    start: [f64; 2],
+    rows: impl Fn(&[f64]) -> Vec<Row>,
+    settings: &Settings,
+) -> Outcome {
+    let vars = [
+        var("x", start[0], -10.0, 10.0),
+        var("y", start[1], -10.0, 10.0),
+    ];
+    let mut o = Constrained {
+        peaks: paraboloids(&[[3.0, 3.0], [3.5, 2.5]]),
+        rows,
+        last: Vec::new(),
+    };
+    minimize_max(&mut o, &vars, settings, &mut |_| {}).unwrap()
+}
+
+/// The min-max of two paraboloids centred at (3, 3) and (3.5, 2.5), kept inside the circle
+/// |b|^2 <= 2. On the circle psi_1 = 20 - 6 (x + y) and psi_2 = 20.5 - 7 x - 5 y; psi_2 is the
+/// larger near (1, 1) (8.5 against 8), and its least value on the circle is where the circle's
+/// normal points along (7, 5): b = sqrt(2) (7, 5) / sqrt(74) = (1.1508, 0.8220), psi_2 = 8.334,
+/// where psi_1 = 8.163 is lower. The unconstrained optimum lies outside, so the constraint is
+/// active at the optimum.
+fn constrained_optimum() -> [f64; 2] {
+    let k = 2f64.sqrt() / 74f64.sqrt();
+    [7.0 * k, 5.0 * k]
+}
+
+#[test]
+fn a_constrained_min_max_ends_on_its_active_constraint() {
+    let exact = constrained_optimum();
+    let settings = Settings {
+        max_iterations: 200,
+        tolerance: 1e-7,
+        ..Settings::default()
+    };
+    let out = constrained_run([0.5, 0.2], inside_circle(2f64.sqrt()), &settings);
+    assert!(
+        out.feasible_start && out.feasible_best,
+        "{:?}",
+        out.termination
+    );
+    let err = ((out.best[0] - exact[0]).powi(2) + (out.best[1] - exact[1]).powi(2)).sqrt();
+    eprintln!(
+        "{:?} after {} evaluations, {:?}: error {err:.2e}",
+        out.best, out.evaluations, out.termination
+    );
+    assert!(err < 1e-4, "{:?} against {exact:?}", out.best);
+    let g = inside_circle(2f64.sqrt())(&out.best)[0].value;
+    assert!((-1e-4..=0.0).contains(&g), "active and kept: {g}");
+}
+
+/// From outside the circle the first steps restore feasibility, then the same optimum.
+#[test]
+fn an_infeasible_start_is_restored_first() {
+    let exact = constrained_optimum();
+    let settings = Settings {
+        max_iterations: 200,
+        tolerance: 1e-7,
+        ..Settings::default()
+    };
+    let mut log = Vec::new();
+    let vars = [var("x", 2.5, -10.0, 10.0), var("y", 0.5, -10.0, 10.0)];
+    let mut o = Constrained {
+        peaks: paraboloids(&[[3.0, 3.0], [3.5, 2.5]]),
+        rows: inside_circle(2f64.sqrt()),
+        last: Vec::new(),
+    };
+    let out = minimize_max(&mut o, &vars, &settings, &mut |i| log.push(i.clone())).unwrap();
+    assert!(!out.feasible_start && out.feasible_best);
+    let restoring = log.iter().take_while(|i| i.restoring).count();
+    assert!(restoring >= 1, "the first step restores");
+    assert!(
+        log[..restoring]
+            .iter()
+            .all(|i| i.excess > 0.0 || i.accepted),
+        "restoration runs until a point is feasible"
+    );
+    assert!(log[restoring..].iter().all(|i| !i.restoring));
+    let err = ((out.best[0] - exact[0]).powi(2) + (out.best[1] - exact[1]).powi(2)).sqrt();
+    assert!(err < 1e-4, "{:?}", out.best);
+}
+
+/// |b| <= 1 and |b| >= 2 cannot both hold: a typed outcome, never an optimum.
+#[test]
+fn contradictory_constraints_end_in_no_feasible_point() {
+    let rows = |b: &[f64]| {
+        let r2 = b[0] * b[0] + b[1] * b[1];
+        vec![
+            Row {
+                key: 0,
+                value: r2 - 1.0,
+                gradient: vec![2.0 * b[0], 2.0 * b[1]],
+            },
+            Row {
+                key: 1,
+                value: 1.0 - r2 / 4.0,
+                gradient: vec![-b[0] / 2.0, -b[1] / 2.0],
+            },
+        ]
+    };
+    let out = constrained_run([0.9, 0.9], rows, &Settings::default());
+    assert_eq!(out.termination, Termination::NoFeasiblePoint);
+    assert_eq!(out.termination.code(), Some("E0603"));
+    assert!(!out.feasible_best);
+    // The least violation of the two is at |b|^2 = 8/5, where both are 0.6.
+    let r2 = out.best[0].powi(2) + out.best[1].powi(2);
+    assert!((r2 - 1.6).abs() < 0.05, "|b|^2 = {r2}");
 }

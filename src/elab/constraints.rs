@@ -68,7 +68,7 @@ fn unitless_limit(span: Span, label: &str, dim: Dim, found: Dim) -> Diagnostic {
     .primary(span, format!("expected a value in {}", dim.unit_text()))
     .note("a limit carries the unit of what it limits, or is a percentage of the start's value")
     .help(format!(
-        "write the limit in {}, e.g. `<= 1.2 * ...`, or relative to the start: `<= 110 %`",
+        "write the limit with its unit ({}), or relative to the start's value: `<= 110 %`",
         dim.unit_text()
     ))
 }
@@ -265,7 +265,7 @@ impl<'a> Elab<'a> {
                 let o = output_of(self, a)?;
                 let dim = dim_of(&o.quantity);
                 let q = self.eval_dim(&level.value, 0, dim, "`crossing`", "the level")?;
-                let label = format!("crossing({}, {})", o.label, super::props::show(q.v, dim));
+                let label = format!("crossing({}, {})", o.label, six_digits(q.v, dim));
                 Some((
                     Measure::Crossing {
                         output: o,
@@ -349,6 +349,12 @@ impl<'a> Elab<'a> {
         }
         Some(Limit::Value(q.v))
     }
+}
+
+/// A level as a label shows it: six significant digits and the SI unit.
+fn six_digits(v: f64, dim: Dim) -> String {
+    let r: f64 = format!("{v:.5e}").parse().unwrap_or(v);
+    format!("{r} {}", dim.unit_text()).trim_end().to_string()
 }
 
 /// Torsional < planar < spatial.

@@ -297,7 +297,7 @@ fn results(drive: &Drive, before: &Evaluation, after: &Evaluation) -> Vec<Constr
                     value: m.map_or(f64::NAN, |m| m.value),
                     t: m.and_then(|m| m.t),
                     mode: m.and_then(|m| m.mode),
-                    satisfied: g <= 0.0,
+                    satisfied: g <= slp::FEASIBLE,
                     active: g.abs() <= ACTIVE,
                 }
             };

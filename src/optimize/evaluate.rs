@@ -37,7 +37,7 @@ impl Evaluation {
     }
 
     fn feasible(&self) -> bool {
-        self.excess() <= 0.0
+        self.excess() <= super::slp::FEASIBLE
     }
 
     /// The SLP's order: a feasible point beats an infeasible one; among feasible points

@@ -191,6 +191,9 @@ pub struct Outcome {
     pub evaluations: usize,
 }
 
+/// A constraint holds when `g <= FEASIBLE`: within a millionth of its limit, far below
+/// what the runs resolve, so that a point on a curved constraint's boundary can be reached.
+pub const FEASIBLE: f64 = 1e-6;
 /// Below this relative decrease the LP is taken to say "no descent" (a first-order stationary
 /// point of the min-max): the interior-point LP is only accurate to about 1e-8 of its scale.
 const CONVERGED: f64 = 1e-9;
@@ -241,7 +244,7 @@ impl Point {
 
     /// Every constraint holds (a NaN does not).
     fn feasible(&self) -> bool {
-        self.excess <= 0.0
+        self.excess <= FEASIBLE
     }
 }
 
@@ -269,7 +272,9 @@ pub fn minimize_max<O: Objective>(
     let rho_max = settings.move_limit * GROWTH_CAP;
     let mut lp = LpSolver::new();
     let mut iterations = Vec::new();
-    let mut backoff: HashMap<usize, f64> = HashMap::new();
+    // Per constraint, the curvature the linearization missed: g(trial) - g_lin(d) over the
+    // step's squared length.
+    let mut curvature: HashMap<usize, f64> = HashMap::new();
     let mut lps = 0;
     let mut stalled = 0;
     let termination = loop {
@@ -287,11 +292,22 @@ pub fn minimize_max<O: Objective>(
             b: &cur.b,
             rho: &rho,
         };
+        // Each constraint is kept back from its limit by what its curvature would add over a
+        // step of the move limit; if that leaves no room, by no more than its slack.
+        let reach = rho.iter().fold(0.0f64, |m, r| m.max(*r)).powi(2);
+        let backoff = |r: &Row| curvature.get(&r.key).copied().unwrap_or(0.0) * reach;
+        let held = !restoring && cur.rows.iter().any(|r| backoff(r) > FEASIBLE);
         let step = if restoring {
             step::restore(&mut lp, &at, &cur.rows)
         } else {
-            let backoff = |r: &Row| backoff.get(&r.key).copied().unwrap_or(0.0);
-            step::descend(&mut lp, &at, &cur.peaks, cur.worst, &cur.rows, &backoff)
+            match step::descend(
+                &mut lp, &at, &cur.peaks, cur.worst, &cur.rows, &backoff, false,
+            ) {
+                Err(Termination::LpInfeasible) => step::descend(
+                    &mut lp, &at, &cur.peaks, cur.worst, &cur.rows, &backoff, true,
+                ),
+                other => other,
+            }
         };
         let step = match step {
             Ok(step) => step,
@@ -299,6 +315,14 @@ pub fn minimize_max<O: Objective>(
         };
         let merit = if restoring { cur.excess } else { cur.worst };
         let predicted = merit - step.model;
+        if !above(predicted, CONVERGED * step.magnitude) && held {
+            // No descent while the back-offs hold the point off its constraints: shorter
+            // steps need less of them.
+            for r in rho.iter_mut() {
+                *r *= 0.5;
+            }
+            continue;
+        }
         if !above(predicted, CONVERGED * step.magnitude) {
             break if restoring {
                 Termination::NoFeasiblePoint
@@ -317,11 +341,8 @@ pub fn minimize_max<O: Objective>(
             (tp.feasible() && tp.worst < cur.worst, cur.worst - tp.worst)
         };
         if !restoring && !tp.feasible() {
-            learn_backoff(
-                &mut backoff,
-                &step::predicted(&at, &cur.rows, &step.d),
-                &tp.rows,
-            );
+            let promised = step::predicted(&at, &cur.rows, &step.d);
+            learn_curvature(&mut curvature, &promised, &tp.rows, &step.d);
         }
         // Rejections are answered by shrinking the move limits, which ends on the tolerance;
         // stalling is an accepted step that gains nothing measurable, or a step too short to
@@ -370,17 +391,27 @@ pub fn minimize_max<O: Objective>(
     })
 }
 
-/// A trial point the linearization promised feasible violates some constraints: the next
-/// LPs keep each of them back from its limit by what the linearization missed (at least its
-/// violation), so that a curved constraint cannot reject step after step at the same place.
-fn learn_backoff(backoff: &mut HashMap<usize, f64>, promised: &[(usize, f64)], actual: &[Row]) {
-    for r in actual.iter().filter(|r| r.value > 0.0) {
-        let missed = promised
-            .iter()
-            .find(|(k, _)| *k == r.key)
-            .map_or(r.value, |(_, p)| r.value - p.min(0.0));
-        let b = backoff.entry(r.key).or_insert(0.0);
-        *b = b.max(missed.max(r.value));
+/// A trial point the linearization promised feasible violates some constraints: what it
+/// missed, over the step's squared length, is that constraint's curvature along the step.
+/// The next LPs keep the constraint back by that curvature times the move limit squared, so
+/// a curved active constraint cannot reject step after step at the same place, and the
+/// back-off vanishes as the move limits shrink.
+fn learn_curvature(
+    curvature: &mut HashMap<usize, f64>,
+    promised: &[(usize, f64)],
+    actual: &[Row],
+    d: &[f64],
+) {
+    let length2 = d.iter().fold(0.0f64, |m, x| m.max(x * x));
+    if length2 <= 0.0 {
+        return;
+    }
+    for r in actual.iter().filter(|r| r.value > FEASIBLE) {
+        let Some(&(_, p)) = promised.iter().find(|(k, _)| *k == r.key) else {
+            continue;
+        };
+        let k = curvature.entry(r.key).or_insert(0.0);
+        *k = k.max((r.value - p) / length2);
     }
 }
 

@@ -9,8 +9,8 @@
 //!
 //! Constraints come normalized (`g <= 0`, 1 is their own scale), so only the peaks are shifted
 //! and divided by their magnitude `f`. `beta_i` is a back-off learnt from trial points that
-//! the linearization promised feasible and were not; it never exceeds the current slack, so
-//! `d = 0` stays feasible and the descent LP always has a solution.
+//! the linearization promised feasible and were not; when the move limits leave no room for
+//! it, it is cut to the current slack, where `d = 0` is feasible.
 
 use super::lp::{LpOutcome, LpProblem, LpSolver};
 use super::slp::{Peak, Row, Termination, Variable};
@@ -98,6 +98,7 @@ pub(super) fn descend(
     worst: f64,
     rows: &[Row],
     backoff: &dyn Fn(&Row) -> f64,
+    within_slack: bool,
 ) -> Result<Step, Termination> {
     at.check(
         peaks
@@ -124,8 +125,13 @@ pub(super) fn descend(
     let mut rhs: Vec<f64> = peaks.iter().map(|p| (worst - p.value) / f).collect();
     for r in rows {
         a.push(at.scaled(&r.gradient).into_iter().chain([0.0]).collect());
-        let slack = (-r.value).max(0.0);
-        rhs.push(-r.value - backoff(r).clamp(0.0, slack));
+        let b = backoff(r).max(0.0);
+        let b = if within_slack {
+            b.min((-r.value).max(0.0))
+        } else {
+            b
+        };
+        rhs.push(-r.value - b);
     }
     let mut c = vec![0.0; n];
     c.push(1.0);

@@ -34,7 +34,10 @@ pub fn table(title: &str, constraints: &[ConstraintResult], out: &mut dyn Write)
     }
     writeln!(out)?;
     writeln!(out, "{title}")?;
-    let w = constraints.iter().map(|c| c.label.len()).fold(10, usize::max);
+    let w = constraints
+        .iter()
+        .map(|c| c.label.len())
+        .fold(10, usize::max);
     let wl = constraints
         .iter()
         .map(|c| limit_text(c).len())
