@@ -482,9 +482,29 @@ fn constrained_optimum() -> [f64; 2] {
     [7.0 * k, 5.0 * k]
 }
 
+/// The optimum's value psi_2 = 20.5 - sqrt(2 * 74), and the point: the min-max is flat to
+/// second order along the circle, so the point is known to the square root of the value's
+/// accuracy.
+fn assert_at_constrained_optimum(out: &Outcome) {
+    let exact = constrained_optimum();
+    let value = 20.5 - (2.0f64 * 74.0).sqrt();
+    let err = ((out.best[0] - exact[0]).powi(2) + (out.best[1] - exact[1]).powi(2)).sqrt();
+    eprintln!(
+        "{:?} after {} evaluations, {:?}: value {:.9} against {value:.9}, point error {err:.2e}",
+        out.best, out.evaluations, out.termination, out.worst_best
+    );
+    assert!(
+        (out.worst_best - value).abs() < 1e-6 * value,
+        "{}",
+        out.worst_best
+    );
+    assert!(err < 1e-3, "{:?} against {exact:?}", out.best);
+    let g = inside_circle(2f64.sqrt())(&out.best)[0].value;
+    assert!(g.abs() <= 1e-5, "the constraint is active: {g}");
+}
+
 #[test]
 fn a_constrained_min_max_ends_on_its_active_constraint() {
-    let exact = constrained_optimum();
     let settings = Settings {
         max_iterations: 200,
         tolerance: 1e-7,
@@ -496,20 +516,12 @@ fn a_constrained_min_max_ends_on_its_active_constraint() {
         "{:?}",
         out.termination
     );
-    let err = ((out.best[0] - exact[0]).powi(2) + (out.best[1] - exact[1]).powi(2)).sqrt();
-    eprintln!(
-        "{:?} after {} evaluations, {:?}: error {err:.2e}",
-        out.best, out.evaluations, out.termination
-    );
-    assert!(err < 1e-4, "{:?} against {exact:?}", out.best);
-    let g = inside_circle(2f64.sqrt())(&out.best)[0].value;
-    assert!((-1e-4..=0.0).contains(&g), "active and kept: {g}");
+    assert_at_constrained_optimum(&out);
 }
 
 /// From outside the circle the first steps restore feasibility, then the same optimum.
 #[test]
 fn an_infeasible_start_is_restored_first() {
-    let exact = constrained_optimum();
     let settings = Settings {
         max_iterations: 200,
         tolerance: 1e-7,
@@ -533,8 +545,7 @@ fn an_infeasible_start_is_restored_first() {
         "restoration runs until a point is feasible"
     );
     assert!(log[restoring..].iter().all(|i| !i.restoring));
-    let err = ((out.best[0] - exact[0]).powi(2) + (out.best[1] - exact[1]).powi(2)).sqrt();
-    assert!(err < 1e-4, "{:?}", out.best);
+    assert_at_constrained_optimum(&out);
 }
 
 /// |b| <= 1 and |b| >= 2 cannot both hold: a typed outcome, never an optimum.

@@ -110,7 +110,8 @@ pub fn need_whole_run(constraints: &[Constraint]) -> bool {
 }
 
 /// Every constraint measured at `model` (the model at the design point), from `run` (a run of
-/// `sim` with the sensitivities to `vary`) and `index` (from [`outputs_for`]).
+/// `sim` with the sensitivities to `vary`) and `index` (from [`outputs_for`]). A crossing
+/// the run never reaches is infinitely late, with no gradient (see [`unmeasurable`]).
 pub fn measure(
     model: &Model,
     sim: &Simulate,
@@ -129,14 +130,15 @@ pub fn measure(
             Ok(match &c.measure {
                 Measure::Peak(_) => vec![peak(run, o.expect("run output"))],
                 Measure::Final(_) => vec![at_end(run, o.expect("run output"))],
+                // Never reached is infinitely late: it breaks `<=` and keeps `>=`.
                 Measure::Crossing { level, .. } => {
                     vec![
-                        crossing(run, o.expect("run output"), *level).ok_or_else(|| {
-                            MeasureError::NeverCrosses {
-                                label: c.label.clone(),
-                                until: run.times.last().copied().unwrap_or(0.0),
-                            }
-                        })?,
+                        crossing(run, o.expect("run output"), *level).unwrap_or_else(|| Measured {
+                            value: f64::INFINITY,
+                            gradient: vec![0.0; vary.len()],
+                            t: None,
+                            mode: None,
+                        }),
                     ]
                 }
                 Measure::Steady(_) => vec![steady.next().expect("one per steady constraint")],
@@ -162,6 +164,25 @@ pub fn measure(
             })
         })
         .collect()
+}
+
+/// Why the start's constraints cannot be linearized, if they cannot: a crossing it never
+/// reaches has no gradient to move it with.
+pub fn unmeasurable(
+    constraints: &[Constraint],
+    measured: &[Vec<Measured>],
+    until: f64,
+) -> Option<MeasureError> {
+    constraints
+        .iter()
+        .zip(measured)
+        .find(|(c, m)| {
+            matches!(c.measure, Measure::Crossing { .. }) && m.iter().any(|x| x.value.is_infinite())
+        })
+        .map(|(c, _)| MeasureError::NeverCrosses {
+            label: c.label.clone(),
+            until,
+        })
 }
 
 /// The steady operating point's values of the steady constraints, in order.

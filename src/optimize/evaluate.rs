@@ -145,6 +145,16 @@ impl Drive<'_> {
                     },
                 }
             })?;
+        if start {
+            let until = run.times.last().copied().unwrap_or(sim.until);
+            if let Some(error) = constraints::unmeasurable(cons, &measured, until) {
+                return Err(OptError::Constraint {
+                    point: self.point(b),
+                    start,
+                    error,
+                });
+            }
+        }
         if self.limits.is_empty() {
             self.limits = cons
                 .iter()

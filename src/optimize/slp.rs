@@ -126,8 +126,8 @@ impl fmt::Display for Termination {
             Termination::LpFailed(why) => write!(f, "stopped: the LP solver failed: {why}"),
             Termination::NoFeasiblePoint => write!(
                 f,
-                "stopped: no step within the move limits and bounds lowers the largest \
-                 violated constraint: no feasible point was found"
+                "stopped: no feasible point was found (no step within the move limits and \
+                 bounds removed the constraints' violation)"
             ),
         }
     }
@@ -298,7 +298,7 @@ pub fn minimize_max<O: Objective>(
         let backoff = |r: &Row| curvature.get(&r.key).copied().unwrap_or(0.0) * reach;
         let held = !restoring && cur.rows.iter().any(|r| backoff(r) > FEASIBLE);
         let step = if restoring {
-            step::restore(&mut lp, &at, &cur.rows)
+            step::restore(&mut lp, &at, &cur.peaks, cur.worst, &cur.rows)
         } else {
             match step::descend(
                 &mut lp, &at, &cur.peaks, cur.worst, &cur.rows, &backoff, false,
@@ -316,10 +316,11 @@ pub fn minimize_max<O: Objective>(
         let merit = if restoring { cur.excess } else { cur.worst };
         let predicted = merit - step.model;
         if !above(predicted, CONVERGED * step.magnitude) && held {
-            // No descent while the back-offs hold the point off its constraints: shorter
-            // steps need less of them.
-            for r in rho.iter_mut() {
-                *r *= 0.5;
+            // No descent while the back-offs hold the point off its constraints: the
+            // curvatures learnt were too pessimistic here (a short step that missed by
+            // more than curvature, say), so trust them less.
+            for k in curvature.values_mut() {
+                *k *= 0.25;
             }
             continue;
         }
@@ -375,6 +376,12 @@ pub fn minimize_max<O: Objective>(
         if stalled >= STALL_LIMIT {
             break Termination::NoProgress;
         }
+    };
+    // However it stopped, a run that never reached a feasible point has no optimum.
+    let termination = if cur.feasible() {
+        termination
+    } else {
+        Termination::NoFeasiblePoint
     };
     Ok(Outcome {
         feasible_start: start.feasible(),

@@ -3,7 +3,8 @@
 //! ```text
 //! descend:  min tau    s.t.  (psi_j + grad psi_j . s d - worst) / f - tau <= 0    every peak
 //!                            g_i + grad g_i . s d <= -beta_i                      every constraint
-//! restore:  min sigma  s.t.  g_i + grad g_i . s d - sigma <= 0                    every constraint
+//! restore:  min tau + W sigma  s.t.  the peaks' rows as above,
+//!                                    g_i + grad g_i . s d - sigma <= 0, sigma >= 0
 //!           and in both      max(-rho_i, (lo_i - b_i)/s_i) <= d_i <= min(rho_i, (hi_i - b_i)/s_i)
 //! ```
 //!
@@ -123,7 +124,8 @@ pub(super) fn descend(
         .map(|g| g.iter().map(|g| g / f).chain([-1.0]).collect())
         .collect();
     let mut rhs: Vec<f64> = peaks.iter().map(|p| (worst - p.value) / f).collect();
-    for r in rows {
+    // A constraint held infinitely (a crossing never reached, bounded below) bounds nothing.
+    for r in rows.iter().filter(|r| r.value > f64::NEG_INFINITY) {
         a.push(at.scaled(&r.gradient).into_iter().chain([0.0]).collect());
         let b = backoff(r).max(0.0);
         let b = if within_slack {
@@ -156,28 +158,67 @@ pub(super) fn descend(
     })
 }
 
-/// The restoration step: lower the largest constraint, whatever the peaks do.
+/// How much more a unit of constraint violation weighs than a unit of the (scaled) largest
+/// peak in the restoration LP: enough that the LP removes every violation it can within the
+/// move limits before it trades any of it for a lower peak.
+const VIOLATION_WEIGHT: f64 = 1e3;
+
+/// The restoration step (elastic): lower the constraints' violation `sigma >= 0` first, and
+/// among the steps that do it equally, the largest peak; so restoring feasibility does not
+/// throw away the objective, as a pure `min max g` would by running as far into the feasible
+/// region as the move limits let it.
 pub(super) fn restore(
     lp: &mut LpSolver,
     at: &Linearization,
+    peaks: &[Peak],
+    worst: f64,
     rows: &[Row],
 ) -> Result<Step, Termination> {
-    at.check(rows.iter().map(|r| r.gradient.len()))?;
+    at.check(
+        peaks
+            .iter()
+            .map(|p| p.gradient.len())
+            .chain(rows.iter().map(|r| r.gradient.len())),
+    )?;
+    let rows: Vec<&Row> = rows
+        .iter()
+        .filter(|r| r.value > f64::NEG_INFINITY)
+        .collect();
     let n = at.n();
-    let scaled: Vec<Vec<f64>> = rows.iter().map(|r| at.scaled(&r.gradient)).collect();
+    let scaled_rows: Vec<Vec<f64>> = rows.iter().map(|r| at.scaled(&r.gradient)).collect();
     let magnitude = rows
         .iter()
         .map(|r| r.value.abs())
-        .chain(scaled.iter().flatten().map(|g| g.abs()))
+        .chain(scaled_rows.iter().flatten().map(|g| g.abs()))
         .fold(0.0, f64::max);
-    let a = scaled
+    let scaled_peaks: Vec<Vec<f64>> = peaks.iter().map(|p| at.scaled(&p.gradient)).collect();
+    let f = peaks
         .iter()
-        .map(|g| g.iter().copied().chain([-1.0]).collect())
+        .map(|p| p.value.abs())
+        .chain(scaled_peaks.iter().flatten().map(|g| g.abs()))
+        .fold(0.0, f64::max);
+    let f = if f > 0.0 && f.is_finite() { f } else { 1.0 };
+    // Variables [d, tau, sigma].
+    let mut a: Vec<Vec<f64>> = scaled_peaks
+        .iter()
+        .map(|g| g.iter().map(|g| g / f).chain([-1.0, 0.0]).collect())
         .collect();
-    let rhs = rows.iter().map(|r| -r.value).collect();
+    let mut rhs: Vec<f64> = peaks.iter().map(|p| (worst - p.value) / f).collect();
+    for (r, g) in rows.iter().zip(&scaled_rows) {
+        a.push(g.iter().copied().chain([0.0, -1.0]).collect());
+        rhs.push(-r.value);
+    }
     let mut c = vec![0.0; n];
-    c.push(1.0);
-    let (lower, upper) = at.bounds();
+    c.extend([if peaks.is_empty() { 0.0 } else { 1.0 }, VIOLATION_WEIGHT]);
+    let (mut lower, mut upper) = at.bounds();
+    // tau is free (it is bounded by the peaks' rows, or absent from the objective without
+    // peaks: then bounded here so that the LP stays bounded); sigma >= 0.
+    if peaks.is_empty() {
+        *lower.last_mut().unwrap() = 0.0;
+        *upper.last_mut().unwrap() = 0.0;
+    }
+    lower.push(0.0);
+    upper.push(f64::INFINITY);
     let problem = LpProblem {
         c,
         rows: a,
@@ -188,7 +229,7 @@ pub(super) fn restore(
     let d = solved(lp, &problem, n)?;
     let model = rows
         .iter()
-        .zip(&scaled)
+        .zip(&scaled_rows)
         .map(|(r, g)| linear(r.value, g, &d))
         .fold(f64::NEG_INFINITY, f64::max);
     Ok(Step {
