@@ -76,19 +76,70 @@ pub fn argmax(a: f64, b: f64, f: &mut dyn FnMut(f64) -> f64) -> f64 {
 
 /// The `count` largest peaks with `t` in `window`, largest first.
 pub fn largest(peaks: &[Peak], count: usize, window: (f64, f64)) -> Vec<Peak> {
-    let mut v: Vec<Peak> = peaks
+    distinct(peaks, count, 0.0, window)
+}
+
+/// The `count` largest peaks with `t` in `window` that are at least `separation` apart,
+/// largest first: greedily, a peak within `separation` of a larger one already counted is
+/// skipped. Adjacent cycles of one oscillation are one event; a separation longer than its
+/// period counts only the largest of them.
+pub fn distinct(peaks: &[Peak], count: usize, separation: f64, window: (f64, f64)) -> Vec<Peak> {
+    let mut v: Vec<&Peak> = peaks
         .iter()
         .filter(|p| p.t >= window.0 && p.t <= window.1)
-        .cloned()
         .collect();
+    // Stable: equal peaks keep their order in time.
     v.sort_by(|a, b| (b.value * b.value).total_cmp(&(a.value * a.value)));
-    v.truncate(count);
-    v
+    let mut out: Vec<Peak> = Vec::new();
+    for p in v {
+        if out.len() == count {
+            break;
+        }
+        if out.iter().all(|q| (q.t - p.t).abs() >= separation) {
+            out.push(p.clone());
+        }
+    }
+    out
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn peak(t: f64, value: f64) -> Peak {
+        Peak {
+            t,
+            value,
+            gradient: vec![],
+        }
+    }
+
+    /// A beat of three adjacent cycles 0.25 s apart (largest in the middle) and two later,
+    /// smaller events: with a separation of 0.5 s the beat counts once. Times are binary
+    /// fractions, so the separations compare exactly.
+    #[test]
+    fn separation_counts_each_event_once() {
+        let list = [
+            peak(1.0, 9.0),
+            peak(1.25, -10.0),
+            peak(1.5, 9.5),
+            peak(4.0, 6.0),
+            peak(4.25, 5.0),
+            peak(8.0, 8.0),
+        ];
+        let times = |v: Vec<Peak>| v.iter().map(|p| p.t).collect::<Vec<_>>();
+        let all = (0.0, 10.0);
+        let every = times(distinct(&list, 3, 0.0, all));
+        assert_eq!(every, [1.25, 1.5, 1.0]);
+        assert_eq!(every, times(largest(&list, 3, all)));
+        assert_eq!(times(distinct(&list, 3, 0.5, all)), [1.25, 8.0, 4.0]);
+        // A peak exactly `separation` away counts.
+        assert_eq!(times(distinct(&list, 2, 0.25, all)), [1.25, 1.5]);
+        // The window applies first: a larger peak outside it hides nothing inside.
+        assert_eq!(times(distinct(&list, 2, 0.5, (1.3, 5.0))), [1.5, 4.0]);
+        // Fewer distinct peaks than asked for: all of them.
+        assert_eq!(times(distinct(&list, 10, 7.0, all)), [1.25]);
+    }
 
     #[test]
     fn golden_section_finds_the_maximum() {
