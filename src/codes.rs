@@ -683,6 +683,17 @@ numerical failure of the solver). The result is the best point found before it, 
 reported, but it is not an optimum. Rerun with a smaller `move_limit`, or check that the design
 variables' nominal values and bounds have sensible scales.",
     ),
+    c(
+        "W0602",
+        "still running up at the end",
+        "At the end of the objective's window (in `sensitivity` and `optimize`, at the start
+point) or of the simulation (`drivec simulate`), a motor's rotor is more than 2 % of synchronous
+speed below its steady operating speed under the supply and loads of that time: the drive is
+still running up. The rest of the run-up, often with the largest peaks as the rotor passes its
+breakdown speed, is not seen, so a design that only moves its peaks later looks better than it
+is. Extend the window (and the simulation's `until`) past the run-up; the message gives the
+rotor's speed and its steady speed.",
+    ),
 ];
 
 /// Every code, those of the checks first.

@@ -4,6 +4,7 @@ use super::progress::Progress;
 use super::{checked_model, failure, io, pick, Format, Output, Stop};
 use drivec::model::{Analysis, DesignId};
 use drivec::report::simulation as report;
+use drivec::simulate::running_up::{self, End};
 use drivec::simulate::Settings;
 use std::io::Write;
 use std::path::PathBuf;
@@ -78,16 +79,25 @@ pub fn run(args: &Args, out: Output) -> Result<(), Stop> {
         atol: args.atol,
         sensitivities,
     };
+    // Each motor's speed, to tell whether the drive is still running up at the end; added
+    // outputs are dropped again before the reports.
+    let mut sim = block.clone();
+    let speeds = running_up::speed_outputs(model, &mut sim);
     let mut progress = Progress::new(name, block.until);
-    let result =
-        drivec::simulate::simulate_with(model, block, &settings, &mut |t| progress.tick(t));
+    let result = drivec::simulate::simulate_with(model, &sim, &settings, &mut |t| progress.tick(t));
     progress.done();
-    let run = result.map_err(|e| failure::simulation(out, name, &e))?;
+    let mut run = result.map_err(|e| failure::simulation(out, name, &e))?;
+    let warnings = running_up::check(model, &sim, &run, &speeds, sim.until, End::Run);
+    run.outputs.truncate(block.outputs.len());
+    run.peaks.truncate(block.outputs.len());
+    for w in &warnings {
+        failure::warn(out, w.code(), &w.to_string(), &w.hint());
+    }
     let all: Vec<usize> = (0..run.outputs.len()).collect();
     io::write_planned(&checked.inputs(), planned, |part| -> io::Writer<'_> {
         match part {
             Part::Csv => Box::new(|w: &mut dyn Write| report::csv(&run, w)),
-            Part::Json => Box::new(|w: &mut dyn Write| report::json(&run, w)),
+            Part::Json => Box::new(|w: &mut dyn Write| report::json(&run, &warnings, w)),
             Part::SensitivityCsv => {
                 Box::new(|w: &mut dyn Write| report::sensitivity_csv(model, &run, w))
             }
@@ -98,6 +108,6 @@ pub fn run(args: &Args, out: Output) -> Result<(), Stop> {
     })?;
     io::print(|w| match out.format {
         Format::Human => report::summary(model, &run, w),
-        Format::Json => report::json(&run, w),
+        Format::Json => report::json(&run, &warnings, w),
     })
 }

@@ -4,6 +4,7 @@
 //! same run gives the same bytes.
 
 use crate::model::Model;
+use crate::simulate::running_up::RunningUp;
 use crate::simulate::{peaks, Run};
 use std::io::{self, Write};
 
@@ -58,8 +59,15 @@ pub fn sensitivity_csv(model: &Model, run: &Run, out: &mut dyn Write) -> io::Res
     Ok(())
 }
 
-pub fn json(run: &Run, out: &mut dyn Write) -> io::Result<()> {
-    serde_json::to_writer_pretty(&mut *out, run)?;
+/// The run and the warnings about it (a drive still running up at the end, W0602).
+pub fn json(run: &Run, warnings: &[RunningUp], out: &mut dyn Write) -> io::Result<()> {
+    #[derive(serde::Serialize)]
+    struct WithWarnings<'a> {
+        #[serde(flatten)]
+        run: &'a Run,
+        warnings: &'a [RunningUp],
+    }
+    serde_json::to_writer_pretty(&mut *out, &WithWarnings { run, warnings })?;
     writeln!(out)
 }
 

@@ -16,6 +16,7 @@ pub mod ordering;
 pub mod peaks;
 pub mod probes;
 pub mod runaway;
+pub mod running_up;
 pub mod steady;
 pub mod supply;
 pub mod tolerance;

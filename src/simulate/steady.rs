@@ -397,3 +397,47 @@ fn to_run_frames(run: &Coupled, t0: f64, y: &mut [f64]) {
         }
     }
 }
+
+/// A motor's rotor speeds at the steady operating point, rad/s.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SteadySpeed {
+    pub steady: f64,
+    /// The mechanical synchronous speed of its supply.
+    pub synchronous: f64,
+}
+
+/// Each motor's rotor speed at the steady operating point with the supply and loads of time
+/// `t`: where the drive settles if nothing changes after `t`. Kept apart from the start state
+/// so that a full operating point can take its place.
+pub fn steady_speeds(
+    model: &Model,
+    sim: &Simulate,
+    t: f64,
+) -> Result<Vec<SteadySpeed>, super::SimError> {
+    let fail = |why: String| super::SimError::Steady(why);
+    if model.motors.is_empty() {
+        return Err(fail("the drive has no motor to hold a speed".into()));
+    }
+    if let Some(m) = model.motors.iter().find(|m| m.supply.switch_on.value > t) {
+        return Err(fail(format!(
+            "motor `{}` is switched on at {} s, after {t} s",
+            m.name, m.supply.switch_on.value
+        )));
+    }
+    let mut sync = model.clone();
+    for m in &mut sync.motors {
+        m.frame = Frame::Synchronous;
+    }
+    let sys = crate::assemble::assemble(&sync, sim.dofs)?;
+    let mut cs = Coupled::new(&sync, &sys, Vec::new(), sim.rtol, sim.atol)?;
+    let x = solve(&mut cs, t).map_err(|e| fail(e.0))?;
+    let iv = cs.ne + cs.n;
+    Ok(cs
+        .motors
+        .iter()
+        .map(|mp| SteadySpeed {
+            steady: x[iv + mp.rotor],
+            synchronous: mp.frame_speed(t) / mp.mx.pole_pairs,
+        })
+        .collect())
+}
