@@ -421,6 +421,27 @@ odd number of external meshes between them). A motor drives its rotor in the pos
 their torques oppose. Connect them so that the rotors turn the same way, or drive with one.",
     ),
     c(
+        "E0427",
+        "objective of mixed units",
+        "A `peaks(...)` or `integral(...)` objective names outputs of different units, such as a
+torque in N*m and a mesh force in N. A min-max over them would compare numbers of different
+kinds, and the result would depend on the units chosen. Make them dimensionless:
+    peaks(torque(safety)^2, force(m12)^2, count = 3, normalize = start)
+divides each output's psi by the square of its largest |P| in the window at the start point of
+the study (fixed while an optimization moves), and
+    peaks(torque(safety)^2, force(m12)^2, count = 3, normalize = [10 kN*m, 2 MN])
+by the square of a declared reference per output, in the outputs' order. Or study the outputs
+in separate blocks.",
+    ),
+    c(
+        "E0428",
+        "normalization references that do not fit",
+        "`normalize = [REF1, REF2, ...]` gives one reference per output of the objective, in the
+outputs' order, each in its output's unit: `[10 kN*m, 2 MN]` for a torque and a force. The list
+has a different length than the outputs, or a reference has another dimension than its output.
+The message says which; `normalize = start` takes the references from the start point instead.",
+    ),
+    c(
         "W0401",
         "unused design variable",
         "A design variable binds no parameter: varying it changes nothing, and its
@@ -673,7 +694,9 @@ value breaks). Narrow the design bounds to the values the model accepts.",
         "The objective's outputs have no local maximum of their square inside the objective's
 window at the start values, so there is nothing to minimize. Usually the window ends before
 anything happens: the motors are switched on after it. Move or widen the window, or check with
-`drivec simulate` that the outputs move in it.",
+`drivec simulate` that the outputs move in it. With `normalize = start`, an output that is zero
+throughout the window at the start values has no reference to be divided by: move the window, or
+declare the references with `normalize = [REF1, REF2, ...]`.",
     ),
     c(
         "W0601",

@@ -564,12 +564,37 @@ pub struct Modes {
     pub plot: Vec<usize>,
 }
 
-/// The largest local maxima of P^2 of each pair in a time window.
+/// An objective: per output (pair) one or more values of `psi = P^2` in a time window.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct PeakObjective {
+pub struct Objective {
+    pub kind: ObjectiveKind,
     pub pairs: Vec<Output>,
-    pub count: usize,
     pub window: (f64, f64),
+    pub normalize: Normalize,
+}
+
+/// What an objective takes of each pair's `P^2`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ObjectiveKind {
+    /// The `count` largest local maxima in the window, those counted at least `separation`
+    /// (s) apart.
+    Peaks { count: usize, separation: f64 },
+    /// The integral over the window.
+    Integral,
+}
+
+/// How the pairs of one objective are made comparable (dimensionless).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Normalize {
+    /// Not at all: the pairs share one unit.
+    None,
+    /// Each pair's `psi` divided by the square of its largest |P| in the window at the start
+    /// point of the study.
+    Start,
+    /// Each pair's `psi` divided by the square of its reference (SI, positive), in pair order.
+    References(Vec<f64>),
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -577,7 +602,7 @@ pub struct Sensitivity {
     pub name: String,
     /// Index into `analyses` of the simulation it runs.
     pub simulation: usize,
-    pub objective: PeakObjective,
+    pub objective: Objective,
     pub vary: Vec<DesignId>,
     /// Relative parameter increase for the predicted change (0.1 = +10 %).
     pub increase: f64,
@@ -587,7 +612,7 @@ pub struct Sensitivity {
 pub struct Optimize {
     pub name: String,
     pub simulation: usize,
-    pub objective: PeakObjective,
+    pub objective: Objective,
     pub vary: Vec<DesignId>,
     pub max_iterations: usize,
     /// Initial move limit, relative to each variable's nominal.

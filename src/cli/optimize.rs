@@ -57,9 +57,9 @@ pub fn run(args: &Args, out: Output) -> Result<(), Stop> {
         &mut |step| {
             // The log goes to stderr, one line per step, terminal or not.
             if terminal {
-                say!("\r{}", report::step_line(step));
+                say!("\r{}", report::step_line(step, &block.objective));
             } else {
-                say!("{}", report::step_line(step));
+                say!("{}", report::step_line(step, &block.objective));
             }
         },
         &mut |t| progress.tick(t),
@@ -74,6 +74,9 @@ pub fn run(args: &Args, out: Output) -> Result<(), Stop> {
             &e.hint(),
         )
     })?;
+    for w in &result.warnings {
+        failure::warn(out, w.code(), &w.to_string(), &w.hint());
+    }
     if let Some(code) = result.termination_code {
         failure::warn(
             out,

@@ -52,6 +52,9 @@ pub fn run(args: &Args, out: Output) -> Result<(), Stop> {
     let result = drivec::objective::sensitivity_study(model, block, &mut |t| progress.tick(t));
     progress.done();
     let study = result.map_err(|e| failure::simulation(out, &sim.name, &e))?;
+    for w in &study.warnings {
+        failure::warn(out, w.code(), &w.to_string(), &w.hint());
+    }
     io::write_planned(&checked.inputs(), planned, |part| -> io::Writer<'_> {
         match part {
             Part::Csv => Box::new(|w: &mut dyn Write| report::csv(&study, w)),

@@ -1,5 +1,5 @@
 //! Analysis blocks: `simulate`, `modes`, `sensitivity`, `optimize`, their settings, the
-//! outputs they name and the peak objectives.
+//! outputs they name (the objectives are in `objective.rs`).
 
 use super::props::{key, Check, Got, Key, Props};
 use super::scope::Kind;
@@ -38,7 +38,7 @@ const SENSITIVITY_KEYS: &[Key] = &[
     key("simulation", "the `simulate` block to run"),
     key(
         "objective",
-        "peaks(OUTPUT^2, ..., count = N, window = T0 .. T1)",
+        "peaks(OUTPUT^2, ..., count = N, window = T0 .. T1) or integral(OUTPUT^2, ..., window = T0 .. T1)",
     ),
     key(
         "increase",
@@ -382,7 +382,7 @@ impl<'a> Elab<'a> {
         let mut p = self.analysis_props(b, SENSITIVITY_KEYS);
         let sim = self.which_simulation(&mut p, sims, count);
         let objective = match p.find("objective") {
-            Some((_, value, _)) => self.peaks(value, sim),
+            Some((_, value, _)) => self.objective(value, sim),
             None => {
                 p.need("objective");
                 None
@@ -423,7 +423,7 @@ impl<'a> Elab<'a> {
             })
             .collect();
         let objective = match minimize.as_slice() {
-            [one] => self.peaks(one, sim),
+            [one] => self.objective(one, sim),
             [] => {
                 let span = p.span;
                 self.err(
@@ -533,141 +533,5 @@ impl<'a> Elab<'a> {
             }
         }
         ok.then_some(out)
-    }
-
-    /// `peaks(OUT^2, ..., count = N, window = a .. b)`.
-    fn peaks(&mut self, value: &'a ast::Expr, sim: Option<usize>) -> Option<PeakObjective> {
-        let ast::ExprKind::Call { func, args } = &value.kind else {
-            return self.bad_objective(value);
-        };
-        if func.name != "peaks" {
-            return self.bad_objective(value);
-        }
-        let dofs = match sim.and_then(|i| self.m.analyses.get(i)) {
-            Some(Analysis::Simulate(s)) => s.dofs,
-            _ => self.m.dofs,
-        };
-        let span_of_sim = sim.and_then(|i| match self.m.analyses.get(i) {
-            Some(Analysis::Simulate(s)) => Some((s.start, s.until)),
-            _ => None,
-        });
-        let mut pairs = Vec::new();
-        let mut count = 1usize;
-        let mut window = None;
-        let mut ok = true;
-        for a in args {
-            match &a.name {
-                None => {
-                    let inner = match &a.value.kind {
-                        ast::ExprKind::Power { base, exponents } if matches!(&exponents[..], [two] if two.ops.is_empty() && matches!(&two.value.kind, ast::ExprKind::Number { value, unit: None, .. } if *value == 2.0)) => {
-                            base.as_ref()
-                        }
-                        _ => &a.value,
-                    };
-                    match self.output(inner, dofs) {
-                        Some(o) => pairs.push(o),
-                        None => ok = false,
-                    }
-                }
-                Some(n) if n.name == "count" => {
-                    match self.eval_dim(&a.value, 0, Dim::NONE, "peaks", "count") {
-                        Some(q) if q.v.fract() == 0.0 && q.v >= 1.0 && q.v <= 1000.0 => {
-                            count = q.v as usize
-                        }
-                        Some(q) => {
-                            self.err(
-                                Diagnostic::error(
-                                    "E0411",
-                                    "`count` of `peaks` must be a whole number from 1",
-                                )
-                                .primary(a.value.span, format!("this is {}", q.v))
-                                .help("write e.g. `count = 3`"),
-                            );
-                            ok = false;
-                        }
-                        None => ok = false,
-                    }
-                }
-                Some(n) if n.name == "window" => {
-                    let ast::ExprKind::Range(lo, hi) = &a.value.kind else {
-                        self.err(
-                            Diagnostic::error("E0414", "`window` is a time range")
-                                .primary(a.value.span, "expected `T0 .. T1`")
-                                .help("write `window = 0 s .. 1.5 s`"),
-                        );
-                        ok = false;
-                        continue;
-                    };
-                    let l = self.eval_dim(lo, 0, Dim::TIME, "peaks", "window");
-                    let h = self.eval_dim(hi, 0, Dim::TIME, "peaks", "window");
-                    match (l, h) {
-                        (Some(l), Some(h)) if l.v < h.v => {
-                            if let Some((s, u)) = span_of_sim {
-                                if l.v < s || h.v > u {
-                                    self.err(
-                                        Diagnostic::error("E0402", "the window reaches outside the simulated time")
-                                            .primary(a.value.span, format!("the simulation runs from {s} s to {u} s"))
-                                            .help("keep the window within the simulation's `start .. until`"),
-                                    );
-                                    ok = false;
-                                    continue;
-                                }
-                            }
-                            window = Some((l.v, h.v));
-                        }
-                        (Some(_), Some(_)) => {
-                            self.err(
-                                Diagnostic::error("E0404", "the window is empty")
-                                    .primary(a.value.span, "its start is not before its end")
-                                    .help("write `window = T0 .. T1` with T0 < T1"),
-                            );
-                            ok = false;
-                        }
-                        _ => ok = false,
-                    }
-                }
-                Some(n) => {
-                    self.err(
-                        Diagnostic::error(
-                            "E0207",
-                            format!(
-                                "unknown argument `{}` of `peaks`{}",
-                                n.name,
-                                crate::suggest::did_you_mean(&n.name, ["count", "window"])
-                            ),
-                        )
-                        .primary(n.span, "not an argument of `peaks`")
-                        .help("`peaks` takes outputs, `count = N` and `window = T0 .. T1`"),
-                    );
-                    ok = false;
-                }
-            }
-        }
-        if pairs.is_empty() && ok {
-            self.err(
-                Diagnostic::error("E0405", "`peaks` names no output")
-                    .primary(value.span, "which forces or torques?")
-                    .help("write `peaks(torque(safety)^2, count = 3)`"),
-            );
-            return None;
-        }
-        let window = window.or(span_of_sim)?;
-        ok.then_some(PeakObjective {
-            pairs,
-            count,
-            window,
-        })
-    }
-
-    fn bad_objective(&mut self, value: &ast::Expr) -> Option<PeakObjective> {
-        self.err(
-            Diagnostic::error(
-                "E0414",
-                "an objective is the peaks of squared forces or torques",
-            )
-            .primary(value.span, "expected `peaks(...)`")
-            .help("write `peaks(torque(safety)^2, count = 3, window = 0 s .. 1.5 s)`"),
-        );
-        None
     }
 }

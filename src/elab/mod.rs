@@ -14,6 +14,7 @@ mod load;
 mod loops;
 mod mech;
 mod motor;
+mod objective;
 mod outputs;
 mod planetary;
 mod planets;

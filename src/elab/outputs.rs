@@ -290,3 +290,20 @@ fn output_help(f: &str) -> &'static str {
         _ => "speed(..) and angle(..) are of a node or a motor",
     }
 }
+
+/// The dimension of an output's values (the unit its probe reports).
+pub(crate) fn dimension(q: &Quantity) -> Dim {
+    match q {
+        Quantity::SpringTorque(_) | Quantity::ShaftTorque { .. } | Quantity::MotorTorque(_) => {
+            Dim::TORQUE
+        }
+        Quantity::MeshForce(_) | Quantity::SpringForce { .. } => Dim::FORCE,
+        Quantity::Displacement { axis, .. } => match axis {
+            Axis::Torsion | Axis::TiltY | Axis::TiltZ => Dim::ANGLE,
+            _ => Dim::LENGTH,
+        },
+        Quantity::Speed(_) => Dim::ANGULAR_SPEED,
+        Quantity::Angle(_) => Dim::ANGLE,
+        Quantity::Current { .. } => Dim::CURRENT,
+    }
+}

@@ -6,7 +6,8 @@
 use super::slp::{self, Objective, Peak, Termination};
 use crate::elab::{self, Options, Overlay};
 use crate::model::*;
-use crate::objective::{self, ObjectivePeak};
+use crate::objective::{self, ObjectiveValue};
+use crate::simulate::running_up::{self, End, RunningUp};
 use crate::simulate::{self, Run, SimError};
 use crate::source::SourceDb;
 use std::fmt;
@@ -28,6 +29,8 @@ pub enum OptError {
         window: (f64, f64),
         switch_on: Option<f64>,
     },
+    /// `normalize = start`, and this pair is zero throughout the window at the start.
+    ZeroReference { pair: String, window: (f64, f64) },
 }
 
 impl fmt::Display for OptError {
@@ -59,6 +62,11 @@ impl fmt::Display for OptError {
                 "the objective has no peak in its window {} s .. {} s",
                 window.0, window.1
             ),
+            OptError::ZeroReference { pair, window } => write!(
+                f,
+                "`{pair}` is zero throughout the window {} s .. {} s at the start values, so `normalize = start` has no reference for it",
+                window.0, window.1
+            ),
         }
     }
 }
@@ -69,7 +77,7 @@ impl OptError {
         match self {
             OptError::Model(_) => "E0601",
             OptError::Simulation { error, .. } => error.code(),
-            OptError::NoPeaks { .. } => "E0602",
+            OptError::NoPeaks { .. } | OptError::ZeroReference { .. } => "E0602",
         }
     }
 
@@ -100,6 +108,9 @@ impl OptError {
             ),
             OptError::NoPeaks { .. } => "the objective's outputs have no local maximum in the \
                  window: widen it, or check with `drivec simulate` that they move in it"
+                .into(),
+            OptError::ZeroReference { .. } => "move the window to where the output moves, \
+                 or declare the references: `normalize = [REF1, REF2, ...]`"
                 .into(),
         }
     }
@@ -138,9 +149,10 @@ pub struct OptimizationResult {
     pub name: String,
     pub simulation: String,
     pub designs: Vec<DesignResult>,
-    pub peaks_before: Vec<ObjectivePeak>,
-    pub peaks_after: Vec<ObjectivePeak>,
-    /// Largest |P| before and after.
+    pub peaks_before: Vec<ObjectiveValue>,
+    pub peaks_after: Vec<ObjectiveValue>,
+    /// Largest |P| before and after (relative to its reference when normalized; for an
+    /// integral objective, the largest integral).
     pub worst_before: f64,
     pub worst_after: f64,
     pub steps: Vec<Step>,
@@ -150,6 +162,8 @@ pub struct OptimizationResult {
     /// Whether the run ended at a (first-order) optimum rather than at a limit.
     pub converged: bool,
     pub evaluations: usize,
+    /// Motors still running up at the window's end at the start point (W0602).
+    pub warnings: Vec<RunningUp>,
     #[serde(skip)]
     pub run_before: Option<Run>,
     #[serde(skip)]
@@ -187,7 +201,7 @@ pub fn overlay_text(model: &Model, vary: &[DesignId], values: &[f64], header: &s
 #[derive(Clone)]
 struct Evaluation {
     b: Vec<f64>,
-    peaks: Vec<ObjectivePeak>,
+    peaks: Vec<ObjectiveValue>,
     run: Run,
     pairs: Vec<usize>,
 }
@@ -206,6 +220,9 @@ struct Drive<'a> {
     block: &'a Optimize,
     evaluations: Vec<Evaluation>,
     progress: &'a mut dyn FnMut(f64),
+    /// The normalization's references, fixed at the start point.
+    references: Option<Vec<f64>>,
+    warnings: Vec<RunningUp>,
 }
 
 impl Drive<'_> {
@@ -225,6 +242,32 @@ impl Drive<'_> {
     }
 }
 
+impl Drive<'_> {
+    /// At the start point: the references of `normalize = start`, and whether the drive is
+    /// still running up at the window's end.
+    fn start_checks(
+        &mut self,
+        model: &Model,
+        sim: &Simulate,
+        run: &Run,
+        index: &[usize],
+        speeds: &[usize],
+    ) -> Result<(), OptError> {
+        let obj = &self.block.objective;
+        self.references = objective::references(run, obj, index);
+        if let Some(pair) = self
+            .references
+            .as_deref()
+            .and_then(|r| objective::zero_reference(obj, r))
+        {
+            let window = obj.window;
+            return Err(OptError::ZeroReference { pair, window });
+        }
+        self.warnings = running_up::check(model, sim, run, speeds, obj.window.1, End::Window);
+        Ok(())
+    }
+}
+
 impl Objective for Drive<'_> {
     type Error = OptError;
 
@@ -235,6 +278,7 @@ impl Objective for Drive<'_> {
         };
         let obj = &self.block.objective;
         let (mut sim, index) = objective::simulation_for(sim, obj, &self.block.vary);
+        let speeds = running_up::speed_outputs(&model, &mut sim);
         // Nothing after the window matters; a little beyond it lets a peak near its end be
         // seen falling.
         sim.until = sim
@@ -255,7 +299,10 @@ impl Objective for Drive<'_> {
                 start: self.evaluations.is_empty(),
                 error,
             })?;
-        let peaks = objective::peaks(&run, obj, &index);
+        if self.evaluations.is_empty() {
+            self.start_checks(&model, &sim, &run, &index, &speeds)?;
+        }
+        let peaks = objective::values(&run, obj, &index, self.references.as_deref());
         let out = peaks
             .iter()
             .map(|p| Peak {
@@ -319,13 +366,15 @@ pub fn optimize(
         block,
         evaluations: Vec::new(),
         progress,
+        references: None,
+        warnings: Vec::new(),
     };
     let mut steps = Vec::new();
     let outcome = slp::minimize_max(&mut drive, &vars, &settings, &mut |it| {
         let step = Step {
             index: it.index,
             values: it.b.clone(),
-            worst: it.worst.max(0.0).sqrt(),
+            worst: objective::shown(&block.objective.kind, it.worst),
             predicted: it.predicted,
             actual: it.actual,
             move_limit: it.move_limit,
@@ -378,8 +427,8 @@ pub fn optimize(
         name: block.name.clone(),
         simulation: before.run.analysis.clone(),
         designs,
-        worst_before: outcome.worst_start.max(0.0).sqrt(),
-        worst_after: outcome.worst_best.max(0.0).sqrt(),
+        worst_before: objective::shown(&block.objective.kind, outcome.worst_start),
+        worst_after: objective::shown(&block.objective.kind, outcome.worst_best),
         peaks_before: before.peaks,
         peaks_after: after.peaks,
         steps,
@@ -387,6 +436,7 @@ pub fn optimize(
         termination: outcome.termination.to_string(),
         termination_code: outcome.termination.code(),
         evaluations: outcome.evaluations,
+        warnings: std::mem::take(&mut drive.warnings),
         run_before: Some(before.run),
         run_after: Some(after.run),
         pairs: before.pairs,

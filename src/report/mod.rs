@@ -2,6 +2,7 @@
 
 pub mod matrices;
 pub mod modes;
+pub mod objective;
 pub mod optimization;
 pub mod sensitivity;
 pub mod simulation;

@@ -1,20 +1,35 @@
 //! The optimization's report: the iteration log line, the before/after table of every peak,
 //! JSON, and the objective's outputs before and after as SVG (the paper's Figs. 13, 14, 16).
 
+use super::objective::{references, relative, worst_name, worst_unit};
 use super::svg::esc;
+use crate::model::{Normalize, Objective, ObjectiveKind};
+use crate::objective::{Measure, ObjectiveValue};
 use crate::optimize::drive::{OptimizationResult, Step};
 use std::fmt::Write as _;
 use std::io::{self, Write};
 
-/// One line per SLP step.
-pub fn step_line(s: &Step) -> String {
+/// One line per SLP step of an optimization of `objective`.
+pub fn step_line(s: &Step, objective: &Objective) -> String {
+    let normalized = objective.normalize != Normalize::None;
+    let what = match (objective.kind, normalized) {
+        (ObjectiveKind::Integral, false) => "integral of P^2",
+        (ObjectiveKind::Integral, true) => "integral of (P / reference)^2",
+        (_, false) => "peak |P|",
+        (_, true) => "peak |P| / reference",
+    };
     format!(
-        "step {:>3}: largest peak |P| {:.6e}, {}, move limit {:.3} %, {} peaks",
+        "step {:>3}: largest {what} {:.6e}, {}, move limit {:.3} %, {} {}",
         s.index,
         s.worst,
         if s.accepted { "accepted" } else { "rejected" },
         100.0 * s.move_limit,
-        s.peaks
+        s.peaks,
+        if objective.kind == ObjectiveKind::Integral {
+            "integrals"
+        } else {
+            "peaks"
+        }
     )
 }
 
@@ -50,41 +65,118 @@ pub fn table(r: &OptimizationResult, out: &mut dyn Write) -> io::Result<()> {
         )?;
     }
     writeln!(out)?;
+    match r.peaks_before.first().map(|p| p.kind) {
+        Some(Measure::Integral) => integral_table(r, out)?,
+        _ => peak_table(r, out)?,
+    }
+    let refs = references(&r.peaks_before);
+    if !refs.is_empty() {
+        writeln!(out)?;
+        writeln!(
+            out,
+            "normalized: each value relative to its output's reference"
+        )?;
+        for line in refs {
+            writeln!(out, "{line}")?;
+        }
+    }
+    writeln!(out)?;
     writeln!(
+        out,
+        "largest {}: {} -> {} ({:+.2} %)",
+        worst_name(&r.peaks_before),
+        with_unit(r.worst_before, &worst_unit(&r.peaks_before)),
+        with_unit(r.worst_after, &worst_unit(&r.peaks_before)),
+        100.0 * (r.worst_after / r.worst_before - 1.0)
+    )
+}
+
+/// `1.5e4 N*m`; a relative value (unit `1`) bare.
+fn with_unit(v: f64, unit: &str) -> String {
+    match unit {
+        "" | "1" => format!("{v:.6e}"),
+        u => format!("{v:.6e} {u}"),
+    }
+}
+
+/// The same value after the optimization: the peak of the same pair and rank.
+fn after<'a>(r: &'a OptimizationResult, b: &ObjectiveValue) -> Option<&'a ObjectiveValue> {
+    r.peaks_after
+        .iter()
+        .find(|a| a.label == b.label && a.rank == b.rank)
+}
+
+/// Peaks before and after; normalized ones also relative to their reference, with the unit
+/// of P on every row (the outputs' units differ).
+fn peak_table(r: &OptimizationResult, out: &mut dyn Write) -> io::Result<()> {
+    let normalized = r.peaks_before.iter().any(|p| p.normalized.is_some());
+    write!(
         out,
         "{:<24} {:>11} {:>14} {:>11} {:>14} {:>9}",
         "peak", "t before", "P before", "t after", "P after", "change"
     )?;
+    if normalized {
+        write!(
+            out,
+            " {:>14} {:>14}   unit of P",
+            "|P|/ref before", "|P|/ref after"
+        )?;
+    }
+    writeln!(out)?;
     for b in &r.peaks_before {
-        let a = r
-            .peaks_after
-            .iter()
-            .find(|a| a.label == b.label && a.rank == b.rank);
-        let (ta, pa, ch) = match a {
+        let a = after(r, b);
+        let (ta, pa, ch, ra) = match a {
             Some(a) => (
                 format!("{:.6}", a.t),
                 format!("{:.6e}", a.value),
                 format!("{:.2}%", 100.0 * (a.value.abs() / b.value.abs() - 1.0)),
+                format!("{:.6e}", relative(a)),
             ),
-            None => ("-".into(), "-".into(), "-".into()),
+            None => ("-".into(), "-".into(), "-".into(), "-".into()),
         };
-        writeln!(
+        write!(
             out,
             "{:<24} {:>11.6} {:>14.6e} {ta:>11} {pa:>14} {ch:>9}",
-            format!("{} #{}", b.label, b.rank),
+            b.name(),
             b.t,
             b.value
         )?;
+        if normalized {
+            write!(out, " {:>14.6e} {ra:>14}   {}", relative(b), b.unit)?;
+        }
+        writeln!(out)?;
     }
-    let unit = r.peaks_before.first().map_or("", |p| p.unit.as_str());
-    writeln!(out)?;
+    Ok(())
+}
+
+/// Integrals of P^2 before and after, in psi's unit (`s` when normalized).
+fn integral_table(r: &OptimizationResult, out: &mut dyn Write) -> io::Result<()> {
+    let window = r
+        .peaks_before
+        .first()
+        .map_or(String::new(), super::objective::window_text);
     writeln!(
         out,
-        "largest peak: {:.6e} {unit} -> {:.6e} {unit} ({:+.2} %)",
-        r.worst_before,
-        r.worst_after,
-        100.0 * (r.worst_after / r.worst_before - 1.0)
-    )
+        "{:<32} {:>14} {:>14} {:>9}   unit ({window})",
+        "integral", "before", "after", "change"
+    )?;
+    for b in &r.peaks_before {
+        let (pa, ch) = match after(r, b) {
+            Some(a) => (
+                format!("{:.6e}", a.psi),
+                format!("{:.2}%", 100.0 * (a.psi / b.psi - 1.0)),
+            ),
+            None => ("-".into(), "-".into()),
+        };
+        writeln!(
+            out,
+            "{:<32} {:>14.6e} {pa:>14} {ch:>9}   {}",
+            b.name(),
+            b.psi,
+            b.psi_unit
+        )?;
+    }
+    Ok(())
 }
 
 pub fn json(r: &OptimizationResult, out: &mut dyn Write) -> io::Result<()> {
@@ -110,8 +202,9 @@ pub fn before_after(r: &OptimizationResult, out: &mut dyn Write) -> io::Result<(
     );
     let _ = writeln!(
         s,
-        r##"<text x="{left}" y="18" font-size="13">optimization `{}`: before (grey) and after (blue), largest peak {:.4e} -&gt; {:.4e}</text>"##,
+        r##"<text x="{left}" y="18" font-size="13">optimization `{}`: before (grey) and after (blue), largest {} {:.4e} -&gt; {:.4e}</text>"##,
         esc(&r.name),
+        esc(worst_name(&r.peaks_before)),
         r.worst_before,
         r.worst_after
     );
@@ -166,12 +259,31 @@ pub fn before_after(r: &OptimizationResult, out: &mut dyn Write) -> io::Result<(
             );
         }
         for (peaks, color) in [(&r.peaks_before, "#555555"), (&r.peaks_after, "#1f77b4")] {
-            for p in peaks.iter().filter(|p| p.label == sb.label) {
+            for p in peaks
+                .iter()
+                .filter(|p| p.label == sb.label && p.kind == Measure::Peak)
+            {
                 let _ = writeln!(
                     s,
                     r#"<circle cx="{:.2}" cy="{:.2}" r="3.5" fill="none" stroke="{color}"/>"#,
                     x(p.t),
                     y(p.value)
+                );
+            }
+        }
+        // An integral's window, as dashed lines.
+        for p in r
+            .peaks_before
+            .iter()
+            .filter(|p| p.label == sb.label && p.kind == Measure::Integral)
+        {
+            for t in [p.window.0, p.window.1] {
+                let _ = writeln!(
+                    s,
+                    r##"<line x1="{:.2}" y1="{py:.1}" x2="{:.2}" y2="{:.1}" stroke="#555" stroke-dasharray="4 3"/>"##,
+                    x(t),
+                    x(t),
+                    py + ph
                 );
             }
         }

@@ -1,8 +1,9 @@
 //! The sensitivity study (the paper's Figs. 12, 15): a table, CSV, JSON and an SVG bar chart of
 //! the relative sensitivity of every objective peak to every design variable.
 
+use super::objective::{references, relative, window_text};
 use super::svg::esc;
-use crate::objective::Study;
+use crate::objective::{Measure, ObjectiveValue, Study};
 use std::fmt::Write as _;
 use std::io::{self, Write};
 
@@ -10,44 +11,100 @@ const COLORS: [&str; 6] = [
     "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf",
 ];
 
-fn peak_name(p: &crate::objective::ObjectivePeak) -> String {
-    format!("{} #{}", p.label, p.rank)
+fn peak_name(p: &ObjectiveValue) -> String {
+    p.name()
+}
+
+fn is_integral(s: &Study) -> bool {
+    s.peaks.iter().any(|p| p.kind == Measure::Integral)
+}
+
+fn is_normalized(s: &Study) -> bool {
+    s.peaks.iter().any(|p| p.normalized.is_some())
+}
+
+/// One row of the values table: a peak's time, P and unit (and |P| relative to its
+/// reference), or an integral with its unit and the root mean square of P.
+fn value_row(p: &ObjectiveValue, out: &mut dyn Write) -> io::Result<()> {
+    match p.kind {
+        Measure::Peak => {
+            write!(
+                out,
+                "{:<28} {:>11.6} {:>14.6e}   {}",
+                peak_name(p),
+                p.t,
+                p.value,
+                p.unit
+            )?;
+            if p.normalized.is_some() {
+                write!(out, ", |P|/ref {:.6e}", relative(p))?;
+            }
+            writeln!(out)
+        }
+        Measure::Integral => writeln!(
+            out,
+            "{:<36} {:>14.6e}   {} {} (root mean square of P {:.6e} {})",
+            peak_name(p),
+            p.psi,
+            p.psi_unit,
+            window_text(p),
+            p.value,
+            p.unit
+        ),
+    }
 }
 
 pub fn table(s: &Study, out: &mut dyn Write) -> io::Result<()> {
     writeln!(
         out,
-        "sensitivity study `{}` (simulation `{}`): {} peaks, {} design variables",
+        "sensitivity study `{}` (simulation `{}`): {} {}, {} design variables",
         s.name,
         s.simulation,
         s.peaks.len(),
+        if is_integral(s) { "integrals" } else { "peaks" },
         s.designs.len()
     )?;
     writeln!(out)?;
-    writeln!(
-        out,
-        "{:<28} {:>11} {:>14}   peak P at t",
-        "peak", "t (s)", "P"
-    )?;
-    for p in &s.peaks {
+    if is_integral(s) {
+        writeln!(out, "{:<36} {:>14}   unit", "integral", "value")?;
+    } else {
         writeln!(
             out,
-            "{:<28} {:>11.6} {:>14.6e}   {}",
-            peak_name(p),
-            p.t,
-            p.value,
-            p.unit
+            "{:<28} {:>11} {:>14}   peak P at t",
+            "peak", "t (s)", "P"
         )?;
     }
+    for p in &s.peaks {
+        value_row(p, out)?;
+    }
+    let refs = references(&s.peaks);
+    if !refs.is_empty() {
+        writeln!(out)?;
+        writeln!(
+            out,
+            "normalized: psi relative to the square of its output's reference"
+        )?;
+        for line in refs {
+            writeln!(out, "{line}")?;
+        }
+    }
+    let (psi, changed) = if is_integral(s) {
+        (
+            "the integral of P^2",
+            "the root mean square of P over the window",
+        )
+    } else {
+        ("P^2", "each peak |P|")
+    };
     for (title, m, percent) in [
         (
-            "relative sensitivity (b/psi) dpsi/db, psi = P^2",
+            &*format!("relative sensitivity (b/psi) dpsi/db, psi = {psi}"),
             &s.relative,
             false,
         ),
         (
             &*format!(
-                "predicted change of each peak |P| for a {:+.0} % change of one variable",
+                "predicted change of {changed} for a {:+.0} % change of one variable",
                 100.0 * s.increase
             ),
             &s.predicted,
@@ -56,13 +113,18 @@ pub fn table(s: &Study, out: &mut dyn Write) -> io::Result<()> {
     ] {
         writeln!(out)?;
         writeln!(out, "{title}:")?;
-        write!(out, "{:<28}", "peak")?;
+        let (head, width) = if is_integral(s) {
+            ("integral", 36)
+        } else {
+            ("peak", 28)
+        };
+        write!(out, "{head:<width$}")?;
         for (d, _, _) in &s.designs {
             write!(out, " {d:>12}")?;
         }
         writeln!(out)?;
         for (p, row) in s.peaks.iter().zip(m.iter()) {
-            write!(out, "{:<28}", peak_name(p))?;
+            write!(out, "{:<width$}", peak_name(p))?;
             for v in row {
                 if percent {
                     write!(out, " {:>11.2}%", 100.0 * v)?;
@@ -76,27 +138,44 @@ pub fn table(s: &Study, out: &mut dyn Write) -> io::Result<()> {
     Ok(())
 }
 
-/// One row per peak and design variable.
+/// One row per peak and design variable. Integrals and normalized values also give `psi`,
+/// its unit and the reference (an integral's `t` is empty, its `P` the root mean square).
 pub fn csv(s: &Study, out: &mut dyn Write) -> io::Result<()> {
-    writeln!(
-        out,
-        "peak,rank,t,P,unit,design,value,dpsi_db,relative,predicted_change"
-    )?;
+    let extended = is_integral(s) || is_normalized(s);
+    if extended {
+        writeln!(out, "peak,measure,rank,t,P,unit,psi,psi_unit,reference,design,value,dpsi_db,relative,predicted_change")?;
+    } else {
+        writeln!(
+            out,
+            "peak,rank,t,P,unit,design,value,dpsi_db,relative,predicted_change"
+        )?;
+    }
     for (i, p) in s.peaks.iter().enumerate() {
         for (k, (d, b, _)) in s.designs.iter().enumerate() {
+            if extended {
+                let (measure, t) = match p.kind {
+                    Measure::Peak => ("peak", format!("{:e}", p.t)),
+                    Measure::Integral => ("integral", String::new()),
+                };
+                let reference = p
+                    .normalized
+                    .map_or(String::new(), |n| format!("{:e}", n.reference));
+                write!(
+                    out,
+                    "{},{measure},{},{t},{:e},{},{:e},{},{reference},",
+                    p.label, p.rank, p.value, p.unit, p.psi, p.psi_unit
+                )?;
+            } else {
+                write!(
+                    out,
+                    "{},{},{:e},{:e},{},",
+                    p.label, p.rank, p.t, p.value, p.unit
+                )?;
+            }
             writeln!(
                 out,
-                "{},{},{:e},{:e},{},{},{:e},{:e},{:e},{:e}",
-                p.label,
-                p.rank,
-                p.t,
-                p.value,
-                p.unit,
-                d,
-                b,
-                p.gradient[k],
-                s.relative[i][k],
-                s.predicted[i][k]
+                "{},{:e},{:e},{:e},{:e}",
+                d, b, p.gradient[k], s.relative[i][k], s.predicted[i][k]
             )?;
         }
     }
@@ -181,15 +260,18 @@ pub fn bar_chart(s: &Study, out: &mut dyn Write) -> io::Result<()> {
     }
     for (i, p) in s.peaks.iter().enumerate().take(12) {
         let ly = top + ph + bottom + 16.0 * i as f64;
+        let when = match p.kind {
+            Measure::Peak => format!("at {:.4} s", p.t),
+            Measure::Integral => window_text(p),
+        };
         let _ = writeln!(
             t,
-            r#"<rect x="{left}" y="{:.1}" width="10" height="10" fill="{}"/><text x="{:.1}" y="{:.1}">{} at {:.4} s</text>"#,
+            r#"<rect x="{left}" y="{:.1}" width="10" height="10" fill="{}"/><text x="{:.1}" y="{:.1}">{} {when}</text>"#,
             ly - 9.0,
             COLORS[i % COLORS.len()],
             left + 14.0,
             ly,
             esc(&peak_name(p)),
-            p.t
         );
     }
     let _ = writeln!(t, "</svg>");
