@@ -694,9 +694,10 @@ value breaks). Narrow the design bounds to the values the model accepts.",
         "The objective's outputs have no local maximum of their square inside the objective's
 window at the start values, so there is nothing to minimize. Usually the window ends before
 anything happens: the motors are switched on after it. Move or widen the window, or check with
-`drivec simulate` that the outputs move in it. With `normalize = start`, an output that is zero
-throughout the window at the start values has no reference to be divided by: move the window, or
-declare the references with `normalize = [REF1, REF2, ...]`.",
+`drivec simulate` that the outputs move in it. The same holds for an `integral(...)` objective
+whose outputs are all zero throughout the window. With `normalize = start`, an output that is
+zero throughout the window at the start values has no reference to be divided by: move the
+window, or declare the references with `normalize = [REF1, REF2, ...]`.",
     ),
     c(
         "W0601",

@@ -29,8 +29,13 @@ pub enum OptError {
         window: (f64, f64),
         switch_on: Option<f64>,
     },
-    /// `normalize = start`, and this pair is zero throughout the window at the start.
-    ZeroReference { pair: String, window: (f64, f64) },
+    /// A pair zero throughout the window at the start: with `normalize = start` it has no
+    /// reference; for an integral objective (every pair zero) nothing to lower.
+    ZeroOutput {
+        pair: String,
+        window: (f64, f64),
+        normalized: bool,
+    },
 }
 
 impl fmt::Display for OptError {
@@ -62,10 +67,20 @@ impl fmt::Display for OptError {
                 "the objective has no peak in its window {} s .. {} s",
                 window.0, window.1
             ),
-            OptError::ZeroReference { pair, window } => write!(
+            OptError::ZeroOutput {
+                pair,
+                window,
+                normalized,
+            } => write!(
                 f,
-                "`{pair}` is zero throughout the window {} s .. {} s at the start values, so `normalize = start` has no reference for it",
-                window.0, window.1
+                "`{pair}` is zero throughout the window {} s .. {} s at the start values, so {}",
+                window.0,
+                window.1,
+                if *normalized {
+                    "`normalize = start` has no reference for it"
+                } else {
+                    "its integral has nothing to lower"
+                }
             ),
         }
     }
@@ -77,7 +92,7 @@ impl OptError {
         match self {
             OptError::Model(_) => "E0601",
             OptError::Simulation { error, .. } => error.code(),
-            OptError::NoPeaks { .. } | OptError::ZeroReference { .. } => "E0602",
+            OptError::NoPeaks { .. } | OptError::ZeroOutput { .. } => "E0602",
         }
     }
 
@@ -109,8 +124,13 @@ impl OptError {
             OptError::NoPeaks { .. } => "the objective's outputs have no local maximum in the \
                  window: widen it, or check with `drivec simulate` that they move in it"
                 .into(),
-            OptError::ZeroReference { .. } => "move the window to where the output moves, \
-                 or declare the references: `normalize = [REF1, REF2, ...]`"
+            OptError::ZeroOutput {
+                normalized: true, ..
+            } => "move the window to where the output moves, or declare the references: \
+                 `normalize = [REF1, REF2, ...]`"
+                .into(),
+            OptError::ZeroOutput { .. } => "move the window to where the outputs move (after \
+                 the motors' switch-on), or check with `drivec simulate` that they move in it"
                 .into(),
         }
     }
@@ -243,8 +263,8 @@ impl Drive<'_> {
 }
 
 impl Drive<'_> {
-    /// At the start point: the references of `normalize = start`, and whether the drive is
-    /// still running up at the window's end.
+    /// At the start point: the references of `normalize = start`, something to lower, and
+    /// whether the drive is still running up at the window's end.
     fn start_checks(
         &mut self,
         model: &Model,
@@ -255,13 +275,29 @@ impl Drive<'_> {
     ) -> Result<(), OptError> {
         let obj = &self.block.objective;
         self.references = objective::references(run, obj, index);
+        let window = obj.window;
         if let Some(pair) = self
             .references
             .as_deref()
             .and_then(|r| objective::zero_reference(obj, r))
         {
-            let window = obj.window;
-            return Err(OptError::ZeroReference { pair, window });
+            let normalized = true;
+            return Err(OptError::ZeroOutput {
+                pair,
+                window,
+                normalized,
+            });
+        }
+        // Peaks of zero are never found; integrals of zero are, with nothing to lower.
+        let start = objective::values(run, obj, index, self.references.as_deref());
+        if obj.kind == ObjectiveKind::Integral && start.iter().all(|v| v.psi == 0.0) {
+            let pair = obj.pairs[0].label.clone();
+            let normalized = false;
+            return Err(OptError::ZeroOutput {
+                pair,
+                window,
+                normalized,
+            });
         }
         self.warnings = running_up::check(model, sim, run, speeds, obj.window.1, End::Window);
         Ok(())
