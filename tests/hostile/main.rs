@@ -10,6 +10,7 @@ mod deep;
 mod failures;
 mod files;
 mod numerics;
+mod objectives;
 mod reject;
 mod text;
 
