@@ -1,15 +1,18 @@
 //! Objectives and the sensitivity study of the paper's Figs. 12, 15: per output (pair) the
 //! largest local maxima of `psi = P^2` in a time window (`peaks.rs`), or the integral of `P^2`
 //! over it (`integral.rs`), each with `dpsi/db` from the run's sensitivities; outputs of
-//! different units made dimensionless by references (`normalize.rs`); the study (`study.rs`).
+//! different units made dimensionless by references (`normalize.rs`); what an optimization
+//! fixes at its start (`start.rs`); the study (`study.rs`).
 
 mod integral;
 mod normalize;
 mod peaks;
+mod start;
 mod study;
 
 pub use integral::integral_of_squares;
 pub use normalize::{references, zero_reference};
+pub use start::{start_point, StartPoint, ZeroOutput};
 pub use study::{sensitivity_study, Study};
 
 use crate::model::*;

@@ -7,7 +7,7 @@ use super::slp::{self, Objective, Peak, Termination};
 use crate::elab::{self, Options, Overlay};
 use crate::model::*;
 use crate::objective::{self, ObjectiveValue};
-use crate::simulate::running_up::{self, End, RunningUp};
+use crate::simulate::running_up::{self, RunningUp};
 use crate::simulate::{self, Run, SimError};
 use crate::source::SourceDb;
 use std::fmt;
@@ -29,13 +29,8 @@ pub enum OptError {
         window: (f64, f64),
         switch_on: Option<f64>,
     },
-    /// A pair zero throughout the window at the start: with `normalize = start` it has no
-    /// reference; for an integral objective (every pair zero) nothing to lower.
-    ZeroOutput {
-        pair: String,
-        window: (f64, f64),
-        normalized: bool,
-    },
+    /// Nothing to lower at the start: an output that is zero throughout the window.
+    ZeroOutput(objective::ZeroOutput),
 }
 
 impl fmt::Display for OptError {
@@ -67,21 +62,7 @@ impl fmt::Display for OptError {
                 "the objective has no peak in its window {} s .. {} s",
                 window.0, window.1
             ),
-            OptError::ZeroOutput {
-                pair,
-                window,
-                normalized,
-            } => write!(
-                f,
-                "`{pair}` is zero throughout the window {} s .. {} s at the start values, so {}",
-                window.0,
-                window.1,
-                if *normalized {
-                    "`normalize = start` has no reference for it"
-                } else {
-                    "its integral has nothing to lower"
-                }
-            ),
+            OptError::ZeroOutput(z) => write!(f, "{z}"),
         }
     }
 }
@@ -92,7 +73,8 @@ impl OptError {
         match self {
             OptError::Model(_) => "E0601",
             OptError::Simulation { error, .. } => error.code(),
-            OptError::NoPeaks { .. } | OptError::ZeroOutput { .. } => "E0602",
+            OptError::NoPeaks { .. } => "E0602",
+            OptError::ZeroOutput(z) => z.code(),
         }
     }
 
@@ -124,14 +106,7 @@ impl OptError {
             OptError::NoPeaks { .. } => "the objective's outputs have no local maximum in the \
                  window: widen it, or check with `drivec simulate` that they move in it"
                 .into(),
-            OptError::ZeroOutput {
-                normalized: true, ..
-            } => "move the window to where the output moves, or declare the references: \
-                 `normalize = [REF1, REF2, ...]`"
-                .into(),
-            OptError::ZeroOutput { .. } => "move the window to where the outputs move (after \
-                 the motors' switch-on), or check with `drivec simulate` that they move in it"
-                .into(),
+            OptError::ZeroOutput(z) => z.hint(),
         }
     }
 }
@@ -240,9 +215,8 @@ struct Drive<'a> {
     block: &'a Optimize,
     evaluations: Vec<Evaluation>,
     progress: &'a mut dyn FnMut(f64),
-    /// The normalization's references, fixed at the start point.
-    references: Option<Vec<f64>>,
-    warnings: Vec<RunningUp>,
+    /// The normalization's references and the warnings, fixed at the start point.
+    start: Option<objective::StartPoint>,
 }
 
 impl Drive<'_> {
@@ -259,48 +233,6 @@ impl Drive<'_> {
         let c = elab::check(&mut db, id, &opts);
         c.model
             .ok_or_else(|| OptError::Model(crate::diag::render_plain(&db, &c.diagnostics)))
-    }
-}
-
-impl Drive<'_> {
-    /// At the start point: the references of `normalize = start`, something to lower, and
-    /// whether the drive is still running up at the window's end.
-    fn start_checks(
-        &mut self,
-        model: &Model,
-        sim: &Simulate,
-        run: &Run,
-        index: &[usize],
-        speeds: &[usize],
-    ) -> Result<(), OptError> {
-        let obj = &self.block.objective;
-        self.references = objective::references(run, obj, index);
-        let window = obj.window;
-        if let Some(pair) = self
-            .references
-            .as_deref()
-            .and_then(|r| objective::zero_reference(obj, r))
-        {
-            let normalized = true;
-            return Err(OptError::ZeroOutput {
-                pair,
-                window,
-                normalized,
-            });
-        }
-        // Peaks of zero are never found; integrals of zero are, with nothing to lower.
-        let start = objective::values(run, obj, index, self.references.as_deref());
-        if obj.kind == ObjectiveKind::Integral && start.iter().all(|v| v.psi == 0.0) {
-            let pair = obj.pairs[0].label.clone();
-            let normalized = false;
-            return Err(OptError::ZeroOutput {
-                pair,
-                window,
-                normalized,
-            });
-        }
-        self.warnings = running_up::check(model, sim, run, speeds, obj.window.1, End::Window);
-        Ok(())
     }
 }
 
@@ -335,10 +267,12 @@ impl Objective for Drive<'_> {
                 start: self.evaluations.is_empty(),
                 error,
             })?;
-        if self.evaluations.is_empty() {
-            self.start_checks(&model, &sim, &run, &index, &speeds)?;
+        if self.start.is_none() {
+            let start = objective::start_point(&model, &sim, &run, obj, &index, &speeds);
+            self.start = Some(start.map_err(OptError::ZeroOutput)?);
         }
-        let peaks = objective::values(&run, obj, &index, self.references.as_deref());
+        let refs = self.start.as_ref().and_then(|s| s.references.as_deref());
+        let peaks = objective::values(&run, obj, &index, refs);
         let out = peaks
             .iter()
             .map(|p| Peak {
@@ -402,8 +336,7 @@ pub fn optimize(
         block,
         evaluations: Vec::new(),
         progress,
-        references: None,
-        warnings: Vec::new(),
+        start: None,
     };
     let mut steps = Vec::new();
     let outcome = slp::minimize_max(&mut drive, &vars, &settings, &mut |it| {
@@ -472,7 +405,7 @@ pub fn optimize(
         termination: outcome.termination.to_string(),
         termination_code: outcome.termination.code(),
         evaluations: outcome.evaluations,
-        warnings: std::mem::take(&mut drive.warnings),
+        warnings: drive.start.take().map(|s| s.warnings).unwrap_or_default(),
         run_before: Some(before.run),
         run_after: Some(after.run),
         pairs: before.pairs,

@@ -58,7 +58,7 @@ pub fn references(values: &[ObjectiveValue]) -> Vec<String> {
     out
 }
 
-/// `integral of P^2 over 0 s .. 1.5 s`.
+/// `over 0 s .. 1.5 s`: the window of a value.
 pub fn window_text(v: &ObjectiveValue) -> String {
     format!("over {} s .. {} s", v.window.0, v.window.1)
 }
