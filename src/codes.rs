@@ -452,6 +452,27 @@ nothing: name a fuller set, or leave `verify` out.",
 constant speed. A drive without a motor has none: bound the run's `final(OUTPUT)` instead.",
     ),
     c(
+        "E0427",
+        "objective of mixed units",
+        "A `peaks(...)` or `integral(...)` objective names outputs of different units, such as a
+torque in N*m and a mesh force in N. A min-max over them would compare numbers of different
+kinds, and the result would depend on the units chosen. Make them dimensionless:
+    peaks(torque(safety)^2, force(m12)^2, count = 3, normalize = start)
+divides each output's psi by the square of its largest |P| in the window at the start point of
+the study (fixed while an optimization moves), and
+    peaks(torque(safety)^2, force(m12)^2, count = 3, normalize = [10 kN*m, 2 MN])
+by the square of a declared reference per output, in the outputs' order. Or study the outputs
+in separate blocks.",
+    ),
+    c(
+        "E0428",
+        "normalization references that do not fit",
+        "`normalize = [REF1, REF2, ...]` gives one reference per output of the objective, in the
+outputs' order, each in its output's unit: `[10 kN*m, 2 MN]` for a torque and a force. The list
+has a different length than the outputs, or a reference has another dimension than its output.
+The message says which; `normalize = start` takes the references from the start point instead.",
+    ),
+    c(
         "W0401",
         "unused design variable",
         "A design variable binds no parameter: varying it changes nothing, and its
@@ -704,7 +725,10 @@ value breaks). Narrow the design bounds to the values the model accepts.",
         "The objective's outputs have no local maximum of their square inside the objective's
 window at the start values, so there is nothing to minimize. Usually the window ends before
 anything happens: the motors are switched on after it. Move or widen the window, or check with
-`drivec simulate` that the outputs move in it.",
+`drivec simulate` that the outputs move in it. The same holds for an `integral(...)` objective
+whose outputs are all zero throughout the window. With `normalize = start`, an output that is
+zero throughout the window at the start values has no reference to be divided by: move the
+window, or declare the references with `normalize = [REF1, REF2, ...]`.",
     ),
     c(
         "W0601",
@@ -739,6 +763,17 @@ optimum is worse there than the start, or breaks a constraint there. The reduced
 optimization ran on misses what drives that result (lateral motion of the shafts and bearings,
 the gear meshes' lateral compliance): optimize on the fuller DOF set, or constrain what the
 verification shows.",
+    ),
+    c(
+        "W0602",
+        "still running up at the end",
+        "At the end of the objective's window (in `sensitivity` and `optimize`, at the start
+point) or of the simulation (`drivec simulate`), a motor's rotor is more than 2 % of synchronous
+speed below its steady operating speed under the supply and loads of that time: the drive is
+still running up. The rest of the run-up, often with the largest peaks as the rotor passes its
+breakdown speed, is not seen, so a design that only moves its peaks later looks better than it
+is. Extend the window (and the simulation's `until`) past the run-up; the message gives the
+rotor's speed and its steady speed.",
     ),
 ];
 

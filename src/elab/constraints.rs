@@ -155,7 +155,7 @@ impl<'a> Elab<'a> {
             Relation::Outside => "outside",
             Relation::Within => "in",
         };
-        if matches!(m, Measure::Frequencies) && relation != Relation::Outside {
+        if matches!(m, Measurement::Frequencies) && relation != Relation::Outside {
             self.err(wrong_relation(
                 relation_span,
                 "frequencies",
@@ -222,10 +222,10 @@ impl<'a> Elab<'a> {
     }
 
     /// The measure, its dimension and its label.
-    fn measure(&mut self, e: &'a ast::Expr, dofs: DofSet) -> Option<(Measure, Dim, String)> {
+    fn measure(&mut self, e: &'a ast::Expr, dofs: DofSet) -> Option<(Measurement, Dim, String)> {
         let (func, args) = match &e.kind {
             ast::ExprKind::Name(p) if p.text() == "frequencies" => {
-                return Some((Measure::Frequencies, Dim::FREQUENCY, "frequencies".into()));
+                return Some((Measurement::Frequencies, Dim::FREQUENCY, "frequencies".into()));
             }
             ast::ExprKind::Call { func, args } => (func, args),
             _ => {
@@ -255,9 +255,9 @@ impl<'a> Elab<'a> {
                 let dim = dim_of(&o.quantity);
                 let label = format!("{f}({})", o.label);
                 let m = match f {
-                    "peak" => Measure::Peak(o),
-                    "final" => Measure::Final(o),
-                    _ => Measure::Steady(o),
+                    "peak" => Measurement::Peak(o),
+                    "final" => Measurement::Final(o),
+                    _ => Measurement::Steady(o),
                 };
                 Some((m, dim, label))
             }
@@ -267,7 +267,7 @@ impl<'a> Elab<'a> {
                 let q = self.eval_dim(&level.value, 0, dim, "`crossing`", "the level")?;
                 let label = format!("crossing({}, {})", o.label, six_digits(q.v, dim));
                 Some((
-                    Measure::Crossing {
+                    Measurement::Crossing {
                         output: o,
                         level: q.v,
                     },
@@ -287,7 +287,7 @@ impl<'a> Elab<'a> {
                 }
                 let mode = q.v as usize;
                 Some((
-                    Measure::Frequency { mode },
+                    Measurement::Frequency { mode },
                     Dim::FREQUENCY,
                     format!("frequency({mode})"),
                 ))

@@ -85,7 +85,7 @@ pub fn outputs_for(sim: &mut Simulate, constraints: &[Constraint]) -> Vec<Option
     constraints
         .iter()
         .map(|c| match &c.measure {
-            Measure::Peak(o) | Measure::Crossing { output: o, .. } | Measure::Final(o) => {
+            Measurement::Peak(o) | Measurement::Crossing { output: o, .. } | Measurement::Final(o) => {
                 Some(match sim.outputs.iter().position(|x| x == o) {
                     Some(i) => i,
                     None => {
@@ -104,7 +104,7 @@ pub fn need_whole_run(constraints: &[Constraint]) -> bool {
     constraints.iter().any(|c| {
         matches!(
             c.measure,
-            Measure::Peak(_) | Measure::Crossing { .. } | Measure::Final(_)
+            Measurement::Peak(_) | Measurement::Crossing { .. } | Measurement::Final(_)
         )
     })
 }
@@ -128,10 +128,10 @@ pub fn measure(
         .zip(index)
         .map(|(c, &o)| {
             Ok(match &c.measure {
-                Measure::Peak(_) => vec![peak(run, o.expect("run output"))],
-                Measure::Final(_) => vec![at_end(run, o.expect("run output"))],
+                Measurement::Peak(_) => vec![peak(run, o.expect("run output"))],
+                Measurement::Final(_) => vec![at_end(run, o.expect("run output"))],
                 // Never reached is infinitely late: it breaks `<=` and keeps `>=`.
-                Measure::Crossing { level, .. } => {
+                Measurement::Crossing { level, .. } => {
                     vec![
                         crossing(run, o.expect("run output"), *level).unwrap_or_else(|| Measured {
                             value: f64::INFINITY,
@@ -141,8 +141,8 @@ pub fn measure(
                         }),
                     ]
                 }
-                Measure::Steady(_) => vec![steady.next().expect("one per steady constraint")],
-                Measure::Frequency { mode } => {
+                Measurement::Steady(_) => vec![steady.next().expect("one per steady constraint")],
+                Measurement::Frequency { mode } => {
                     let m = modes.as_ref().expect("modes computed");
                     let Some(found) = m.modes.get(mode - 1) else {
                         return Err(MeasureError::NoSuchMode {
@@ -152,7 +152,7 @@ pub fn measure(
                     };
                     vec![frequency(found, *mode, vary)]
                 }
-                Measure::Frequencies => {
+                Measurement::Frequencies => {
                     let m = modes.as_ref().expect("modes computed");
                     m.modes
                         .iter()
@@ -177,7 +177,7 @@ pub fn unmeasurable(
         .iter()
         .zip(measured)
         .find(|(c, m)| {
-            matches!(c.measure, Measure::Crossing { .. }) && m.iter().any(|x| x.value.is_infinite())
+            matches!(c.measure, Measurement::Crossing { .. }) && m.iter().any(|x| x.value.is_infinite())
         })
         .map(|(c, _)| MeasureError::NeverCrosses {
             label: c.label.clone(),
@@ -195,7 +195,7 @@ fn steady_values(
     let outputs: Vec<Output> = constraints
         .iter()
         .filter_map(|c| match &c.measure {
-            Measure::Steady(o) => Some(o.clone()),
+            Measurement::Steady(o) => Some(o.clone()),
             _ => None,
         })
         .collect();
@@ -230,8 +230,8 @@ fn modes_for(
     let mut above = 0.0f64;
     for c in constraints {
         match (&c.measure, &c.bound) {
-            (Measure::Frequency { mode }, _) => count = count.max(*mode),
-            (Measure::Frequencies, Bound::Outside(_, hi)) => {
+            (Measurement::Frequency { mode }, _) => count = count.max(*mode),
+            (Measurement::Frequencies, Bound::Outside(_, hi)) => {
                 count = count.max(16);
                 if let Limit::Value(h) = hi {
                     above = above.max(1.5 * h);

@@ -9,7 +9,8 @@ use super::evaluate::{Drive, Evaluation};
 use super::slp::{self, Termination};
 use crate::elab::Parsed;
 use crate::model::*;
-use crate::objective::ObjectivePeak;
+use crate::objective::{self, ObjectiveValue};
+use crate::simulate::running_up::RunningUp;
 use crate::simulate::Run;
 
 /// One design variable's start and optimum.
@@ -75,8 +76,8 @@ pub struct ConstraintResult {
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct Verification {
     pub dofs: &'static str,
-    pub peaks_before: Vec<ObjectivePeak>,
-    pub peaks_after: Vec<ObjectivePeak>,
+    pub peaks_before: Vec<ObjectiveValue>,
+    pub peaks_after: Vec<ObjectiveValue>,
     pub worst_before: f64,
     pub worst_after: f64,
     pub constraints: Vec<ConstraintResult>,
@@ -93,9 +94,10 @@ pub struct OptimizationResult {
     pub name: String,
     pub simulation: String,
     pub designs: Vec<DesignResult>,
-    pub peaks_before: Vec<ObjectivePeak>,
-    pub peaks_after: Vec<ObjectivePeak>,
-    /// Largest |P| before and after.
+    pub peaks_before: Vec<ObjectiveValue>,
+    pub peaks_after: Vec<ObjectiveValue>,
+    /// Largest |P| before and after (relative to its reference when normalized; for an
+    /// integral objective, the largest integral).
     pub worst_before: f64,
     pub worst_after: f64,
     pub steps: Vec<Step>,
@@ -111,6 +113,8 @@ pub struct OptimizationResult {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub verification: Option<Verification>,
     pub evaluations: usize,
+    /// Motors still running up at the window's end at the start point (W0602).
+    pub warnings: Vec<RunningUp>,
     #[serde(skip)]
     pub run_before: Option<Run>,
     #[serde(skip)]
@@ -177,6 +181,7 @@ pub fn optimize(
         progress,
         limits: Vec::new(),
         last_rows: Vec::new(),
+        start: None,
     };
     let constrained = !block.constraints.is_empty();
     let mut steps = Vec::new();
@@ -184,7 +189,7 @@ pub fn optimize(
         let step = Step {
             index: it.index,
             values: it.b.clone(),
-            worst: it.worst.max(0.0).sqrt(),
+            worst: objective::shown(&block.objective.kind, it.worst),
             predicted: it.predicted,
             actual: it.actual,
             move_limit: it.move_limit,
@@ -247,8 +252,8 @@ pub fn optimize(
         name: block.name.clone(),
         simulation: before.run.analysis.clone(),
         designs,
-        worst_before: outcome.worst_start.max(0.0).sqrt(),
-        worst_after: outcome.worst_best.max(0.0).sqrt(),
+        worst_before: objective::shown(&block.objective.kind, outcome.worst_start),
+        worst_after: objective::shown(&block.objective.kind, outcome.worst_best),
         constraints: results(&drive, &before, &after),
         feasible_start: outcome.feasible_start,
         feasible: outcome.feasible_best,
@@ -260,6 +265,7 @@ pub fn optimize(
         termination: termination.to_string(),
         termination_code: termination.code(),
         evaluations: outcome.evaluations,
+        warnings: drive.start.take().map(|s| s.warnings).unwrap_or_default(),
         run_before: Some(before.run),
         run_after: Some(after.run),
         pairs: before.pairs,

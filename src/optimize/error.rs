@@ -32,6 +32,8 @@ pub enum OptError {
         window: (f64, f64),
         switch_on: Option<f64>,
     },
+    /// Nothing to lower at the start: an output that is zero throughout the window.
+    ZeroOutput(crate::objective::ZeroOutput),
 }
 
 impl fmt::Display for OptError {
@@ -86,6 +88,7 @@ impl fmt::Display for OptError {
                 "the objective has no peak in its window {} s .. {} s",
                 window.0, window.1
             ),
+            OptError::ZeroOutput(z) => write!(f, "{z}"),
         }
     }
 }
@@ -98,6 +101,7 @@ impl OptError {
             OptError::Simulation { error, .. } => error.code(),
             OptError::Constraint { error, .. } => error.code(),
             OptError::NoPeaks { .. } => "E0602",
+            OptError::ZeroOutput(z) => z.code(),
         }
     }
 
@@ -132,6 +136,7 @@ impl OptError {
             OptError::NoPeaks { .. } => "the objective's outputs have no local maximum in the \
                  window: widen it, or check with `drivec simulate` that they move in it"
                 .into(),
+            OptError::ZeroOutput(z) => z.hint(),
         }
     }
 }

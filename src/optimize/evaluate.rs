@@ -7,14 +7,15 @@ use super::error::OptError;
 use super::slp::{Objective, Peak, Row};
 use crate::elab::Parsed;
 use crate::model::*;
-use crate::objective::{self, ObjectivePeak};
+use crate::objective::{self, ObjectiveValue};
+use crate::simulate::running_up;
 use crate::simulate::{self, Run};
 
 /// What one design point gave.
 #[derive(Clone)]
 pub(super) struct Evaluation {
     pub b: Vec<f64>,
-    pub peaks: Vec<ObjectivePeak>,
+    pub peaks: Vec<ObjectiveValue>,
     /// Per constraint, what it measured (one value, or one per mode).
     pub measured: Vec<Vec<Measured>>,
     pub rows: Vec<Row>,
@@ -64,6 +65,8 @@ pub(super) struct Drive<'a> {
     pub limits: Vec<(Option<f64>, Option<f64>)>,
     /// The rows of the point last evaluated.
     pub last_rows: Vec<Row>,
+    /// The normalization's references and the warnings, fixed at the start point.
+    pub start: Option<objective::StartPoint>,
 }
 
 impl Drive<'_> {
@@ -113,6 +116,7 @@ impl Drive<'_> {
             }
             None => &self.block.vary,
         };
+        let speeds = running_up::speed_outputs(&model, &mut sim);
         let cons = &self.block.constraints;
         let outputs = constraints::outputs_for(&mut sim, cons);
         if !constraints::need_whole_run(cons) {
@@ -129,7 +133,12 @@ impl Drive<'_> {
                 start,
                 error,
             })?;
-        let peaks = objective::peaks(&run, obj, &index);
+        if self.start.is_none() {
+            let start = objective::start_point(&model, &sim, &run, obj, &index, &speeds);
+            self.start = Some(start.map_err(OptError::ZeroOutput)?);
+        }
+        let refs = self.start.as_ref().and_then(|s| s.references.as_deref());
+        let peaks = objective::values(&run, obj, &index, refs);
         let measured =
             constraints::measure(&model, &sim, &run, &outputs, cons, vary).map_err(|error| {
                 match error {

@@ -3,6 +3,7 @@
 pub mod constraints;
 pub mod matrices;
 pub mod modes;
+pub mod objective;
 pub mod optimization;
 pub mod sensitivity;
 pub mod simulation;

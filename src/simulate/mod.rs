@@ -18,6 +18,7 @@ pub mod peaks;
 pub mod probes;
 pub mod runaway;
 pub use operating::{operating_point, OperatingPoint};
+pub mod running_up;
 pub mod steady;
 pub mod supply;
 pub mod tolerance;
