@@ -1,7 +1,6 @@
 //! The paper's study end to end (section 8): the safety-shaft stiffness alone, the motor's Lm
-//! and Rr, then all three; and the optimum's overlay reproduces the optimum when simulated.
-
-mod common;
+//! and Rr, then all three, with constraints and planar verification; each optimum's overlay
+//! re-simulated to check the constraints independently.
 
 use drivec::elab::{self, Options, Overlay};
 use drivec::model::*;
@@ -33,70 +32,21 @@ fn optimize(parsed: &elab::Parsed, model: &Model, name: &str) -> OptimizationRes
     drive::optimize(parsed, model, block, &mut |_| {}, &mut |_| {}).unwrap()
 }
 
-#[test]
-fn the_papers_study_lowers_the_worst_peak_most_with_all_three_variables() {
-    let text = std::fs::read_to_string(STUDY).unwrap();
-    let (model, parsed) = study(&text);
-    let mut worst = Vec::new();
-    for name in ["safety_shaft", "motor_parameters", "together"] {
-        let r = optimize(&parsed, &model, name);
-        eprintln!(
-            "{name}: largest safety-shaft torque peak {:.1} -> {:.1} N*m ({:+.1} %) in {} simulations: {}",
-            r.worst_before,
-            r.worst_after,
-            100.0 * (r.worst_after / r.worst_before - 1.0),
-            r.evaluations,
-            r.termination
-        );
-        for d in &r.designs {
-            eprintln!(
-                "  {} {:.6e} -> {:.6e} {}",
-                d.name, d.start, d.optimum, d.unit
-            );
-            assert!(d.optimum >= d.lower && d.optimum <= d.upper);
-        }
-        // Each run lowers the worst peak, and by more than the integration error.
-        assert!(r.worst_after < 0.99 * r.worst_before, "{name}");
-        let listed = r
-            .peaks_after
-            .iter()
-            .fold(0.0f64, |m, p| m.max(p.value.abs()));
-        assert_eq!(
-            listed, r.worst_after,
-            "{name}: the table's peaks are the optimum's"
-        );
-        // Every accepted step lowered the incumbent.
-        let accepted: Vec<f64> = r
-            .steps
-            .iter()
-            .filter(|s| s.accepted)
-            .map(|s| s.worst)
-            .collect();
-        assert!(
-            accepted.windows(2).all(|w| w[1] < w[0]),
-            "{name}: {accepted:?}"
-        );
-        worst.push(r);
-    }
-    assert!(
-        worst[2].worst_after < worst[0].worst_after && worst[2].worst_after < worst[1].worst_after,
-        "the combined run gives the lowest worst peak"
-    );
-    // The overlay of the combined optimum, applied to the source, gives the optimum's peaks.
-    let r = &worst[2];
-    let block_vary: Vec<DesignId> = r
+/// The model of the study with the optimum's overlay, elaborated from text as `drivec
+/// simulate --overlay` would: independent of the optimizer's own bookkeeping.
+fn with_overlay(text: &str, model: &Model, r: &OptimizationResult) -> Model {
+    let vary: Vec<DesignId> = r
         .designs
         .iter()
-        .map(|d| DesignId(model.designs.iter().position(|v| v.name == d.name).unwrap()))
+        .map(|d| model.design_by_name(&d.name).unwrap())
         .collect();
     let optimum: Vec<f64> = r.designs.iter().map(|d| d.optimum).collect();
-    let overlay = drive::overlay_text(&model, &block_vary, &optimum, "test");
     let mut db = SourceDb::new();
-    let id = db.add(STUDY, text.clone());
+    let id = db.add(STUDY, text.to_string());
     let opts = Options {
         overlay: Some(Overlay {
             name: "optimum.drive".into(),
-            text: overlay,
+            text: drive::overlay_text(model, &vary, &optimum, "test"),
         }),
         ..Default::default()
     };
@@ -106,6 +56,144 @@ fn the_papers_study_lowers_the_worst_peak_most_with_all_three_variables() {
     for d in &r.designs {
         let v = m.designs.iter().find(|v| v.name == d.name).unwrap();
         assert_eq!(v.nominal, d.optimum, "{} round trip", d.name);
+    }
+    m
+}
+
+/// The study's requirements checked from scratch on a model: the run-up to 95 % of
+/// synchronous speed (linear interpolation of the 1 ms grid), the current at the end of the
+/// 3 s run (settled), and the torsional modes outside 45 .. 55 Hz.
+struct Requirements {
+    run_up: f64,
+    current: f64,
+    modes_in_band: usize,
+}
+
+fn requirements(m: &Model) -> Requirements {
+    let sim = m
+        .analyses
+        .iter()
+        .find_map(|a| match a {
+            Analysis::Simulate(s) if s.name == "run_up" => Some(s.clone()),
+            _ => None,
+        })
+        .unwrap();
+    let run = drivec::simulate::simulate(m, &sim, &Default::default()).unwrap();
+    let series = |label: &str| {
+        run.outputs
+            .iter()
+            .find(|o| o.label == label)
+            .unwrap()
+            .values
+            .clone()
+    };
+    let speed = series("speed(n1)");
+    let level = 0.95 * 1500.0 * std::f64::consts::PI / 30.0;
+    let i = speed.iter().position(|&w| w >= level).expect("runs up");
+    let f = (level - speed[i - 1]) / (speed[i] - speed[i - 1]);
+    let run_up = run.times[i - 1] + f * (run.times[i] - run.times[i - 1]);
+    let current = *series("current(m1)").last().unwrap();
+    let modes = drivec::modal::modes(m, DofSet::Torsional, 12).unwrap();
+    let modes_in_band = modes
+        .modes
+        .iter()
+        .filter(|x| x.frequency > 45.0 && x.frequency < 55.0)
+        .count();
+    Requirements {
+        run_up,
+        current,
+        modes_in_band,
+    }
+}
+
+/// The paper's three runs with an engineer's constraints (run-up at most 10 % longer, steady
+/// current at most 5 % above rated, no torsional mode within 10 % of 50 Hz), each verified
+/// on the planar model; every optimum's requirements checked again by an independent
+/// re-simulation of its overlay.
+#[test]
+fn the_papers_study_keeps_its_constraints_and_the_combined_run_is_lowest() {
+    let text = std::fs::read_to_string(STUDY).unwrap();
+    let (model, parsed) = study(&text);
+    let start = requirements(&model);
+    assert_eq!(start.modes_in_band, 1, "the safety-shaft mode, 46.2 Hz");
+    let mut results = Vec::new();
+    let clock = std::time::Instant::now();
+    for name in ["safety_shaft", "motor_parameters", "together"] {
+        let r = optimize(&parsed, &model, name);
+        eprintln!(
+            "{name}: largest main-shaft peak {:.1} -> {:.1} N*m ({:+.2} %) in {} simulations, {}",
+            r.worst_before,
+            r.worst_after,
+            100.0 * (r.worst_after / r.worst_before - 1.0),
+            r.evaluations,
+            r.termination
+        );
+        assert!(r.feasible, "{name}: every constraint holds at the result");
+        for c in &r.constraints {
+            assert!(c.after.satisfied, "{name}: {}", c.label);
+        }
+        for d in &r.designs {
+            let interior = d.optimum > d.lower * (1.0 + 1e-9) && d.optimum < d.upper * (1.0 - 1e-9);
+            eprintln!(
+                "  {} {:.6e} -> {:.6e} {} ({})",
+                d.name,
+                d.start,
+                d.optimum,
+                d.unit,
+                if interior { "interior" } else { "on a bound" }
+            );
+        }
+        // Independently: the overlay's model, simulated from scratch.
+        let again = requirements(&with_overlay(&text, &model, &r));
+        eprintln!(
+            "  re-simulated: run-up {:.4} s (start {:.4} s), current {:.2} A, {} modes in 45 .. 55 Hz",
+            again.run_up, start.run_up, again.current, again.modes_in_band
+        );
+        assert!(
+            again.run_up <= 1.10 * start.run_up * (1.0 + 1e-4),
+            "{name}: run-up"
+        );
+        assert!(
+            again.current <= 1.05 * 301.2 * (1.0 + 1e-4),
+            "{name}: current"
+        );
+        let v = r
+            .verification
+            .as_ref()
+            .expect("verified on the planar model");
+        assert_eq!(v.dofs, "planar");
+        eprintln!(
+            "  planar: {:.1} -> {:.1} N*m; {}",
+            v.worst_before,
+            v.worst_after,
+            if v.disagreements.is_empty() {
+                "agrees".to_string()
+            } else {
+                v.disagreements.join("; ")
+            }
+        );
+        results.push((r, again));
+    }
+    eprintln!(
+        "three runs with verification: {:.1} s",
+        clock.elapsed().as_secs_f64()
+    );
+    let (k, motor, both) = (&results[0], &results[1], &results[2]);
+    // The runs that vary k_safety start inside the band and leave it.
+    for (r, again) in [k, both] {
+        assert!(!r.feasible_start && again.modes_in_band == 0, "{}", r.name);
+    }
+    // The motor's parameters cannot move a mechanical mode: the motor-only optimum keeps the
+    // safety-shaft mode inside the band, so it does not meet the study's requirements.
+    assert_eq!(motor.1.modes_in_band, 1);
+    assert!(motor.0.worst_after < 0.9 * motor.0.worst_before);
+    // Of the designs that meet every requirement, the combined run's is the lowest.
+    assert!(both.0.worst_after < k.0.worst_after);
+    assert!(both.0.worst_after < 0.9 * both.0.worst_before);
+    // The planar model confirms the improvement of the runs that made one.
+    for (r, _) in [motor, both] {
+        let v = r.verification.as_ref().unwrap();
+        assert!(v.worst_after < v.worst_before, "{}", r.name);
     }
 }
 

@@ -225,7 +225,11 @@ impl<'a> Elab<'a> {
     fn measure(&mut self, e: &'a ast::Expr, dofs: DofSet) -> Option<(Measurement, Dim, String)> {
         let (func, args) = match &e.kind {
             ast::ExprKind::Name(p) if p.text() == "frequencies" => {
-                return Some((Measurement::Frequencies, Dim::FREQUENCY, "frequencies".into()));
+                return Some((
+                    Measurement::Frequencies,
+                    Dim::FREQUENCY,
+                    "frequencies".into(),
+                ));
             }
             ast::ExprKind::Call { func, args } => (func, args),
             _ => {

@@ -85,15 +85,15 @@ pub fn outputs_for(sim: &mut Simulate, constraints: &[Constraint]) -> Vec<Option
     constraints
         .iter()
         .map(|c| match &c.measure {
-            Measurement::Peak(o) | Measurement::Crossing { output: o, .. } | Measurement::Final(o) => {
-                Some(match sim.outputs.iter().position(|x| x == o) {
-                    Some(i) => i,
-                    None => {
-                        sim.outputs.push(o.clone());
-                        sim.outputs.len() - 1
-                    }
-                })
-            }
+            Measurement::Peak(o)
+            | Measurement::Crossing { output: o, .. }
+            | Measurement::Final(o) => Some(match sim.outputs.iter().position(|x| x == o) {
+                Some(i) => i,
+                None => {
+                    sim.outputs.push(o.clone());
+                    sim.outputs.len() - 1
+                }
+            }),
             _ => None,
         })
         .collect()
@@ -177,7 +177,8 @@ pub fn unmeasurable(
         .iter()
         .zip(measured)
         .find(|(c, m)| {
-            matches!(c.measure, Measurement::Crossing { .. }) && m.iter().any(|x| x.value.is_infinite())
+            matches!(c.measure, Measurement::Crossing { .. })
+                && m.iter().any(|x| x.value.is_infinite())
         })
         .map(|(c, _)| MeasureError::NeverCrosses {
             label: c.label.clone(),

@@ -222,8 +222,18 @@ pub fn optimize(
         _ => drive.evaluation(best, None)?,
     };
     drive.evaluations = vec![before.clone()];
+    let constraints = results(&drive, &before, &after);
     let verification = match block.verify {
-        Some(set) => Some(verify(&mut drive, set, start, best)?),
+        Some(set) => {
+            let improved = outcome.worst_best < outcome.worst_start;
+            Some(verify(
+                &mut drive,
+                set,
+                (start, best),
+                improved,
+                &constraints,
+            )?)
+        }
         None => None,
     };
     let designs = block
@@ -254,7 +264,7 @@ pub fn optimize(
         designs,
         worst_before: objective::shown(&block.objective.kind, outcome.worst_start),
         worst_after: objective::shown(&block.objective.kind, outcome.worst_best),
-        constraints: results(&drive, &before, &after),
+        constraints,
         feasible_start: outcome.feasible_start,
         feasible: outcome.feasible_best,
         verification,
@@ -325,35 +335,52 @@ fn results(drive: &Drive, before: &Evaluation, after: &Evaluation) -> Vec<Constr
         .collect()
 }
 
-/// The start and the optimum simulated again in `set`, and where that disagrees: the
-/// optimum's worst peak above the start's, or a constraint the optimum breaks there.
+/// The start and the optimum simulated again in `set`, and where that disagrees with the
+/// optimization (`improved`: whether it lowered the worst value; `held`: which constraints
+/// the optimum keeps in the optimization's model): the optimum no better than the start
+/// there although it was in the optimization, or a constraint it keeps there broken here.
 fn verify(
     drive: &mut Drive,
     set: DofSet,
-    start: &[f64],
-    best: &[f64],
+    (start, best): (&[f64], &[f64]),
+    improved: bool,
+    held: &[ConstraintResult],
 ) -> Result<Verification, OptError> {
     let before = drive.evaluation(start, Some(set))?;
     let after = drive.evaluation(best, Some(set))?;
-    let worst = |e: &Evaluation| e.peaks.iter().fold(0.0f64, |m, p| m.max(p.value.abs()));
+    let kind = &drive.block.objective.kind;
+    let worst = |e: &Evaluation| {
+        let psi = e.peaks.iter().fold(0.0f64, |m, p| m.max(p.psi));
+        objective::shown(kind, psi)
+    };
     let (worst_before, worst_after) = (worst(&before), worst(&after));
     let constraints = results(drive, &before, &after);
+    let model = set.name();
     let mut disagreements = Vec::new();
-    if worst_after > worst_before {
+    if improved && worst_after >= worst_before {
         disagreements.push(format!(
-            "the optimum's largest peak is {worst_after:.6e} in the {} model, above the start's \
-             {worst_before:.6e}",
-            set.name()
+            "the optimum's largest value is {worst_after:.6e} in the {model} model, not below \
+             the start's {worst_before:.6e}"
         ));
     }
-    for c in constraints.iter().filter(|c| !c.after.satisfied) {
+    for (c, o) in constraints.iter().zip(held) {
+        if c.after.satisfied || !o.after.satisfied {
+            continue;
+        }
+        let start = if c.before.satisfied {
+            ""
+        } else {
+            ", as does the start"
+        };
         disagreements.push(format!(
-            "the optimum breaks `{} {}` in the {} model ({:.6e} {})",
+            "the optimum breaks `{} {}` in the {model} model ({:.6e} {}{}){start}",
             c.label,
             c.relation,
-            set.name(),
             c.after.value,
-            c.unit
+            c.unit,
+            c.after
+                .mode
+                .map_or(String::new(), |m| format!(", mode {m}")),
         ));
     }
     Ok(Verification {

@@ -58,7 +58,12 @@ pub fn sensitivity_csv(model: &Model, run: &Run, out: &mut dyn Write) -> io::Res
 
 /// The run as JSON, its sensitivities' design variables by name, with the warnings about it
 /// (a drive still running up at the end, W0602).
-pub fn json(model: &Model, run: &Run, warnings: &[RunningUp], out: &mut dyn Write) -> io::Result<()> {
+pub fn json(
+    model: &Model,
+    run: &Run,
+    warnings: &[RunningUp],
+    out: &mut dyn Write,
+) -> io::Result<()> {
     #[derive(serde::Serialize)]
     struct Named<'a> {
         #[serde(flatten)]
