@@ -6,6 +6,7 @@
 #[allow(dead_code)] // each class uses its part of the builder
 mod harness;
 
+mod constraints;
 mod deep;
 mod failures;
 mod files;
