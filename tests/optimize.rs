@@ -106,6 +106,28 @@ fn requirements(m: &Model) -> Requirements {
     }
 }
 
+/// The largest |P| of the main-shaft torque over the study's run in the planar model.
+fn planar_worst(m: &Model) -> f64 {
+    let mut sim = m
+        .analyses
+        .iter()
+        .find_map(|a| match a {
+            Analysis::Simulate(s) if s.name == "run_up" => Some(s.clone()),
+            _ => None,
+        })
+        .unwrap();
+    sim.dofs = DofSet::Planar;
+    let run = drivec::simulate::simulate(m, &sim, &Default::default()).unwrap();
+    let o = run
+        .outputs
+        .iter()
+        .position(|o| o.label == "torque(out2_3)")
+        .unwrap();
+    run.peaks[o]
+        .iter()
+        .fold(0.0f64, |a, p| a.max(p.value.abs()))
+}
+
 /// The paper's three runs with an engineer's constraints (run-up at most 10 % longer, steady
 /// current at most 5 % above rated, no torsional mode within 10 % of 50 Hz), each verified
 /// on the planar model; every optimum's requirements checked again by an independent
@@ -162,6 +184,13 @@ fn the_papers_study_keeps_its_constraints_and_the_combined_run_is_lowest() {
             .as_ref()
             .expect("verified on the planar model");
         assert_eq!(v.dofs, "planar");
+        // The verification's worst peak is that of the overlay's model simulated planar.
+        let planar = planar_worst(&with_overlay(&text, &model, &r));
+        assert!(
+            (planar - v.worst_after).abs() <= 1e-9 * planar,
+            "{name}: {planar} against {}",
+            v.worst_after
+        );
         eprintln!(
             "  planar: {:.1} -> {:.1} N*m; {}",
             v.worst_before,
