@@ -88,6 +88,10 @@ enum Command {
         /// Apply these design values (an overlay `drivec optimize` wrote).
         #[arg(long)]
         overlay: Option<PathBuf>,
+        /// Also simulate with each of these overlays, and show every run's largest peaks
+        /// beside the first's and all runs together in `--svg` (the paper's Fig. 16).
+        #[arg(long, value_name = "OVERLAY")]
+        compare: Vec<PathBuf>,
         #[arg(long, value_enum, default_value_t = Color::Auto)]
         color: Color,
     },
@@ -194,6 +198,7 @@ fn main() -> ExitCode {
             format,
             svg,
             overlay,
+            compare,
             color,
         } => cli::simulate::run(
             &cli::simulate::Args {
@@ -205,6 +210,7 @@ fn main() -> ExitCode {
                 atol,
                 svg,
                 overlay,
+                compare,
             },
             Output::new(format, color),
         ),

@@ -510,3 +510,78 @@ fn simulate_summary_leaves_out_round_off_peaks() {
         .unwrap();
     assert_eq!(safety.matches(" at ").count(), 3, "{safety}");
 }
+
+/// `simulate --compare`: the start and two overlays on one plot (the paper's Fig. 16), each
+/// run's largest peaks beside the first's.
+#[test]
+fn simulate_compares_overlays_on_one_plot() {
+    let dir = std::env::temp_dir().join(format!("drivec-compare-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let overlay = |name: &str, k: &str| {
+        let p = dir.join(name);
+        std::fs::write(
+            &p,
+            format!("design k_c = {k} N*m/rad in 6000 N*m/rad .. 24000 N*m/rad\n"),
+        )
+        .unwrap();
+        p.display().to_string()
+    };
+    let (soft, stiff) = (
+        overlay("soft.drive", "6000"),
+        overlay("stiff.drive", "24000"),
+    );
+    let svg = dir.join("fig16.svg").display().to_string();
+    let out = drivec(&[
+        "simulate",
+        "examples/two_inertia.drive",
+        "--compare",
+        &soft,
+        "--compare",
+        &stiff,
+        "--svg",
+        &svg,
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("largest |P| of each output, each run against the first"));
+    assert!(stdout.contains("soft.drive") && stdout.contains("stiff.drive"));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let panels = text.matches("<rect ").count();
+    let lines = text.matches("<polyline ").count();
+    assert_eq!(panels, 5, "one panel per output");
+    assert_eq!(lines, 3 * panels, "three runs in every panel");
+    assert_eq!(
+        text.matches("(largest |P|: ").count(),
+        3,
+        "a legend entry per run"
+    );
+    // A softer coupling lowers its torque peak: the compared runs are different models.
+    let row = |name: &str| {
+        stdout
+            .lines()
+            .find(|l| l.contains(name))
+            .and_then(|l| l.split_whitespace().nth(1))
+            .and_then(|v| v.parse::<f64>().ok())
+            .unwrap()
+    };
+    assert!(row("soft.drive") < row("stiff.drive"));
+    // A compared overlay is an input: an SVG onto it is refused before anything runs.
+    let refused = drivec(&[
+        "simulate",
+        "examples/two_inertia.drive",
+        "--compare",
+        &soft,
+        "--svg",
+        &soft,
+    ]);
+    assert_eq!(refused.status.code(), Some(2));
+    assert!(std::fs::read_to_string(&soft)
+        .unwrap()
+        .starts_with("design k_c"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

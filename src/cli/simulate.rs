@@ -18,6 +18,8 @@ pub struct Args {
     pub atol: Option<f64>,
     pub svg: Option<PathBuf>,
     pub overlay: Option<PathBuf>,
+    /// Overlays simulated beside the first run.
+    pub compare: Vec<PathBuf>,
 }
 
 /// The files a run writes.
@@ -68,7 +70,15 @@ pub fn run(args: &Args, out: Output) -> Result<(), Stop> {
     if let Some(svg) = &args.svg {
         planned.push((svg.clone(), Part::Svg));
     }
-    io::check_planned(&checked.inputs(), &planned)?;
+    // Every compared model is checked, and its overlay becomes an input, before anything runs.
+    let compared: Vec<super::Checked> = args
+        .compare
+        .iter()
+        .map(|o| checked_model(&args.file, Some(o), None, out))
+        .collect::<Result<_, _>>()?;
+    let mut inputs = checked.inputs();
+    inputs.extend(compared.iter().flat_map(|c| c.inputs.iter().skip(1)));
+    io::check_planned(&inputs, &planned)?;
     let sensitivities = match (args.sens, block.sensitivities.is_empty()) {
         (false, _) => Some(vec![]),
         (true, true) => Some((0..model.designs.len()).map(DesignId).collect()),
@@ -93,13 +103,25 @@ pub fn run(args: &Args, out: Output) -> Result<(), Stop> {
     for w in &warnings {
         failure::warn(out, w.code(), &w.to_string(), &w.hint());
     }
+    let others = compare_runs(&args.compare, &compared, name, &settings, out)?;
+    let mut runs: Vec<(String, &drivec::simulate::Run)> = vec![(
+        args.overlay
+            .as_ref()
+            .map_or("the file's values".into(), |o| super::shown(o)),
+        &run,
+    )];
+    runs.extend(others.iter().map(|(n, r)| (n.clone(), r)));
     let all: Vec<usize> = (0..run.outputs.len()).collect();
-    io::write_planned(&checked.inputs(), planned, |part| -> io::Writer<'_> {
+    let title = format!("simulation `{name}` of drive `{}`", model.name);
+    io::write_planned(&inputs, planned, |part| -> io::Writer<'_> {
         match part {
             Part::Csv => Box::new(|w: &mut dyn Write| report::csv(&run, w)),
             Part::Json => Box::new(|w: &mut dyn Write| report::json(model, &run, &warnings, w)),
             Part::SensitivityCsv => {
                 Box::new(|w: &mut dyn Write| report::sensitivity_csv(model, &run, w))
+            }
+            Part::Svg if runs.len() > 1 => {
+                Box::new(|w: &mut dyn Write| drivec::report::compare::svg(&title, &runs, w))
             }
             Part::Svg => {
                 Box::new(|w: &mut dyn Write| drivec::report::svg::time_series(model, &run, &all, w))
@@ -107,7 +129,47 @@ pub fn run(args: &Args, out: Output) -> Result<(), Stop> {
         }
     })?;
     io::print(|w| match out.format {
+        Format::Human if runs.len() > 1 => {
+            report::summary(model, &run, w)?;
+            drivec::report::compare::table(&runs, w)
+        }
         Format::Human => report::summary(model, &run, w),
         Format::Json => report::json(model, &run, &warnings, w),
     })
+}
+
+/// The same simulation of each compared model (without sensitivities), named by its overlay.
+fn compare_runs(
+    paths: &[PathBuf],
+    compared: &[super::Checked],
+    name: &str,
+    settings: &Settings,
+    out: Output,
+) -> Result<Vec<(String, drivec::simulate::Run)>, Stop> {
+    let settings = Settings {
+        sensitivities: Some(vec![]),
+        ..settings.clone()
+    };
+    paths
+        .iter()
+        .zip(compared)
+        .map(|(path, c)| {
+            let sim = c
+                .model
+                .analyses
+                .iter()
+                .find_map(|a| match a {
+                    Analysis::Simulate(s) if s.name == name => Some(s),
+                    _ => None,
+                })
+                .expect("the overlay changes design values only, not the analyses");
+            let mut progress = Progress::new(name, sim.until);
+            let run = drivec::simulate::simulate_with(&c.model, sim, &settings, &mut |t| {
+                progress.tick(t)
+            });
+            progress.done();
+            let run = run.map_err(|e| failure::simulation(out, name, &e))?;
+            Ok((super::shown(path), run))
+        })
+        .collect()
 }
