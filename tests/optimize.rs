@@ -70,14 +70,7 @@ struct Requirements {
 }
 
 fn requirements(m: &Model) -> Requirements {
-    let sim = m
-        .analyses
-        .iter()
-        .find_map(|a| match a {
-            Analysis::Simulate(s) if s.name == "run_up" => Some(s.clone()),
-            _ => None,
-        })
-        .unwrap();
+    let sim = run_up(m);
     let run = drivec::simulate::simulate(m, &sim, &Default::default()).unwrap();
     let series = |label: &str| {
         run.outputs
@@ -106,16 +99,20 @@ fn requirements(m: &Model) -> Requirements {
     }
 }
 
-/// The largest |P| of the main-shaft torque over the study's run in the planar model.
-fn planar_worst(m: &Model) -> f64 {
-    let mut sim = m
-        .analyses
+/// The study's design-study simulation.
+fn run_up(m: &Model) -> Simulate {
+    m.analyses
         .iter()
         .find_map(|a| match a {
             Analysis::Simulate(s) if s.name == "run_up" => Some(s.clone()),
             _ => None,
         })
-        .unwrap();
+        .unwrap()
+}
+
+/// The largest |P| of the main-shaft torque over the study's run in the planar model.
+fn planar_worst(m: &Model) -> f64 {
+    let mut sim = run_up(m);
     sim.dofs = DofSet::Planar;
     let run = drivec::simulate::simulate(m, &sim, &Default::default()).unwrap();
     let o = run

@@ -55,34 +55,22 @@ impl fmt::Display for OptError {
                 point,
                 start,
                 error,
-            } => {
-                let at = if *start {
-                    "at the start values"
-                } else {
-                    "at the trial point"
-                };
-                write!(
-                    f,
-                    "the simulation failed {at} {}: {error}",
-                    shown_point(point)
-                )
-            }
+            } => write!(
+                f,
+                "the simulation failed {} {}: {error}",
+                at(*start),
+                shown_point(point)
+            ),
             OptError::Constraint {
                 point,
                 start,
                 error,
-            } => {
-                let at = if *start {
-                    "at the start values"
-                } else {
-                    "at the trial point"
-                };
-                write!(
-                    f,
-                    "a constraint cannot be measured {at} {}: {error}",
-                    shown_point(point)
-                )
-            }
+            } => write!(
+                f,
+                "a constraint cannot be measured {} {}: {error}",
+                at(*start),
+                shown_point(point)
+            ),
             OptError::NoPeaks { window, .. } => write!(
                 f,
                 "the objective has no peak in its window {} s .. {} s",
@@ -142,6 +130,14 @@ impl OptError {
 }
 
 impl std::error::Error for OptError {}
+
+fn at(start: bool) -> &'static str {
+    if start {
+        "at the start values"
+    } else {
+        "at the trial point"
+    }
+}
 
 /// `k = 2e5 N*m/rad, Lm = 0.0143 H`.
 fn shown_point(point: &[(String, f64, String)]) -> String {

@@ -91,6 +91,45 @@ fn linear(value: f64, g: &[f64], d: &[f64]) -> f64 {
     value + g.iter().zip(d).map(|(g, d)| g * d).sum::<f64>()
 }
 
+/// The peaks' rows `(grad psi_j . s d) / f - tau <= (worst - psi_j) / f` with `extra` zero
+/// columns after `tau`; also the peaks' scaled gradients and their magnitude `f`.
+struct PeakRows {
+    a: Vec<Vec<f64>>,
+    rhs: Vec<f64>,
+    scaled: Vec<Vec<f64>>,
+    f: f64,
+}
+
+fn peak_rows(at: &Linearization, peaks: &[Peak], worst: f64, extra: usize) -> PeakRows {
+    let scaled: Vec<Vec<f64>> = peaks.iter().map(|p| at.scaled(&p.gradient)).collect();
+    let f = magnitude_of(peaks.iter().map(|p| p.value), &scaled);
+    let a = scaled
+        .iter()
+        .map(|g| {
+            g.iter()
+                .map(|g| g / f)
+                .chain([-1.0])
+                .chain(std::iter::repeat_n(0.0, extra))
+                .collect()
+        })
+        .collect();
+    let rhs = peaks.iter().map(|p| (worst - p.value) / f).collect();
+    PeakRows { a, rhs, scaled, f }
+}
+
+/// The size of some values and of their scaled gradients, 1 where there is none.
+fn magnitude_of(values: impl Iterator<Item = f64>, scaled: &[Vec<f64>]) -> f64 {
+    let m = values
+        .map(f64::abs)
+        .chain(scaled.iter().flatten().map(|g| g.abs()))
+        .fold(0.0, f64::max);
+    if m > 0.0 && m.is_finite() {
+        m
+    } else {
+        1.0
+    }
+}
+
 /// The descent step: lower the largest peak, keep every constraint.
 pub(super) fn descend(
     lp: &mut LpSolver,
@@ -108,22 +147,12 @@ pub(super) fn descend(
             .chain(rows.iter().map(|r| r.gradient.len())),
     )?;
     let n = at.n();
-    let scaled: Vec<Vec<f64>> = peaks.iter().map(|p| at.scaled(&p.gradient)).collect();
-    let magnitude = peaks
-        .iter()
-        .map(|p| p.value.abs())
-        .chain(scaled.iter().flatten().map(|g| g.abs()))
-        .fold(0.0, f64::max);
-    let f = if magnitude > 0.0 && magnitude.is_finite() {
-        magnitude
-    } else {
-        1.0
-    };
-    let mut a: Vec<Vec<f64>> = scaled
-        .iter()
-        .map(|g| g.iter().map(|g| g / f).chain([-1.0]).collect())
-        .collect();
-    let mut rhs: Vec<f64> = peaks.iter().map(|p| (worst - p.value) / f).collect();
+    let PeakRows {
+        mut a,
+        mut rhs,
+        scaled,
+        f,
+    } = peak_rows(at, peaks, worst, 0);
     // A constraint held infinitely (a crossing never reached, bounded below) bounds nothing.
     for r in rows.iter().filter(|r| r.value > f64::NEG_INFINITY) {
         a.push(at.scaled(&r.gradient).into_iter().chain([0.0]).collect());
@@ -186,24 +215,9 @@ pub(super) fn restore(
         .collect();
     let n = at.n();
     let scaled_rows: Vec<Vec<f64>> = rows.iter().map(|r| at.scaled(&r.gradient)).collect();
-    let magnitude = rows
-        .iter()
-        .map(|r| r.value.abs())
-        .chain(scaled_rows.iter().flatten().map(|g| g.abs()))
-        .fold(0.0, f64::max);
-    let scaled_peaks: Vec<Vec<f64>> = peaks.iter().map(|p| at.scaled(&p.gradient)).collect();
-    let f = peaks
-        .iter()
-        .map(|p| p.value.abs())
-        .chain(scaled_peaks.iter().flatten().map(|g| g.abs()))
-        .fold(0.0, f64::max);
-    let f = if f > 0.0 && f.is_finite() { f } else { 1.0 };
+    let magnitude = magnitude_of(rows.iter().map(|r| r.value), &scaled_rows);
     // Variables [d, tau, sigma].
-    let mut a: Vec<Vec<f64>> = scaled_peaks
-        .iter()
-        .map(|g| g.iter().map(|g| g / f).chain([-1.0, 0.0]).collect())
-        .collect();
-    let mut rhs: Vec<f64> = peaks.iter().map(|p| (worst - p.value) / f).collect();
+    let PeakRows { mut a, mut rhs, .. } = peak_rows(at, peaks, worst, 1);
     for (r, g) in rows.iter().zip(&scaled_rows) {
         a.push(g.iter().copied().chain([0.0, -1.0]).collect());
         rhs.push(-r.value);
@@ -235,11 +249,7 @@ pub(super) fn restore(
     Ok(Step {
         d,
         model,
-        magnitude: if magnitude > 0.0 && magnitude.is_finite() {
-            magnitude
-        } else {
-            1.0
-        },
+        magnitude,
     })
 }
 
