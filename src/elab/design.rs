@@ -240,7 +240,8 @@ impl<'a> Elab<'a> {
             self.designs[i].nominal = None;
             return;
         }
-        if nom.v < lo || nom.v > hi {
+        let past_allowed = self.past_bounds && self.point.contains_key(&name.name);
+        if (nom.v < lo || nom.v > hi) && !past_allowed {
             self.err(
                 Diagnostic::error(
                     "E0403",

@@ -74,6 +74,21 @@ impl Parsed {
     /// The model with design variable `id` at `value` for each pair of `point` (the others at
     /// their nominals). Each value replaces the nominal; the bounds stay as declared.
     pub fn model_at(&self, point: &[(DesignId, f64)]) -> Result<Model, Vec<Diagnostic>> {
+        self.elaborate_at(point, false)
+    }
+
+    /// As [`Parsed::model_at`], but the values may lie beyond the declared bounds (which stay
+    /// in the model as declared): for a check of the model past a bound, such as a
+    /// re-simulation at +increase from a variable at its upper bound, never for a design.
+    pub fn model_past_bounds(&self, point: &[(DesignId, f64)]) -> Result<Model, Vec<Diagnostic>> {
+        self.elaborate_at(point, true)
+    }
+
+    fn elaborate_at(
+        &self,
+        point: &[(DesignId, f64)],
+        past_bounds: bool,
+    ) -> Result<Model, Vec<Diagnostic>> {
         let values = point
             .iter()
             .map(|(d, v)| (self.designs[d.0].clone(), *v))
@@ -81,6 +96,7 @@ impl Parsed {
         let mut e = Elab::new(&self.modules, &self.opts, false);
         e.overlay = self.overlay.as_ref();
         e.point = values;
+        e.past_bounds = past_bounds;
         let model = e.run();
         let sink = std::mem::replace(&mut e.sink, Sink::new());
         match model {
@@ -179,6 +195,8 @@ pub(crate) struct Elab<'a> {
     pub overlay: Option<&'a ast::File>,
     /// Design values that replace the nominals (a design point), by name.
     pub point: HashMap<String, f64>,
+    /// The point's values may lie beyond their bounds (`Parsed::model_past_bounds`).
+    pub past_bounds: bool,
     pub sink: Sink,
     pub scopes: Vec<HashMap<String, Sym<'a>>>,
     pub consts: HashMap<(usize, String), Option<Q>>,
@@ -230,6 +248,7 @@ impl<'a> Elab<'a> {
             opts,
             overlay: None,
             point: HashMap::new(),
+            past_bounds: false,
             sink: Sink::new(),
             scopes: Vec::new(),
             consts: HashMap::new(),
