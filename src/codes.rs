@@ -683,6 +683,15 @@ numerical failure of the solver). The result is the best point found before it, 
 reported, but it is not an optimum. Rerun with a smaller `move_limit`, or check that the design
 variables' nominal values and bounds have sensible scales.",
     ),
+    c(
+        "W0605",
+        "re-simulated past a design bound",
+        "`drivec sensitivity --resimulate` re-simulates each varied variable at its nominal times
+(1 + increase). For this variable that value lies beyond the bound it declares (usually a
+nominal at its upper bound, such as an optimum from an overlay). The run is done anyway, since
+it checks the model's prediction and builds nothing, and its row is marked; the bounds stay as
+declared. If the model is not meant to hold there, lower the study's `increase`.",
+    ),
 ];
 
 /// Every code, those of the checks first.

@@ -16,6 +16,7 @@ pub mod report;
 pub mod simulate;
 pub mod source;
 pub mod stdlib;
+pub mod study_check;
 pub mod suggest;
 pub mod syntax;
 pub mod units;

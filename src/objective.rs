@@ -82,6 +82,10 @@ pub struct Study {
     /// The predicted relative change of each peak |P| when one variable grows by `increase`,
     /// to first order: `0.5 (b / psi) dpsi/db increase`.
     pub predicted: Vec<Vec<f64>>,
+    /// The actual changes from one re-simulation per variable, when asked for
+    /// (`study_check::check`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub actual: Option<crate::study_check::Actual>,
 }
 
 /// Runs the simulation of sensitivity block `block` and evaluates its study.
@@ -130,5 +134,6 @@ pub fn sensitivity_study(
         relative,
         increase: block.increase,
         predicted,
+        actual: None,
     })
 }
