@@ -103,9 +103,17 @@ enum Command {
         out: Option<PathBuf>,
         #[arg(long, value_enum, default_value_t = Format::Human)]
         format: Format,
-        /// Also draw the predicted changes as a bar chart into this SVG file.
+        /// Also draw the predicted changes as a bar chart into this SVG file (one variable:
+        /// against the peaks of every pair, the paper's Fig. 12).
         #[arg(long)]
         svg: Option<PathBuf>,
+        /// Study only this one of the block's variables (the paper's Fig. 12).
+        #[arg(long, value_name = "NAME")]
+        variable: Option<String>,
+        /// Also re-simulate with each variable at +increase (one simulation each) and report
+        /// the actual change of every peak beside its prediction, flagged where they disagree.
+        #[arg(long)]
+        resimulate: bool,
         /// Apply these design values first (an overlay `drivec optimize` wrote).
         #[arg(long)]
         overlay: Option<PathBuf>,
@@ -214,6 +222,8 @@ fn main() -> ExitCode {
             out,
             format,
             svg,
+            variable,
+            resimulate,
             overlay,
             color,
         } => cli::sensitivity::run(
@@ -222,6 +232,8 @@ fn main() -> ExitCode {
                 analysis,
                 out,
                 svg,
+                variable,
+                resimulate,
                 overlay,
             },
             Output::new(format, color),

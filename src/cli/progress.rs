@@ -4,7 +4,8 @@ use std::io::{IsTerminal, Write};
 
 /// Draws `simulating NAME: t = ... s of ... s` on a terminal, at most ten times a second.
 pub struct Progress {
-    name: String,
+    /// What the line says before the time (`simulating `NAME``).
+    what: String,
     until: f64,
     shown: Option<std::time::Instant>,
     on: bool,
@@ -12,8 +13,13 @@ pub struct Progress {
 
 impl Progress {
     pub fn new(name: &str, until: f64) -> Progress {
+        Progress::titled(format!("simulating `{name}`"), until)
+    }
+
+    /// A progress line that starts with `what` instead.
+    pub fn titled(what: String, until: f64) -> Progress {
         Progress {
-            name: name.to_string(),
+            what,
             until,
             shown: None,
             on: std::io::stderr().is_terminal(),
@@ -27,8 +33,8 @@ impl Progress {
         self.shown = Some(std::time::Instant::now());
         let _ = write!(
             std::io::stderr(),
-            "\rsimulating `{}`: t = {t:.4} s of {} s ({:.0} %)   ",
-            self.name,
+            "\r{}: t = {t:.4} s of {} s ({:.0} %)   ",
+            self.what,
             self.until,
             100.0 * t / self.until
         );
@@ -39,7 +45,7 @@ impl Progress {
             let _ = write!(
                 std::io::stderr(),
                 "\r{}\r",
-                " ".repeat(60 + self.name.len())
+                " ".repeat(48 + self.what.len())
             );
         }
     }

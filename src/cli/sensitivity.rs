@@ -1,9 +1,13 @@
-//! `drivec sensitivity FILE`: which parameters drive the peaks.
+//! `drivec sensitivity FILE`: which parameters drive the peaks; with `--variable` one of them
+//! against every pair's peaks (Fig. 12), with `--resimulate` the actual changes beside the
+//! predictions.
 
 use super::progress::Progress;
 use super::{checked_model, failure, io, pick, simulation_of, Format, Output, Stop};
-use drivec::model::Analysis;
+use drivec::model::{Analysis, Model, Sensitivity};
+use drivec::objective::Study;
 use drivec::report::sensitivity as report;
+use drivec::study_check;
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -12,6 +16,8 @@ pub struct Args {
     pub analysis: Option<String>,
     pub out: Option<PathBuf>,
     pub svg: Option<PathBuf>,
+    pub variable: Option<String>,
+    pub resimulate: bool,
     pub overlay: Option<PathBuf>,
 }
 
@@ -37,6 +43,7 @@ pub fn run(args: &Args, out: Output) -> Result<(), Stop> {
         },
         |s| s.name.as_str(),
     )?;
+    let block = &one_variable(model, block, args.variable.as_deref())?;
     let name = &block.name;
     let mut planned: Vec<(PathBuf, Part)> = Vec::new();
     if let Some(dir) = &args.out {
@@ -51,7 +58,10 @@ pub fn run(args: &Args, out: Output) -> Result<(), Stop> {
     let mut progress = Progress::new(&sim.name, sim.until);
     let result = drivec::objective::sensitivity_study(model, block, &mut |t| progress.tick(t));
     progress.done();
-    let study = result.map_err(|e| failure::simulation(out, &sim.name, &e))?;
+    let mut study = result.map_err(|e| failure::simulation(out, &sim.name, &e))?;
+    if args.resimulate {
+        resimulate(&checked, block, &mut study, out)?;
+    }
     io::write_planned(&checked.inputs(), planned, |part| -> io::Writer<'_> {
         match part {
             Part::Csv => Box::new(|w: &mut dyn Write| report::csv(&study, w)),
@@ -63,4 +73,98 @@ pub fn run(args: &Args, out: Output) -> Result<(), Stop> {
         Format::Human => report::table(&study, w),
         Format::Json => report::json(&study, w),
     })
+}
+
+/// `block` with only `variable` varied, when one is given: it must be one of the block's.
+fn one_variable(
+    model: &Model,
+    block: &Sensitivity,
+    variable: Option<&str>,
+) -> Result<Sensitivity, Stop> {
+    let Some(wanted) = variable else {
+        return Ok(block.clone());
+    };
+    let name = |d: &drivec::model::DesignId| model.designs[d.0].name.as_str();
+    match block.vary.iter().find(|d| name(d) == wanted) {
+        Some(&d) => Ok(Sensitivity {
+            vary: vec![d],
+            ..block.clone()
+        }),
+        None => {
+            let names: Vec<&str> = block.vary.iter().map(name).collect();
+            say!(
+                "error: `sensitivity {}` does not vary `{}`; it varies: {}",
+                block.name,
+                drivec::source::escape_text(wanted),
+                names.join(", ")
+            );
+            Err(Stop::USAGE)
+        }
+    }
+}
+
+/// Re-simulates each variable of `block` at +increase and puts the actual changes into
+/// `study`; a variable taken past its bound is warned about (W0605), a failure is coded.
+fn resimulate(
+    checked: &super::Checked,
+    block: &Sensitivity,
+    study: &mut Study,
+    out: Output,
+) -> Result<(), Stop> {
+    let model = &checked.model;
+    let step = report::increase_text(block.increase);
+    for r in study_check::plan(model, block) {
+        if let Some(bound) = r.past_bound {
+            failure::warn(
+                out,
+                "W0605",
+                &format!(
+                    "`{}` at {step} is {}, beyond its declared bound {}: re-simulated there as a \
+                     check of the model",
+                    r.design,
+                    study_check::value(r.value, &r.unit),
+                    study_check::value(bound, &r.unit)
+                ),
+                "the bounds stay as declared; if the model is not meant to hold there, give \
+                 the study a smaller `increase`",
+            );
+        }
+    }
+    let sim = simulation_of(model, block.simulation);
+    let mut current: Option<(usize, Progress)> = None;
+    let result = study_check::check(&checked.parsed, model, block, study, &mut |k, t| {
+        if current.as_ref().is_none_or(|(c, _)| *c != k) {
+            if let Some((_, p)) = &current {
+                p.done();
+            }
+            let design = &model.designs[block.vary[k].0].name;
+            let what = format!(
+                "re-simulating `{}` with `{design}` {step} ({} of {})",
+                sim.name,
+                k + 1,
+                block.vary.len()
+            );
+            current = Some((k, Progress::titled(what, sim.until)));
+        }
+        if let Some((_, p)) = &mut current {
+            p.tick(t);
+        }
+    });
+    if let Some((_, p)) = &current {
+        p.done();
+    }
+    let actual = result.map_err(|e| {
+        if let study_check::CheckError::Model { diagnostics, .. } = &e {
+            out.diagnostics(&checked.db, diagnostics);
+        }
+        failure::report(
+            out,
+            &format!("sensitivity `{}`", block.name),
+            e.code(),
+            &e.to_string(),
+            &e.hint(block.increase),
+        )
+    })?;
+    study.actual = Some(actual);
+    Ok(())
 }

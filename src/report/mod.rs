@@ -1,8 +1,11 @@
 //! Reports over `impl Write`: tables for people and JSON for programs. Computes no physics.
 
+pub mod chart;
+pub mod fig12;
 pub mod matrices;
 pub mod modes;
 pub mod optimization;
 pub mod sensitivity;
 pub mod simulation;
+pub mod study_check;
 pub mod svg;

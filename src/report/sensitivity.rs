@@ -1,16 +1,13 @@
 //! The sensitivity study (the paper's Figs. 12, 15): a table, CSV, JSON and an SVG bar chart of
 //! the relative sensitivity of every objective peak to every design variable.
 
+use super::chart::{self, text_width, COLORS};
 use super::svg::esc;
 use crate::objective::Study;
 use std::fmt::Write as _;
 use std::io::{self, Write};
 
-const COLORS: [&str; 6] = [
-    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf",
-];
-
-fn peak_name(p: &crate::objective::ObjectivePeak) -> String {
+pub(crate) fn peak_name(p: &crate::objective::ObjectivePeak) -> String {
     format!("{} #{}", p.label, p.rank)
 }
 
@@ -24,15 +21,16 @@ pub fn table(s: &Study, out: &mut dyn Write) -> io::Result<()> {
         s.designs.len()
     )?;
     writeln!(out)?;
+    let wl = label_width(s);
     writeln!(
         out,
-        "{:<28} {:>11} {:>14}   peak P at t",
+        "{:<wl$} {:>11} {:>14}   peak P at t",
         "peak", "t (s)", "P"
     )?;
     for p in &s.peaks {
         writeln!(
             out,
-            "{:<28} {:>11.6} {:>14.6e}   {}",
+            "{:<wl$} {:>11.6} {:>14.6e}   {}",
             peak_name(p),
             p.t,
             p.value,
@@ -47,8 +45,8 @@ pub fn table(s: &Study, out: &mut dyn Write) -> io::Result<()> {
         ),
         (
             &*format!(
-                "predicted change of each peak |P| for a {:+.0} % change of one variable",
-                100.0 * s.increase
+                "predicted change of each peak |P| for a {} change of one variable",
+                increase_text(s.increase)
             ),
             &s.predicted,
             true,
@@ -56,37 +54,68 @@ pub fn table(s: &Study, out: &mut dyn Write) -> io::Result<()> {
     ] {
         writeln!(out)?;
         writeln!(out, "{title}:")?;
-        write!(out, "{:<28}", "peak")?;
+        write!(out, "{:<wl$}", "peak")?;
         for (d, _, _) in &s.designs {
-            write!(out, " {d:>12}")?;
+            write!(out, " {d:>w$}", w = column_width(d))?;
         }
         writeln!(out)?;
         for (p, row) in s.peaks.iter().zip(m.iter()) {
-            write!(out, "{:<28}", peak_name(p))?;
-            for v in row {
+            write!(out, "{:<wl$}", peak_name(p))?;
+            for ((d, _, _), v) in s.designs.iter().zip(row) {
+                let w = column_width(d);
                 if percent {
-                    write!(out, " {:>11.2}%", 100.0 * v)?;
+                    write!(out, " {:>w$.2}%", 100.0 * v, w = w - 1)?;
                 } else {
-                    write!(out, " {v:>12.4}")?;
+                    write!(out, " {v:>w$.4}")?;
                 }
             }
             writeln!(out)?;
         }
     }
+    if let Some(a) = &s.actual {
+        super::study_check::table(s, a, out)?;
+    }
     Ok(())
 }
 
-/// One row per peak and design variable.
+/// The width of the peak column: the longest `label #rank`, at least 28.
+/// `+10 %`, `+0.1 %`: the increase as the study declares it.
+pub fn increase_text(increase: f64) -> String {
+    format!("+{} %", short(100.0 * increase))
+}
+
+/// A number to four decimals, without trailing zeros: `10`, `0.01`.
+pub fn short(v: f64) -> String {
+    let t = format!("{v:.4}");
+    t.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+pub(crate) fn label_width(s: &Study) -> usize {
+    s.peaks
+        .iter()
+        .map(|p| peak_name(p).chars().count() + 1)
+        .max()
+        .unwrap_or(0)
+        .max(28)
+}
+
+fn column_width(design: &str) -> usize {
+    design.chars().count().max(12)
+}
+
+/// One row per peak and design variable; the last four columns are empty unless the study was
+/// re-simulated.
 pub fn csv(s: &Study, out: &mut dyn Write) -> io::Result<()> {
     writeln!(
         out,
-        "peak,rank,t,P,unit,design,value,dpsi_db,relative,predicted_change"
+        "peak,rank,t,P,unit,design,value,dpsi_db,relative,predicted_change,\
+         actual_change,actual_t,flag,past_bound"
     )?;
     for (i, p) in s.peaks.iter().enumerate() {
         for (k, (d, b, _)) in s.designs.iter().enumerate() {
-            writeln!(
+            write!(
                 out,
-                "{},{},{:e},{:e},{},{},{:e},{:e},{:e},{:e}",
+                "{},{},{:e},{:e},{},{},{:e},{:e},{:e},{:e},",
                 p.label,
                 p.rank,
                 p.t,
@@ -98,6 +127,21 @@ pub fn csv(s: &Study, out: &mut dyn Write) -> io::Result<()> {
                 s.relative[i][k],
                 s.predicted[i][k]
             )?;
+            match &s.actual {
+                Some(a) => {
+                    let c = &a.comparisons[i][k];
+                    let e = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:e}"));
+                    writeln!(
+                        out,
+                        "{},{},{},{}",
+                        e(c.actual),
+                        e(c.t),
+                        c.flag.name(),
+                        e(a.runs[k].past_bound)
+                    )?;
+                }
+                None => writeln!(out, ",,,")?,
+            }
         }
     }
     Ok(())
@@ -108,40 +152,83 @@ pub fn json(s: &Study, out: &mut dyn Write) -> io::Result<()> {
     writeln!(out)
 }
 
-/// Grouped bars: per design variable, one bar per peak, the predicted change of the peak.
+/// The bar chart of the predicted changes (the paper's Fig. 15), with a marker for each actual
+/// change when the study was re-simulated. A study of one variable is drawn as the paper's
+/// Fig. 12 instead: that variable against the peaks of every pair (`fig12.rs`).
 pub fn bar_chart(s: &Study, out: &mut dyn Write) -> io::Result<()> {
+    if s.designs.len() == 1 {
+        return super::fig12::chart(s, out);
+    }
+    out.write_all(grouped(s).as_bytes())
+}
+
+/// The name of design `k` under its bars: marked when it was re-simulated past its bound.
+fn design_label(s: &Study, k: usize) -> String {
+    let past = s
+        .actual
+        .as_ref()
+        .is_some_and(|a| a.runs[k].past_bound.is_some());
+    let name = &s.designs[k].0;
+    if past {
+        format!("{name} (past bound)")
+    } else {
+        name.clone()
+    }
+}
+
+/// Grouped bars: per design variable, one bar per peak.
+fn grouped(s: &Study) -> String {
     let (nd, np) = (s.designs.len(), s.peaks.len());
-    let (left, right, top, bottom) = (70.0, 20.0, 40.0, 90.0);
     let group = (np as f64 * 14.0 + 16.0).max(40.0);
-    let pw = group * nd.max(1) as f64;
-    let w = left + pw + right;
-    let ph = 300.0;
-    let h = top + ph + bottom + 16.0 * np.min(12) as f64;
-    let big = s
-        .predicted
+    let labels: Vec<String> = (0..nd).map(|k| design_label(s, k)).collect();
+    // A label turned by 45 degrees reaches 0.71 of its width left of and below its anchor.
+    let reach: Vec<f64> = labels.iter().map(|l| 0.71 * text_width(l, 11.0)).collect();
+    let left = reach
         .iter()
-        .flatten()
-        .fold(0.0f64, |m, v| m.max(v.abs()))
-        .max(1e-12);
+        .enumerate()
+        .map(|(k, r)| r - group * (k as f64 + 0.5) + 8.0)
+        .fold(70.0, f64::max);
+    let (right, top, ph) = (20.0, 40.0, 300.0);
+    let label_area = 14.0 + reach.iter().copied().fold(0.0, f64::max) + 20.0;
+    let pw = group * nd.max(1) as f64;
+    let title = format!(
+        "`{}`: change of each peak for {} of one variable",
+        s.name,
+        increase_text(s.increase)
+    );
+    let colors = |i: usize| COLORS[i % COLORS.len()];
+    let bars = s
+        .peaks
+        .iter()
+        .enumerate()
+        .map(|(i, p)| (colors(i), format!("{} at {:.4} s", peak_name(p), p.t)))
+        .collect();
+    let lines = chart::legend_lines(bars, s.actual.as_ref());
+    let w = (left + pw)
+        .max(left + text_width(&title, 13.0))
+        .max(left + chart::legend_width(&lines))
+        + right;
+    let legend_top = top + ph + label_area;
+    let h = legend_top + 16.0 * lines.len() as f64;
+    let big = chart::largest(&s.predicted, s.actual.as_ref());
     let y = |v: f64| top + ph / 2.0 - v / big * ph / 2.0;
     let mut t = String::new();
     let _ = writeln!(
         t,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="11">"#
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{h:.0}" viewBox="0 0 {w:.0} {h:.0}" font-family="sans-serif" font-size="11">"#
     );
     let _ = writeln!(
         t,
-        r#"<text x="{left}" y="18" font-size="13">`{}`: change of each peak for {:+.0} % of one variable</text>"#,
-        esc(&s.name),
-        100.0 * s.increase
+        r#"<text x="{left:.1}" y="18" font-size="13">{}</text>"#,
+        esc(&title)
     );
     let _ = writeln!(
         t,
-        r##"<rect x="{left}" y="{top}" width="{pw}" height="{ph}" fill="none" stroke="#888"/>"##
+        r##"<rect x="{left:.1}" y="{top}" width="{pw:.1}" height="{ph}" fill="none" stroke="#888"/>"##
     );
     let _ = writeln!(
         t,
-        r##"<line x1="{left}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="#444"/>"##,
+        r##"<line x1="{left:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="#444"/>"##,
         y(0.0),
         left + pw,
         y(0.0)
@@ -155,43 +242,32 @@ pub fn bar_chart(s: &Study, out: &mut dyn Write) -> io::Result<()> {
             100.0 * v
         );
     }
-    for (k, (d, _, _)) in s.designs.iter().enumerate() {
+    for (k, label) in labels.iter().enumerate() {
         let gx = left + group * k as f64;
         for (i, row) in s.predicted.iter().enumerate() {
-            let v = row[k];
-            let (a, b) = (y(0.0), y(v));
+            let (a, b) = (y(0.0), y(row[k]));
+            let x = gx + 8.0 + 14.0 * i as f64;
             let _ = writeln!(
                 t,
-                r#"<rect x="{:.1}" y="{:.1}" width="12" height="{:.1}" fill="{}"/>"#,
-                gx + 8.0 + 14.0 * i as f64,
+                r#"<rect x="{x:.1}" y="{:.1}" width="12" height="{:.1}" fill="{}"/>"#,
                 a.min(b),
                 (a - b).abs(),
-                COLORS[i % COLORS.len()]
+                colors(i)
             );
+            if let Some(c) = s.actual.as_ref().map(|a| &a.comparisons[i][k]) {
+                if let Some(v) = c.actual {
+                    chart::diamond(&mut t, x + 6.0, y(v), c.flag);
+                }
+            }
         }
+        let (lx, ly) = (gx + group / 2.0, top + ph + 14.0);
         let _ = writeln!(
             t,
-            r#"<text x="{:.1}" y="{:.1}" text-anchor="end" transform="rotate(-45 {:.1} {:.1})">{}</text>"#,
-            gx + group / 2.0,
-            top + ph + 14.0,
-            gx + group / 2.0,
-            top + ph + 14.0,
-            esc(d)
+            r#"<text x="{lx:.1}" y="{ly:.1}" text-anchor="end" transform="rotate(-45 {lx:.1} {ly:.1})">{}</text>"#,
+            esc(label)
         );
     }
-    for (i, p) in s.peaks.iter().enumerate().take(12) {
-        let ly = top + ph + bottom + 16.0 * i as f64;
-        let _ = writeln!(
-            t,
-            r#"<rect x="{left}" y="{:.1}" width="10" height="10" fill="{}"/><text x="{:.1}" y="{:.1}">{} at {:.4} s</text>"#,
-            ly - 9.0,
-            COLORS[i % COLORS.len()],
-            left + 14.0,
-            ly,
-            esc(&peak_name(p)),
-            p.t
-        );
-    }
+    chart::legend(&mut t, left, legend_top, &lines);
     let _ = writeln!(t, "</svg>");
-    out.write_all(t.as_bytes())
+    t
 }

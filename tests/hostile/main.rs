@@ -11,6 +11,7 @@ mod failures;
 mod files;
 mod numerics;
 mod reject;
+mod resimulate;
 mod text;
 
 /// The tutorial drive: a motor, a coupling, a fan; its simulation takes a few milliseconds.
