@@ -112,47 +112,16 @@ fn resimulate(
     out: Output,
 ) -> Result<(), Stop> {
     let model = &checked.model;
-    let step = report::increase_text(block.increase);
     for r in study_check::plan(model, block) {
         if let Some(bound) = r.past_bound {
-            failure::warn(
-                out,
-                "W0605",
-                &format!(
-                    "`{}` at {step} is {}, beyond its declared bound {}: re-simulated there as a \
-                     check of the model",
-                    r.design,
-                    study_check::value(r.value, &r.unit),
-                    study_check::value(bound, &r.unit)
-                ),
-                "the bounds stay as declared; if the model is not meant to hold there, give \
-                 the study a smaller `increase`",
-            );
+            warn_past_bound(out, &r, bound, block.increase);
         }
     }
-    let sim = simulation_of(model, block.simulation);
-    let mut current: Option<(usize, Progress)> = None;
+    let mut progress = Runs::new(model, block);
     let result = study_check::check(&checked.parsed, model, block, study, &mut |k, t| {
-        if current.as_ref().is_none_or(|(c, _)| *c != k) {
-            if let Some((_, p)) = &current {
-                p.done();
-            }
-            let design = &model.designs[block.vary[k].0].name;
-            let what = format!(
-                "re-simulating `{}` with `{design}` {step} ({} of {})",
-                sim.name,
-                k + 1,
-                block.vary.len()
-            );
-            current = Some((k, Progress::titled(what, sim.until)));
-        }
-        if let Some((_, p)) = &mut current {
-            p.tick(t);
-        }
+        progress.tick(k, t)
     });
-    if let Some((_, p)) = &current {
-        p.done();
-    }
+    progress.done();
     let actual = result.map_err(|e| {
         if let study_check::CheckError::Model { diagnostics, .. } = &e {
             out.diagnostics(&checked.db, diagnostics);
@@ -167,4 +136,70 @@ fn resimulate(
     })?;
     study.actual = Some(actual);
     Ok(())
+}
+
+fn warn_past_bound(out: Output, r: &study_check::Resimulation, bound: f64, increase: f64) {
+    failure::warn(
+        out,
+        "W0605",
+        &format!(
+            "`{}` at {} is {}, beyond its declared bound {}: re-simulated there as a check of \
+             the model",
+            r.design,
+            report::increase_text(increase),
+            study_check::value(r.value, &r.unit),
+            study_check::value(bound, &r.unit)
+        ),
+        "the bounds stay as declared; if the model is not meant to hold there, give the study \
+         a smaller `increase`",
+    );
+}
+
+/// The progress line of the re-simulations, one after the other, each saying which it is.
+struct Runs {
+    what: Vec<String>,
+    until: f64,
+    current: Option<(usize, Progress)>,
+}
+
+impl Runs {
+    fn new(model: &Model, block: &Sensitivity) -> Runs {
+        let sim = simulation_of(model, block.simulation);
+        let step = report::increase_text(block.increase);
+        let n = block.vary.len();
+        let what = block
+            .vary
+            .iter()
+            .enumerate()
+            .map(|(k, d)| {
+                let design = &model.designs[d.0].name;
+                format!(
+                    "re-simulating `{}` with `{design}` {step} ({} of {n})",
+                    sim.name,
+                    k + 1
+                )
+            })
+            .collect();
+        Runs {
+            what,
+            until: sim.until,
+            current: None,
+        }
+    }
+
+    fn tick(&mut self, k: usize, t: f64) {
+        if self.current.as_ref().is_none_or(|(c, _)| *c != k) {
+            self.done();
+            self.current = Some((k, Progress::titled(self.what[k].clone(), self.until)));
+        }
+        if let Some((_, p)) = &mut self.current {
+            p.tick(t);
+        }
+    }
+
+    fn done(&self) {
+        if let Some((_, p)) = &self.current {
+            p.done();
+        }
+    }
 }

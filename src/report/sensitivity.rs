@@ -78,7 +78,6 @@ pub fn table(s: &Study, out: &mut dyn Write) -> io::Result<()> {
     Ok(())
 }
 
-/// The width of the peak column: the longest `label #rank`, at least 28.
 /// `+10 %`, `+0.1 %`: the increase as the study declares it.
 pub fn increase_text(increase: f64) -> String {
     format!("+{} %", short(100.0 * increase))
@@ -90,6 +89,7 @@ pub fn short(v: f64) -> String {
     t.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
+/// The width of the peak column: the longest `label #rank`, at least 28.
 pub(crate) fn label_width(s: &Study) -> usize {
     s.peaks
         .iter()
