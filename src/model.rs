@@ -564,12 +564,37 @@ pub struct Modes {
     pub plot: Vec<usize>,
 }
 
-/// The largest local maxima of P^2 of each pair in a time window.
+/// An objective: per output (pair) one or more values of `psi = P^2` in a time window.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct PeakObjective {
+pub struct Objective {
+    pub kind: ObjectiveKind,
     pub pairs: Vec<Output>,
-    pub count: usize,
     pub window: (f64, f64),
+    pub normalize: Normalize,
+}
+
+/// What an objective takes of each pair's `P^2`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ObjectiveKind {
+    /// The `count` largest local maxima in the window, those counted at least `separation`
+    /// (s) apart.
+    Peaks { count: usize, separation: f64 },
+    /// The integral over the window.
+    Integral,
+}
+
+/// How the pairs of one objective are made comparable (dimensionless).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Normalize {
+    /// Not at all: the pairs share one unit.
+    None,
+    /// Each pair's `psi` divided by the square of its largest |P| in the window at the start
+    /// point of the study.
+    Start,
+    /// Each pair's `psi` divided by the square of its reference (SI, positive), in pair order.
+    References(Vec<f64>),
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -577,7 +602,7 @@ pub struct Sensitivity {
     pub name: String,
     /// Index into `analyses` of the simulation it runs.
     pub simulation: usize,
-    pub objective: PeakObjective,
+    pub objective: Objective,
     pub vary: Vec<DesignId>,
     /// Relative parameter increase for the predicted change (0.1 = +10 %).
     pub increase: f64,
@@ -587,11 +612,65 @@ pub struct Sensitivity {
 pub struct Optimize {
     pub name: String,
     pub simulation: usize,
-    pub objective: PeakObjective,
+    pub objective: Objective,
     pub vary: Vec<DesignId>,
     pub max_iterations: usize,
     /// Initial move limit, relative to each variable's nominal.
     pub move_limit: f64,
     /// Stop when every move limit is below this (relative).
     pub tolerance: f64,
+    /// `require` statements, in the order written.
+    pub constraints: Vec<Constraint>,
+    /// `verify = planar`: the start and the optimum simulated again in this DOF set.
+    pub verify: Option<DofSet>,
+}
+
+/// A `require` statement: a measure of the drive kept within a limit.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Constraint {
+    /// The measure as written, normalized: `steady(current(m1))`.
+    pub label: String,
+    pub measure: Measurement,
+    pub bound: Bound,
+    /// The SI unit of the measure and its limits.
+    pub unit: String,
+}
+
+/// What a constraint measures, at each design point.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Measurement {
+    /// The largest |P| of an output over the run.
+    Peak(Output),
+    /// The time at which an output first reaches `level` (from the side it starts on).
+    Crossing { output: Output, level: f64 },
+    /// The output at the end of the run.
+    Final(Output),
+    /// The output at the steady operating point.
+    Steady(Output),
+    /// The natural frequency of mode `mode` (1-based, rigid-body modes counted, as `drivec
+    /// modes` numbers them) in the simulation's DOF set, in Hz.
+    Frequency { mode: usize },
+    /// Every elastic natural frequency in the simulation's DOF set (an `outside` band).
+    Frequencies,
+}
+
+/// The allowed values of a measure.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Bound {
+    AtMost(Limit),
+    AtLeast(Limit),
+    /// Not strictly between the two.
+    Outside(Limit, Limit),
+    /// From the first to the second.
+    Within(Limit, Limit),
+}
+
+/// A limit in SI, or relative to the measure's value at the start point (1.1 = 110 %).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Limit {
+    Value(f64),
+    OfStart(f64),
 }

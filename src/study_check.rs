@@ -1,6 +1,9 @@
 //! The actual change of each peak beside its first-order prediction: one re-simulation per
 //! varied variable at `b (1 + increase)`, the others at their nominals, each peak found again
-//! as the same pair and rank in the same window, and a flag where the prediction misleads.
+//! as the same pair and rank in the same window, and a flag where the prediction misleads. An
+//! integral objective is compared the same way: the same pair's integral over the same window,
+//! its root mean square against the predicted change of it (an integral has no time of its
+//! own, so it has no `t` and cannot be lost).
 //!
 //! A first-order prediction is a tangent: near a resonance it can point the wrong way (on the
 //! paper's study, k_safety +10 % is predicted to raise the first safety-shaft peak by 7 % and
@@ -9,7 +12,7 @@
 use crate::diag::Diagnostic;
 use crate::elab::Parsed;
 use crate::model::*;
-use crate::objective::{self, ObjectivePeak, Study};
+use crate::objective::{self, Measure, ObjectiveValue, Study};
 use crate::simulate::{self, SimError};
 use std::fmt;
 
@@ -67,14 +70,16 @@ pub fn judge(predicted: f64, actual: Option<f64>, floor: f64) -> Flag {
     }
 }
 
-/// One peak's prediction and what the re-simulation gave.
+/// One peak's (or integral's) prediction and what the re-simulation gave.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Comparison {
-    /// The first-order relative change of |P| (the study's `predicted`).
+    /// The first-order relative change of |P| (the study's `predicted`); of an integral, of
+    /// the root mean square of P over the window.
     pub predicted: f64,
-    /// `|P_new| / |P| - 1`, when the peak was found again.
+    /// `|P_new| / |P| - 1` (the values in the output's unit, never normalized: a reference is
+    /// a constant, so the relative change is the same), when the peak was found again.
     pub actual: Option<f64>,
-    /// When the peak found again occurs.
+    /// When the peak found again occurs; none for an integral.
     pub t: Option<f64>,
     pub flag: Flag,
 }
@@ -251,15 +256,15 @@ pub fn check(
     })
 }
 
-/// The objective's peaks in the simulation of the model with `id` at `run.value`, without
-/// sensitivities.
+/// The objective's values in the simulation of the model with `id` at `run.value`, without
+/// sensitivities and not normalized (only their values in the outputs' units are compared).
 fn resimulate(
     parsed: &Parsed,
     block: &Sensitivity,
     id: DesignId,
     run: &Resimulation,
     progress: &mut dyn FnMut(f64),
-) -> Result<Vec<ObjectivePeak>, CheckError> {
+) -> Result<Vec<ObjectiveValue>, CheckError> {
     let model = parsed
         .model_past_bounds(&[(id, run.value)])
         .map_err(|diagnostics| CheckError::Model {
@@ -275,20 +280,36 @@ fn resimulate(
         run: Box::new(run.clone()),
         error,
     })?;
-    Ok(objective::peaks(&out, &block.objective, &index))
+    Ok(objective::values(&out, &block.objective, &index, None))
 }
 
-/// Peak `p` (predicted to change by `predicted`) against the same pair and rank in `found`.
-fn compare(p: &ObjectivePeak, predicted: f64, found: &[ObjectivePeak], floor: f64) -> Comparison {
+/// Value `p` (predicted to change by `predicted`) against the same pair, kind and rank in
+/// `found`.
+fn compare(p: &ObjectiveValue, predicted: f64, found: &[ObjectiveValue], floor: f64) -> Comparison {
     let same = found
         .iter()
-        .find(|q| q.label == p.label && q.rank == p.rank && p.value != 0.0);
-    let actual = same.map(|q| q.value.abs() / p.value.abs() - 1.0);
+        .find(|q| q.label == p.label && q.kind == p.kind && q.rank == p.rank);
+    let actual = same.map(|q| change(p.value, q.value));
+    let t = match p.kind {
+        Measure::Peak => same.map(|q| q.t),
+        Measure::Integral => None,
+    };
     Comparison {
         predicted,
         actual,
-        t: same.map(|q| q.t),
+        t,
         flag: judge(predicted, actual, floor),
+    }
+}
+
+/// `|new| / |nominal| - 1`. A peak is never zero; the integral of a pair that carries nothing
+/// is, and does not change while the pair still carries nothing; once it carries something
+/// the change is unbounded (infinite, which the flag calls off in size).
+fn change(nominal: f64, new: f64) -> f64 {
+    match (nominal == 0.0, new == 0.0) {
+        (false, _) => new.abs() / nominal.abs() - 1.0,
+        (true, true) => 0.0,
+        (true, false) => f64::INFINITY,
     }
 }
 
@@ -320,5 +341,55 @@ mod tests {
             assert_eq!(judge(p, a, floor), want, "predicted {p}, actual {a:?}");
         }
         assert_eq!(cases.len(), 9);
+    }
+
+    fn value(kind: Measure, label: &str, rank: usize, t: f64, value: f64) -> ObjectiveValue {
+        ObjectiveValue {
+            label: label.into(),
+            unit: "N*m".into(),
+            rank,
+            t,
+            value,
+            psi: value * value,
+            gradient: vec![0.0],
+            kind,
+            window: (0.0, 1.0),
+            psi_unit: "(N*m)^2".into(),
+            normalized: None,
+        }
+    }
+
+    /// A peak is matched by pair and rank and keeps its new time; an integral by pair, without
+    /// a time, and a zero integral has no change while it stays zero and an unbounded one
+    /// (flagged `size`) when it does not.
+    #[test]
+    fn values_are_matched_by_pair_kind_and_rank() {
+        let floor = 0.01;
+        let peak = value(Measure::Peak, "torque(a)", 2, 0.1, -4.0);
+        let found = [
+            value(Measure::Peak, "torque(a)", 1, 0.05, 9.0),
+            value(Measure::Peak, "torque(a)", 2, 0.12, 4.4),
+            value(Measure::Peak, "torque(b)", 2, 0.1, 1.0),
+        ];
+        let c = compare(&peak, 0.1, &found, floor);
+        assert!((c.actual.unwrap() - 0.1).abs() < 1e-12, "{c:?}");
+        assert_eq!((c.t, c.flag), (Some(0.12), Flag::Agrees));
+        let c = compare(&peak, 0.1, &found[..1], floor);
+        assert_eq!((c.actual, c.flag), (None, Flag::Lost));
+
+        let integral = |label: &str, v: f64| value(Measure::Integral, label, 1, 1.0, v);
+        let c = compare(
+            &integral("torque(a)", 2.0),
+            -0.05,
+            &[integral("torque(a)", 1.9)],
+            floor,
+        );
+        assert!((c.actual.unwrap() + 0.05).abs() < 1e-12, "{c:?}");
+        assert_eq!((c.t, c.flag), (None, Flag::Agrees));
+        let zero = integral("torque(z)", 0.0);
+        let c = compare(&zero, 0.0, &[integral("torque(z)", 0.0)], floor);
+        assert_eq!((c.actual, c.flag), (Some(0.0), Flag::Agrees));
+        let c = compare(&zero, 0.0, &[integral("torque(z)", 1e-3)], floor);
+        assert_eq!((c.actual, c.flag), (Some(f64::INFINITY), Flag::Size));
     }
 }

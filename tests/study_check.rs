@@ -7,7 +7,7 @@ mod common;
 
 use drivec::elab::{self, Options, Parsed};
 use drivec::model::*;
-use drivec::objective::{self, ObjectivePeak, Study};
+use drivec::objective::{self, Measure, ObjectiveValue, Study};
 use drivec::report::sensitivity as report;
 use drivec::source::SourceDb;
 use drivec::study_check::{self, Flag};
@@ -43,23 +43,39 @@ fn checked_study(text: &str, name: &str) -> Study {
     s
 }
 
-/// The tutorial drive over its first second, integrated tightly, with a study of the three
-/// largest coupling-torque peaks at +1 %.
-fn two_inertia(increase: &str) -> String {
+/// The tutorial drive over its first second, integrated tightly, with `block` after it.
+fn tutorial(block: &str) -> String {
     let text = std::fs::read_to_string("examples/two_inertia.drive").unwrap();
     let text =
         text.replacen("until = 3 s", "until = 1 s", 1)
             .replacen("rtol = 1e-6", "rtol = 1e-9", 1);
-    format!(
-        "{text}
-sensitivity small {{
+    format!("{text}\n{block}\n")
+}
+
+/// The tutorial drive with a study of the three largest coupling-torque peaks at `increase`.
+fn two_inertia(increase: &str) -> String {
+    tutorial(&format!(
+        "sensitivity small {{
     simulation = startup
     objective = peaks(torque(coupling)^2, torque(m1)^2, count = 3, window = 0 s .. 0.8 s)
     vary k_c, J_rotor
     increase = {increase}
-}}
-"
-    )
+}}"
+    ))
+}
+
+/// The tutorial drive with a study of the integrals of two torques, normalized by declared
+/// references.
+fn two_integrals(increase: &str) -> String {
+    tutorial(&format!(
+        "sensitivity energy {{
+    simulation = startup
+    objective = integral(torque(coupling)^2, torque(m1)^2, window = 0.05 s .. 0.8 s,
+                         normalize = [1 kN*m, 1 kN*m])
+    vary k_c, J_rotor
+    increase = {increase}
+}}"
+    ))
 }
 
 /// At +1 % the actual change of every peak of the well-damped tutorial drive (its coupling mode
@@ -99,6 +115,62 @@ fn actual_changes_agree_with_predictions_for_a_small_increase() {
     assert_eq!(a.flagged, 0);
     assert_eq!(compared, s.peaks.len() * s.designs.len());
     assert!(compared >= 8, "{compared} predictions compared");
+}
+
+/// An integral objective is re-simulated as the same pair's integral over the same window: at
+/// +1 % the actual change of each root mean square is its prediction plus the second-order
+/// remainder (measured: off by 2.3 % and 2.6 % of the prediction for the coupling, by 2.7e-5
+/// for the air-gap torque), within 5 % of the prediction plus 5e-5 as for the peaks. The references only scale psi, so the changes are those of the values in
+/// their units. An integral has no time of its own: no `t`, no time column, never lost.
+#[test]
+fn integral_objectives_are_resimulated_over_the_same_window() {
+    let s = checked_study(&two_integrals("1 %"), "energy");
+    let a = s.actual.as_ref().unwrap();
+    assert!(s.peaks.iter().all(|p| p.kind == Measure::Integral));
+    let mut compared = 0;
+    for (p, row) in s.peaks.iter().zip(&a.comparisons) {
+        for ((d, _, _), c) in s.designs.iter().zip(row) {
+            let actual = c.actual.expect("an integral is always found again");
+            let off = (actual - c.predicted).abs();
+            eprintln!(
+                "{} {d}: predicted {:+.4e}, actual {actual:+.4e} ({off:.1e})",
+                p.name(),
+                c.predicted
+            );
+            assert!(
+                off < 0.05 * c.predicted.abs() + 5e-5,
+                "{} {d}: predicted {}, actual {actual}",
+                p.name(),
+                c.predicted
+            );
+            assert_eq!(c.t, None);
+            assert_eq!(c.flag, Flag::Agrees);
+            compared += 1;
+        }
+    }
+    assert_eq!(compared, 4);
+    let mut table = Vec::new();
+    report::table(&s, &mut table).unwrap();
+    let table = String::from_utf8(table).unwrap();
+    assert!(
+        table.contains("actual change of the root mean square of P over the window at +1 %"),
+        "{table}"
+    );
+    assert!(
+        !table.contains("at t (s)") && !table.contains("lost"),
+        "{table}"
+    );
+    let mut csv = Vec::new();
+    report::csv(&s, &mut csv).unwrap();
+    let csv = String::from_utf8(csv).unwrap();
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    assert_eq!(rows.len(), 4, "{csv}");
+    for row in rows {
+        let cells: Vec<&str> = row.split(',').collect();
+        // ... actual_change, actual_t (empty), flag, past_bound (empty).
+        let n = cells.len();
+        assert_eq!(&cells[n - 3..], ["", "agrees", ""], "{row}");
+    }
 }
 
 /// The issue's case: on the paper study the safety-shaft mode (46 Hz) sits near the 50 Hz
@@ -182,7 +254,7 @@ fn made_up(pairs: &[&str], ranks: usize, designs: &[&str], actual: bool) -> Stud
     let mut peaks = Vec::new();
     for (j, label) in pairs.iter().enumerate() {
         for r in 1..=ranks {
-            peaks.push(ObjectivePeak {
+            peaks.push(ObjectiveValue {
                 label: label.to_string(),
                 unit: "N*m".into(),
                 rank: r,
@@ -190,6 +262,10 @@ fn made_up(pairs: &[&str], ranks: usize, designs: &[&str], actual: bool) -> Stud
                 value: 1e4 / r as f64,
                 psi: 1e8 / (r * r) as f64,
                 gradient: vec![1.0; designs.len()],
+                kind: Measure::Peak,
+                window: (0.0, 1.5),
+                psi_unit: "(N*m)^2".into(),
+                normalized: None,
             });
         }
     }
@@ -243,6 +319,7 @@ fn made_up(pairs: &[&str], ranks: usize, designs: &[&str], actual: bool) -> Stud
         predicted,
         peaks,
         increase: 0.1,
+        warnings: Vec::new(),
         actual,
     }
 }

@@ -59,6 +59,9 @@ pub fn run(args: &Args, out: Output) -> Result<(), Stop> {
     let result = drivec::objective::sensitivity_study(model, block, &mut |t| progress.tick(t));
     progress.done();
     let mut study = result.map_err(|e| failure::simulation(out, &sim.name, &e))?;
+    for w in &study.warnings {
+        failure::warn(out, w.code(), &w.to_string(), &w.hint());
+    }
     if args.resimulate {
         resimulate(&checked, block, &mut study, out)?;
     }

@@ -1,12 +1,13 @@
 //! The paper's Fig. 12: one design variable against the peaks of many pairs. One row per pair
 //! (in the objective's order), one horizontal bar per rank inside it, the pair's name written
 //! level beside its row, so that fifteen shafts and couplings stay readable; a marker for each
-//! actual change when the study was re-simulated.
+//! actual change when the study was re-simulated. An integral objective gives one bar per
+//! pair, the change of its root mean square over the window.
 
 use super::chart::{self, text_width, COLORS};
-use super::sensitivity::increase_text;
+use super::sensitivity::{charted, increase_text, is_integral};
 use super::svg::esc;
-use crate::objective::{ObjectivePeak, Study};
+use crate::objective::{ObjectiveValue, Study};
 use std::fmt::Write as _;
 use std::io::{self, Write};
 
@@ -14,7 +15,7 @@ const BAR: f64 = 10.0;
 const PLOT_WIDTH: f64 = 460.0;
 
 /// The pairs in the objective's order, each with the indices of its peaks (rank order).
-pub fn pairs(peaks: &[ObjectivePeak]) -> Vec<(String, Vec<usize>)> {
+pub fn pairs(peaks: &[ObjectiveValue]) -> Vec<(String, Vec<usize>)> {
     let mut out: Vec<(String, Vec<usize>)> = Vec::new();
     for (i, p) in peaks.iter().enumerate() {
         match out.iter_mut().find(|(label, _)| *label == p.label) {
@@ -36,8 +37,9 @@ fn svg(s: &Study) -> String {
     let row = ranks as f64 * (BAR + 2.0) + 8.0;
     let variable = &s.designs[0].0;
     let title = format!(
-        "`{}`: change of each peak for {} of `{variable}`",
+        "`{}`: change of {} for {} of `{variable}`",
         s.name,
+        charted(s),
         increase_text(s.increase)
     );
     let past = s.actual.as_ref().and_then(|a| a.runs[0].past_bound);
@@ -47,11 +49,13 @@ fn svg(s: &Study) -> String {
             crate::study_check::value(b, &s.designs[0].2)
         ),
         (Some(_), None) => "bars: first-order prediction; markers: re-simulated".to_string(),
-        (None, _) => "relative change of each peak |P|, to first order".to_string(),
+        (None, _) => format!("relative change of {}, to first order", measured(s)),
     };
     let bars: Vec<(&'static str, String)> = (1..=ranks)
         .map(|r| {
-            let what = if r == 1 {
+            let what = if is_integral(s) {
+                "the pair's integral over the window".to_string()
+            } else if r == 1 {
                 "the pair's largest peak in the window".to_string()
             } else {
                 format!("the pair's peak of rank {r}")
@@ -90,7 +94,12 @@ fn svg(s: &Study) -> String {
         t,
         r##"<rect x="{left:.1}" y="{top}" width="{PLOT_WIDTH}" height="{ph:.1}" fill="none" stroke="#888"/>"##
     );
-    axis(&mut t, left, top, ph, big, &x);
+    let along = if is_integral(s) {
+        "the root mean square of P"
+    } else {
+        "the peak |P|"
+    };
+    axis(&mut t, (left, top, ph), big, along, &x);
     for (j, (label, members)) in groups.iter().enumerate() {
         let y0 = top + row * j as f64;
         let _ = writeln!(
@@ -123,8 +132,25 @@ fn svg(s: &Study) -> String {
     t
 }
 
-/// The zero line, the ticks at -big, 0 and +big under the plot, and the axis' name.
-fn axis(t: &mut String, left: f64, top: f64, ph: f64, big: f64, x: &dyn Fn(f64) -> f64) {
+/// What each bar is the change of: `each peak |P|`, or `each root mean square of P` for an
+/// integral.
+fn measured(s: &Study) -> &'static str {
+    if is_integral(s) {
+        "each root mean square of P"
+    } else {
+        "each peak |P|"
+    }
+}
+
+/// The zero line, the ticks at -big, 0 and +big under the plot (`(left, top, ph)`: its left
+/// edge, top and height), and the axis' name: the relative change of `what`.
+fn axis(
+    t: &mut String,
+    (left, top, ph): (f64, f64, f64),
+    big: f64,
+    what: &str,
+    x: &dyn Fn(f64) -> f64,
+) {
     let _ = writeln!(
         t,
         r##"<line x1="{:.1}" y1="{top}" x2="{:.1}" y2="{:.1}" stroke="#444"/>"##,
@@ -143,8 +169,9 @@ fn axis(t: &mut String, left: f64, top: f64, ph: f64, big: f64, x: &dyn Fn(f64) 
     }
     let _ = writeln!(
         t,
-        r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">relative change of the peak |P|</text>"#,
+        r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">relative change of {}</text>"#,
         left + PLOT_WIDTH / 2.0,
-        top + ph + 30.0
+        top + ph + 30.0,
+        esc(what)
     );
 }

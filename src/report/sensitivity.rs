@@ -2,50 +2,114 @@
 //! the relative sensitivity of every objective peak to every design variable.
 
 use super::chart::{self, text_width, COLORS};
+use super::objective::{references, relative, window_text};
 use super::svg::esc;
-use crate::objective::Study;
+use crate::objective::{Measure, ObjectiveValue, Study};
 use std::fmt::Write as _;
 use std::io::{self, Write};
 
-pub(crate) fn peak_name(p: &crate::objective::ObjectivePeak) -> String {
-    format!("{} #{}", p.label, p.rank)
+/// Whether the study's objective is an integral (an objective is all peaks or all integrals).
+pub(crate) fn is_integral(s: &Study) -> bool {
+    s.peaks.iter().any(|p| p.kind == Measure::Integral)
+}
+
+fn is_normalized(s: &Study) -> bool {
+    s.peaks.iter().any(|p| p.normalized.is_some())
+}
+
+/// What a study's predicted and actual changes are changes of: `each peak |P|`, or `the root
+/// mean square of P over the window` for an integral.
+pub(crate) fn changed(s: &Study) -> &'static str {
+    if is_integral(s) {
+        "the root mean square of P over the window"
+    } else {
+        "each peak |P|"
+    }
+}
+
+/// One row of the values table (`wl`: the name column's width): a peak's time, P and unit
+/// (and |P| relative to its reference), or an integral with its unit and the root mean square
+/// of P.
+fn value_row(p: &ObjectiveValue, wl: usize, out: &mut dyn Write) -> io::Result<()> {
+    match p.kind {
+        Measure::Peak => {
+            write!(
+                out,
+                "{:<wl$} {:>11.6} {:>14.6e}   {}",
+                p.name(),
+                p.t,
+                p.value,
+                p.unit
+            )?;
+            if p.normalized.is_some() {
+                write!(out, ", |P|/ref {:.6e}", relative(p))?;
+            }
+            writeln!(out)
+        }
+        Measure::Integral => writeln!(
+            out,
+            "{:<wl$} {:>14.6e}   {} {} (root mean square of P {:.6e} {})",
+            p.name(),
+            p.psi,
+            p.psi_unit,
+            window_text(p),
+            p.value,
+            p.unit
+        ),
+    }
 }
 
 pub fn table(s: &Study, out: &mut dyn Write) -> io::Result<()> {
     writeln!(
         out,
-        "sensitivity study `{}` (simulation `{}`): {} peaks, {} design variables",
+        "sensitivity study `{}` (simulation `{}`): {} {}, {} design variables",
         s.name,
         s.simulation,
         s.peaks.len(),
+        if is_integral(s) { "integrals" } else { "peaks" },
         s.designs.len()
     )?;
     writeln!(out)?;
     let wl = label_width(s);
-    writeln!(
-        out,
-        "{:<wl$} {:>11} {:>14}   peak P at t",
-        "peak", "t (s)", "P"
-    )?;
-    for p in &s.peaks {
+    if is_integral(s) {
+        writeln!(out, "{:<wl$} {:>14}   unit", "integral", "value")?;
+    } else {
         writeln!(
             out,
-            "{:<wl$} {:>11.6} {:>14.6e}   {}",
-            peak_name(p),
-            p.t,
-            p.value,
-            p.unit
+            "{:<wl$} {:>11} {:>14}   peak P at t",
+            "peak", "t (s)", "P"
         )?;
     }
+    for p in &s.peaks {
+        value_row(p, wl, out)?;
+    }
+    let refs = references(&s.peaks);
+    if !refs.is_empty() {
+        writeln!(out)?;
+        writeln!(
+            out,
+            "normalized: psi relative to the square of its output's reference"
+        )?;
+        for line in refs {
+            writeln!(out, "{line}")?;
+        }
+    }
+    let psi = if is_integral(s) {
+        "the integral of P^2"
+    } else {
+        "P^2"
+    };
+    let head = if is_integral(s) { "integral" } else { "peak" };
     for (title, m, percent) in [
         (
-            "relative sensitivity (b/psi) dpsi/db, psi = P^2",
+            &*format!("relative sensitivity (b/psi) dpsi/db, psi = {psi}"),
             &s.relative,
             false,
         ),
         (
             &*format!(
-                "predicted change of each peak |P| for a {} change of one variable",
+                "predicted change of {} for a {} change of one variable",
+                changed(s),
                 increase_text(s.increase)
             ),
             &s.predicted,
@@ -54,13 +118,13 @@ pub fn table(s: &Study, out: &mut dyn Write) -> io::Result<()> {
     ] {
         writeln!(out)?;
         writeln!(out, "{title}:")?;
-        write!(out, "{:<wl$}", "peak")?;
+        write!(out, "{head:<wl$}")?;
         for (d, _, _) in &s.designs {
             write!(out, " {d:>w$}", w = column_width(d))?;
         }
         writeln!(out)?;
         for (p, row) in s.peaks.iter().zip(m.iter()) {
-            write!(out, "{:<wl$}", peak_name(p))?;
+            write!(out, "{:<wl$}", p.name())?;
             for ((d, _, _), v) in s.designs.iter().zip(row) {
                 let w = column_width(d);
                 if percent {
@@ -89,43 +153,66 @@ pub fn short(v: f64) -> String {
     t.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
-/// The width of the peak column: the longest `label #rank`, at least 28.
+/// The width of the name column: the longest `label #rank` (or `integral of label^2`), at
+/// least 28 for peaks and 36 for integrals.
 pub(crate) fn label_width(s: &Study) -> usize {
+    let least = if is_integral(s) { 36 } else { 28 };
     s.peaks
         .iter()
-        .map(|p| peak_name(p).chars().count() + 1)
+        .map(|p| p.name().chars().count() + 1)
         .max()
         .unwrap_or(0)
-        .max(28)
+        .max(least)
 }
 
 fn column_width(design: &str) -> usize {
     design.chars().count().max(12)
 }
 
-/// One row per peak and design variable; the last four columns are empty unless the study was
-/// re-simulated.
+/// One row per peak and design variable. Integrals and normalized values also give `psi`,
+/// its unit and the reference (an integral's `t` is empty, its `P` the root mean square). The
+/// last four columns are empty unless the study was re-simulated.
 pub fn csv(s: &Study, out: &mut dyn Write) -> io::Result<()> {
-    writeln!(
-        out,
-        "peak,rank,t,P,unit,design,value,dpsi_db,relative,predicted_change,\
-         actual_change,actual_t,flag,past_bound"
-    )?;
+    let extended = is_integral(s) || is_normalized(s);
+    if extended {
+        write!(
+            out,
+            "peak,measure,rank,t,P,unit,psi,psi_unit,reference,design,value,dpsi_db,relative,\
+             predicted_change"
+        )?;
+    } else {
+        write!(
+            out,
+            "peak,rank,t,P,unit,design,value,dpsi_db,relative,predicted_change"
+        )?;
+    }
+    writeln!(out, ",actual_change,actual_t,flag,past_bound")?;
     for (i, p) in s.peaks.iter().enumerate() {
         for (k, (d, b, _)) in s.designs.iter().enumerate() {
+            if extended {
+                let (measure, t) = match p.kind {
+                    Measure::Peak => ("peak", format!("{:e}", p.t)),
+                    Measure::Integral => ("integral", String::new()),
+                };
+                let reference = p
+                    .normalized
+                    .map_or(String::new(), |n| format!("{:e}", n.reference));
+                write!(
+                    out,
+                    "{},{measure},{},{t},{:e},{},{:e},{},{reference},",
+                    p.label, p.rank, p.value, p.unit, p.psi, p.psi_unit
+                )?;
+            } else {
+                write!(
+                    out,
+                    "{},{},{:e},{:e},{},",
+                    p.label, p.rank, p.t, p.value, p.unit
+                )?;
+            }
             write!(
                 out,
-                "{},{},{:e},{:e},{},{},{:e},{:e},{:e},{:e},",
-                p.label,
-                p.rank,
-                p.t,
-                p.value,
-                p.unit,
-                d,
-                b,
-                p.gradient[k],
-                s.relative[i][k],
-                s.predicted[i][k]
+                "{},{:e},{:e},{:e},{:e},",
+                d, b, p.gradient[k], s.relative[i][k], s.predicted[i][k]
             )?;
             match &s.actual {
                 Some(a) => {
@@ -192,8 +279,9 @@ fn grouped(s: &Study) -> String {
     let label_area = 14.0 + reach.iter().copied().fold(0.0, f64::max) + 20.0;
     let pw = group * nd.max(1) as f64;
     let title = format!(
-        "`{}`: change of each peak for {} of one variable",
+        "`{}`: change of {} for {} of one variable",
         s.name,
+        charted(s),
         increase_text(s.increase)
     );
     let colors = |i: usize| COLORS[i % COLORS.len()];
@@ -201,7 +289,7 @@ fn grouped(s: &Study) -> String {
         .peaks
         .iter()
         .enumerate()
-        .map(|(i, p)| (colors(i), format!("{} at {:.4} s", peak_name(p), p.t)))
+        .map(|(i, p)| (colors(i), format!("{} {}", p.name(), when(p))))
         .collect();
     let lines = chart::legend_lines(bars, s.actual.as_ref());
     let w = (left + pw)
@@ -270,4 +358,22 @@ fn grouped(s: &Study) -> String {
     chart::legend(&mut t, left, legend_top, &lines);
     let _ = writeln!(t, "</svg>");
     t
+}
+
+/// What a chart's bars are changes of, for its title: `each peak`, or `each root mean square
+/// of P` for an integral.
+pub(crate) fn charted(s: &Study) -> &'static str {
+    if is_integral(s) {
+        "each root mean square of P"
+    } else {
+        "each peak"
+    }
+}
+
+/// When a value is taken, in a legend: `at 0.1234 s` for a peak, its window for an integral.
+fn when(p: &ObjectiveValue) -> String {
+    match p.kind {
+        Measure::Peak => format!("at {:.4} s", p.t),
+        Measure::Integral => window_text(p),
+    }
 }

@@ -4,6 +4,7 @@
 //! same run gives the same bytes.
 
 use crate::model::Model;
+use crate::simulate::running_up::RunningUp;
 use crate::simulate::{peaks, Run};
 use std::io::{self, Write};
 
@@ -55,17 +56,25 @@ pub fn sensitivity_csv(model: &Model, run: &Run, out: &mut dyn Write) -> io::Res
     Ok(())
 }
 
-/// The run as JSON, its sensitivities' design variables by name.
-pub fn json(model: &Model, run: &Run, out: &mut dyn Write) -> io::Result<()> {
+/// The run as JSON, its sensitivities' design variables by name, with the warnings about it
+/// (a drive still running up at the end, W0602).
+pub fn json(
+    model: &Model,
+    run: &Run,
+    warnings: &[RunningUp],
+    out: &mut dyn Write,
+) -> io::Result<()> {
     #[derive(serde::Serialize)]
     struct Named<'a> {
         #[serde(flatten)]
         run: &'a Run,
         designs: Vec<&'a str>,
+        warnings: &'a [RunningUp],
     }
     let named = Named {
         run,
         designs: design_names(model, run),
+        warnings,
     };
     serde_json::to_writer_pretty(&mut *out, &named)?;
     writeln!(out)

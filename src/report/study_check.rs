@@ -1,7 +1,7 @@
 //! The table of a study's actual changes beside its predictions, with the flag rule stated
 //! above it.
 
-use super::sensitivity::{increase_text, label_width, peak_name, short};
+use super::sensitivity::{changed, increase_text, is_integral, label_width, short};
 use crate::objective::Study;
 use crate::study_check::{Actual, Flag};
 use std::io::{self, Write};
@@ -21,13 +21,26 @@ pub fn rule(a: &Actual) -> String {
     )
 }
 
+/// How each value was found again: a peak as the same pair and rank in the window, an
+/// integral over the same window (it has no time of its own, and cannot be lost).
+fn found_again(s: &Study) -> &'static str {
+    if is_integral(s) {
+        "integrated again over the same window"
+    } else {
+        "found again as the same pair and rank in the window"
+    }
+}
+
 pub fn table(s: &Study, a: &Actual, out: &mut dyn Write) -> io::Result<()> {
+    let integral = is_integral(s);
     writeln!(out)?;
     writeln!(
         out,
-        "actual change of each peak |P| at {} of one variable, re-simulated with the others at \
-         nominal\nand found again as the same pair and rank in the window;\n{}:",
+        "actual change of {} at {} of one variable, re-simulated with the others at \
+         nominal\nand {};\n{}:",
+        changed(s),
         increase_text(s.increase),
+        found_again(s),
         rule(a)
     )?;
     let wl = label_width(s);
@@ -38,10 +51,22 @@ pub fn table(s: &Study, a: &Actual, out: &mut dyn Write) -> io::Result<()> {
         .max()
         .unwrap_or(0)
         .max(8);
+    let head = if integral { "integral" } else { "peak" };
+    // An integral has no time of its own: no `at t` column.
+    let at = |t: &str| {
+        if integral {
+            String::new()
+        } else {
+            format!(" {t:>10}")
+        }
+    };
     writeln!(
         out,
-        "{:<wl$} {:<wd$} {:>10} {:>10} {:>10}  flag",
-        "peak", "variable", "predicted", "actual", "at t (s)"
+        "{head:<wl$} {:<wd$} {:>10} {:>10}{}  flag",
+        "variable",
+        "predicted",
+        "actual",
+        at("at t (s)")
     )?;
     for (p, row) in s.peaks.iter().zip(&a.comparisons) {
         for ((d, _, _), c) in s.designs.iter().zip(row) {
@@ -52,19 +77,24 @@ pub fn table(s: &Study, a: &Actual, out: &mut dyn Write) -> io::Result<()> {
                 c.flag.name()
             };
             let line = format!(
-                "{:<wl$} {d:<wd$} {:>10} {:>10} {t:>10}  {flag}",
-                peak_name(p),
+                "{:<wl$} {d:<wd$} {:>10} {:>10}{}  {flag}",
+                p.name(),
                 percent(Some(c.predicted)),
                 percent(c.actual),
+                at(&t),
             );
             writeln!(out, "{}", line.trim_end())?;
         }
     }
     let total = a.comparisons.iter().map(Vec::len).sum::<usize>();
+    let lost = if integral {
+        ")"
+    } else {
+        ";\nlost: the pair has no peak of that rank in the window any more)"
+    };
     writeln!(
         out,
-        "{} of {total} predictions flagged (sign: the signs differ; size: the size is off;\n\
-         lost: the pair has no peak of that rank in the window any more)",
+        "{} of {total} predictions flagged (sign: the signs differ; size: the size is off{lost}",
         a.flagged
     )?;
     for r in &a.runs {

@@ -1,6 +1,7 @@
 //! `drivec sensitivity --variable` and `--resimulate`: a variable the block does not vary is a
 //! usage error; a re-simulation that cannot be done fails with its cause's code, named by
-//! the variable and its value; a value past a bound is warned about (W0605) and re-simulated.
+//! the variable and its value; a value past a bound is warned about (W0605) and re-simulated;
+//! an integral objective is re-simulated over the same window.
 
 use crate::files::study;
 use crate::harness::{run_all, Case, Class, Outcome};
@@ -116,7 +117,20 @@ fn resimulating() -> Vec<Case> {
         "design k_c = 12 kN*m/rad in 50 % .. 100 %",
         1,
     );
+    let integral = study().replacen(
+        "objective = peaks(torque(coupling)^2, count = 3, window = 0 s .. 0.8 s)",
+        "objective = integral(torque(coupling)^2, window = 0 s .. 0.8 s)",
+        1,
+    );
     vec![
+        m("--resimulate: an integral objective", integral)
+            .args("sensitivity m.drive --resimulate --out s")
+            .exit(0)
+            .writes("s/s1.csv")
+            .writes("s/s1.json")
+            .stdout_has("actual change of the root mean square of P over the window")
+            .stdout_has("integrated again over the same window")
+            .check(file_has("s/s1.csv", "integral,1,,")),
         m("--resimulate: the actual changes", study())
             .args("sensitivity m.drive --resimulate")
             .exit(0)
@@ -182,6 +196,6 @@ fn resimulating() -> Vec<Case> {
 fn resimulate() {
     let mut cases = choosing_a_variable();
     cases.extend(resimulating());
-    assert_eq!(cases.len(), 12);
+    assert_eq!(cases.len(), 13);
     run_all(cases);
 }
