@@ -78,15 +78,23 @@ fn trajectory_sensitivities_match_central_differences() {
     eprintln!("largest deviation {worst:.2e} of the outputs' scales, {compared} compared");
 }
 
+/// The paper study with every analysis in the planar set. Its optimizations' `verify = planar`
+/// adds nothing to a planar simulation (E0432), so it goes.
+fn planar_paper_study() -> String {
+    let text = std::fs::read_to_string("examples/paper_study.drive").unwrap();
+    let verify = "\n    verify = planar";
+    assert!(text.contains(verify));
+    text.replace(verify, "")
+        .replace("dofs = torsional", "dofs = planar")
+}
+
 /// The paper study in the planar set, where its planetary stage turns with the carrier (the
 /// fitted matrices, and the bordered solve with the stage in the border): sensitivities of its
 /// outputs along the first 0.2 s against extrapolated central differences of whole runs, for
 /// the safety shaft, the motor, the planetary mesh and the carrier's inertia.
 #[test]
 fn planar_paper_study_sensitivities_match_central_differences() {
-    let text = std::fs::read_to_string("examples/paper_study.drive")
-        .unwrap()
-        .replace("dofs = torsional", "dofs = planar");
+    let text = planar_paper_study();
     let m = model(&text);
     let mut sim = first_simulation(&m).clone();
     assert_eq!(sim.dofs, drivec::model::DofSet::Planar);
@@ -685,8 +693,7 @@ fn bordered_solve_inverts_the_newton_matrix() {
     let small = drivec::generate::chain(8);
     // The planar paper study: its planetary stage turns with the carrier, so all the stage's
     // coordinates join the border (27 of 170 unknowns).
-    let study =
-        include_str!("../examples/paper_study.drive").replace("dofs = torsional", "dofs = planar");
+    let study = planar_paper_study();
     for text in [small, drivec::generate::chain(64), planar, study] {
         let m = model(&text);
         let sys = assemble::assemble(&m, m.dofs).unwrap();
