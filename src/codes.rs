@@ -775,6 +775,15 @@ breakdown speed, is not seen, so a design that only moves its peaks later looks 
 is. Extend the window (and the simulation's `until`) past the run-up; the message gives the
 rotor's speed and its steady speed.",
     ),
+    c(
+        "W0605",
+        "re-simulated past a design bound",
+        "`drivec sensitivity --resimulate` re-simulates each varied variable at its nominal times
+(1 + increase). For this variable that value lies beyond the bound it declares (usually a
+nominal at its upper bound, such as an optimum from an overlay). The run is done anyway, since
+it checks the model's prediction and builds nothing, and its row is marked; the bounds stay as
+declared. If the model is not meant to hold there, lower the study's `increase`.",
+    ),
 ];
 
 /// Every code, those of the checks first.

@@ -23,6 +23,10 @@ pub struct Study {
     pub predicted: Vec<Vec<f64>>,
     /// Motors still running up at the window's end (W0602).
     pub warnings: Vec<RunningUp>,
+    /// The actual changes from one re-simulation per variable, when asked for
+    /// (`study_check::check`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub actual: Option<crate::study_check::Actual>,
 }
 
 /// Runs the simulation of sensitivity block `block` and evaluates its study.
@@ -76,5 +80,6 @@ pub fn sensitivity_study(
         increase: block.increase,
         predicted,
         warnings,
+        actual: None,
     })
 }

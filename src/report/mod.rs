@@ -1,11 +1,14 @@
 //! Reports over `impl Write`: tables for people and JSON for programs. Computes no physics.
 
+pub mod chart;
 pub mod compare;
 pub mod constraints;
+pub mod fig12;
 pub mod matrices;
 pub mod modes;
 pub mod objective;
 pub mod optimization;
 pub mod sensitivity;
 pub mod simulation;
+pub mod study_check;
 pub mod svg;

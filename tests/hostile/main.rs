@@ -13,6 +13,7 @@ mod files;
 mod numerics;
 mod objectives;
 mod reject;
+mod resimulate;
 mod text;
 
 /// The tutorial drive: a motor, a coupling, a fan; its simulation takes a few milliseconds.
