@@ -424,8 +424,8 @@ their torques oppose. Connect them so that the rotors turn the same way, or driv
         "E0430",
         "a constraint that cannot be read",
         "A `require` statement of an `optimize` block bounds one measure of the drive:
-`peak(OUTPUT)`, `crossing(OUTPUT, LEVEL)`, `final(OUTPUT)`, `steady(OUTPUT)`, `frequency(MODE)`
-or `frequencies`, by `<=` or `>=` with one limit, or by `in` or `outside` with a band
+`peak(OUTPUT)`, `crossing(OUTPUT, LEVEL)`, `final(OUTPUT)`, `steady(OUTPUT)`,
+`steady(efficiency(MOTOR))`, `frequency(MODE)` or `frequencies`, by `<=` or `>=` with one limit, or by `in` or `outside` with a band
 `LOWER .. UPPER`. `frequencies` (every elastic mode) only takes `outside`. A mode number is a
 whole number from 1, as `drivec modes` numbers the modes, rigid-body modes included.",
     ),

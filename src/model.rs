@@ -648,6 +648,9 @@ pub enum Measurement {
     Final(Output),
     /// The output at the steady operating point.
     Steady(Output),
+    /// A motor's efficiency at the steady operating point, shaft power over input power
+    /// (index into `motors`).
+    SteadyEfficiency { motor: usize },
     /// The natural frequency of mode `mode` (1-based, rigid-body modes counted, as `drivec
     /// modes` numbers them) in the simulation's DOF set, in Hz.
     Frequency { mode: usize },

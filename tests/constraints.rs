@@ -145,3 +145,82 @@ fn the_steady_operating_point_is_where_the_run_settles() {
     assert_eq!(compared, run.outputs.len());
     assert!(compared >= 4);
 }
+
+/// The paper study's drive with a steady efficiency constraint on its motor.
+fn study_with_efficiency() -> (Model, Parsed, Optimize) {
+    let text = std::fs::read_to_string("examples/paper_study.drive").unwrap()
+        + "\noptimize eff {\n    simulation = run_up\n    minimize max peaks(torque(out2_3)^2)\n    \
+           vary Rs, Lm, Rr\n    require steady(efficiency(m1)) >= 97 %\n}\n";
+    let mut db = SourceDb::new();
+    let id = db.add("study.drive", text);
+    let c = elab::check(&mut db, id, &Options::default());
+    if c.model.is_none() {
+        panic!("{}", drivec::diag::render_plain(&db, &c.diagnostics));
+    }
+    let m = c.model.unwrap();
+    let o = m
+        .analyses
+        .iter()
+        .find_map(|a| match a {
+            Analysis::Optimize(o) if o.name == "eff" => Some(o.clone()),
+            _ => None,
+        })
+        .unwrap();
+    (m, c.parsed.unwrap(), o)
+}
+
+fn efficiency_at(m: &Model, o: &Optimize, vary: &[DesignId]) -> Measured {
+    let Analysis::Simulate(sim) = &m.analyses[o.simulation] else {
+        unreachable!()
+    };
+    let mut sim = sim.clone();
+    sim.rtol = 1e-10;
+    sim.atol = 1e-12;
+    constraints::steady_values(m, &sim, &o.constraints, vary)
+        .unwrap()
+        .remove(0)
+}
+
+/// At the study's start the drive settles at the motor's rated point (its load is sized so),
+/// where the peers' model.json (tests/data/peers_model.json, "rated_point") gives the
+/// efficiency of the equivalent circuit without iron and friction losses: 0.97926. And the
+/// percentage limit of a plain-number measure is a fraction, 97 % = 0.97.
+#[test]
+fn the_steady_efficiency_is_the_rated_points_and_its_gradient_is_exact() {
+    let (m, parsed, o) = study_with_efficiency();
+    let data: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string("tests/data/peers_model.json").unwrap())
+            .unwrap();
+    let rated = data["rated_point"]["efficiency"].as_f64().unwrap();
+    let eta = efficiency_at(&m, &o, &[]);
+    eprintln!(
+        "steady efficiency {:.9} against the rated point's {rated:.9}",
+        eta.value
+    );
+    assert!(
+        (eta.value - rated).abs() < 1e-5,
+        "{} against {rated}",
+        eta.value
+    );
+    assert_eq!(o.constraints[0].bound, Bound::AtLeast(Limit::Value(0.97)));
+    let vary = o.vary.clone();
+    let at = efficiency_at(&m, &o, &vary);
+    let mut compared = 0;
+    for (k, d) in vary.iter().enumerate() {
+        let b = m.designs[d.0].nominal;
+        let h = 1e-5 * b;
+        let plus = efficiency_at(&parsed.model_at(&[(*d, b + h)]).unwrap(), &o, &[]).value;
+        let minus = efficiency_at(&parsed.model_at(&[(*d, b - h)]).unwrap(), &o, &[]).value;
+        let fd = (plus - minus) / (2.0 * h);
+        let exact = at.gradient[k];
+        let rel = (fd - exact).abs() / (exact.abs() + 1e-12 / b);
+        eprintln!(
+            "d eta/d{:<4} exact {exact:+.6e}  fd {fd:+.6e}  rel {rel:.1e}",
+            m.designs[d.0].name
+        );
+        assert!(rel < 1e-5, "{}: {exact} against {fd}", m.designs[d.0].name);
+        assert!(exact.abs() * b > 1e-6, "a gradient worth checking");
+        compared += 1;
+    }
+    assert_eq!(compared, 3);
+}

@@ -246,6 +246,7 @@ impl<'a> Elab<'a> {
             s.output(&a.value, dofs)
         };
         match (f, args.as_slice()) {
+            ("steady", [a]) if is_call(&a.value, "efficiency") => self.efficiency(&a.value),
             ("peak" | "final" | "steady", [a]) => {
                 let o = output_of(self, a)?;
                 if f == "steady" && self.m.motors.is_empty() && self.declared_motors == 0 {
@@ -318,11 +319,55 @@ impl<'a> Elab<'a> {
                         ),
                     )
                     .primary(func.span, "not a measure a constraint can bound")
-                    .help(format!("the measures are: {}", MEASURES.join(", "))),
+                    .help(if f == "efficiency" {
+                        "an efficiency is that of the steady operating point: write \
+                         `steady(efficiency(MOTOR))`"
+                            .to_string()
+                    } else {
+                        format!(
+                            "the measures are: {}, and steady(efficiency(MOTOR))",
+                            MEASURES.join(", ")
+                        )
+                    }),
                 );
                 None
             }
         }
+    }
+
+    /// `steady(efficiency(MOTOR))`: a motor's efficiency at the operating point.
+    fn efficiency(&mut self, call: &'a ast::Expr) -> Option<(Measurement, Dim, String)> {
+        let ast::ExprKind::Call { args, .. } = &call.kind else {
+            return None;
+        };
+        let name = match args.as_slice() {
+            [a] if a.name.is_none() => match &a.value.kind {
+                ast::ExprKind::Name(p) => p.text(),
+                _ => String::new(),
+            },
+            _ => String::new(),
+        };
+        let Some(motor) = self.m.motors.iter().position(|m| m.name == name) else {
+            let names: Vec<&str> = self.m.motors.iter().map(|m| m.name.as_str()).collect();
+            self.err(
+                Diagnostic::error("E0430", "`efficiency` takes the name of a motor")
+                    .primary(call.span, "not a motor of the drive")
+                    .help(if names.is_empty() {
+                        "the drive has no motor".to_string()
+                    } else {
+                        format!(
+                            "write `steady(efficiency(NAME))` with one of: {}",
+                            names.join(", ")
+                        )
+                    }),
+            );
+            return None;
+        };
+        Some((
+            Measurement::SteadyEfficiency { motor },
+            Dim::NONE,
+            format!("steady(efficiency({name}))"),
+        ))
     }
 
     /// A limit in the measure's dimension, or a percentage of the start's value.
@@ -336,7 +381,8 @@ impl<'a> Elab<'a> {
             );
             return None;
         }
-        if super::design::is_percent(e) {
+        // For a plain-number measure a percentage is just a number, as for design bounds.
+        if super::design::is_percent(e) && dim != Dim::NONE {
             if q.v <= 0.0 {
                 self.err(
                     Diagnostic::error("E0430", "a limit relative to the start must be positive")
@@ -359,6 +405,10 @@ impl<'a> Elab<'a> {
 fn six_digits(v: f64, dim: Dim) -> String {
     let r: f64 = format!("{v:.5e}").parse().unwrap_or(v);
     format!("{r} {}", dim.unit_text()).trim_end().to_string()
+}
+
+fn is_call(e: &ast::Expr, name: &str) -> bool {
+    matches!(&e.kind, ast::ExprKind::Call { func, .. } if func.name == name)
 }
 
 /// Torsional < planar < spatial.

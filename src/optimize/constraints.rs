@@ -2,6 +2,7 @@
 //! on the run (peak, crossing time, final value), at the steady operating point, or on the
 //! natural frequencies, with its exact gradient, and turned into the SLP's normalized rows.
 
+use super::efficiency;
 use super::slp::Row;
 use crate::modal::{self, ModalError};
 use crate::model::*;
@@ -141,7 +142,9 @@ pub fn measure(
                         }),
                     ]
                 }
-                Measurement::Steady(_) => vec![steady.next().expect("one per steady constraint")],
+                Measurement::Steady(_) | Measurement::SteadyEfficiency { .. } => {
+                    vec![steady.next().expect("one per steady constraint")]
+                }
                 Measurement::Frequency { mode } => {
                     let m = modes.as_ref().expect("modes computed");
                     let Some(found) = m.modes.get(mode - 1) else {
@@ -186,20 +189,24 @@ pub fn unmeasurable(
         })
 }
 
-/// The steady operating point's values of the steady constraints, in order.
-fn steady_values(
+/// The steady operating point's values of the steady constraints (`steady(...)` and
+/// `steady(efficiency(...))`), in order, with their gradients to `vary`.
+pub fn steady_values(
     model: &Model,
     sim: &Simulate,
     constraints: &[Constraint],
     vary: &[DesignId],
 ) -> Result<Vec<Measured>, MeasureError> {
-    let outputs: Vec<Output> = constraints
-        .iter()
-        .filter_map(|c| match &c.measure {
-            Measurement::Steady(o) => Some(o.clone()),
-            _ => None,
-        })
-        .collect();
+    let mut outputs: Vec<Output> = Vec::new();
+    for c in constraints {
+        match &c.measure {
+            Measurement::Steady(o) => outputs.push(o.clone()),
+            Measurement::SteadyEfficiency { motor } => {
+                outputs.extend(efficiency::outputs(model, *motor));
+            }
+            _ => {}
+        }
+    }
     if outputs.is_empty() {
         return Ok(Vec::new());
     }
@@ -207,7 +214,7 @@ fn steady_values(
     s.outputs = outputs;
     s.sensitivities = vary.to_vec();
     let op = simulate::operating_point(model, &s).map_err(MeasureError::Simulation)?;
-    Ok(op
+    let mut values = op
         .values
         .into_iter()
         .zip(op.gradients)
@@ -216,8 +223,19 @@ fn steady_values(
             gradient,
             t: None,
             mode: None,
-        })
-        .collect())
+        });
+    let mut out = Vec::new();
+    for c in constraints {
+        match &c.measure {
+            Measurement::Steady(_) => out.push(values.next().expect("one per output")),
+            Measurement::SteadyEfficiency { motor } => {
+                let three: Vec<Measured> = values.by_ref().take(3).collect();
+                out.push(efficiency::of(model, *motor, &three, s.start, vary));
+            }
+            _ => {}
+        }
+    }
+    Ok(out)
 }
 
 /// The modes the frequency constraints need: up to the highest `frequency(N)`, and for

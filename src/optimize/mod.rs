@@ -4,6 +4,7 @@
 
 pub mod constraints;
 pub mod drive;
+pub mod efficiency;
 mod error;
 mod evaluate;
 pub mod lp;

@@ -76,6 +76,11 @@ fn rejected() -> Vec<Case> {
             "E0404",
         ),
         check(
+            "the efficiency of something that is not a motor",
+            with("    require steady(efficiency(rotor)) >= 90 %"),
+            "E0430",
+        ),
+        check(
             "an unknown measure",
             with("    require maximum(current(m1)) <= 40 A"),
             "E0201",
