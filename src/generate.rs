@@ -261,7 +261,7 @@ mod tests {
     }
 
     #[test]
-    #[should_panic]
+    #[should_panic(expected = "chain(n) needs n >= 1 shaft segments")]
     fn zero_segments_is_refused() {
         let _ = chain(0);
     }

@@ -271,6 +271,8 @@ const NOMINAL: [f64; 12] = [
 #[test]
 fn every_matrix_derivative_matches_central_differences() {
     let m0 = model(&all_kinds(&NOMINAL));
+    // Per design variable, the entries its differences move, over every set and matrix.
+    let mut moved = vec![0usize; NOMINAL.len()];
     for set in DofSet::ALL {
         let sys = assemble::assemble(&m0, set).unwrap();
         let n = sys.len();
@@ -296,6 +298,9 @@ fn every_matrix_derivative_matches_central_differences() {
                 for i in 0..n {
                     for j in 0..n {
                         let fd = (dp[i][j] - dmn[i][j]) / (2.0 * hsi);
+                        moved[d] += usize::from(
+                            fd.abs() > 1e3 * f64::EPSILON * scale * NOMINAL[d].abs() / hsi,
+                        );
                         let tol = 1e-6 * (fd.abs() + ex[i][j].abs()) + 1e-9 * scale.max(1.0);
                         assert!(
                             (ex[i][j] - fd).abs() <= tol,
@@ -308,6 +313,8 @@ fn every_matrix_derivative_matches_central_differences() {
             }
         }
     }
+    eprintln!("entries each design variable moves: {moved:?}");
+    assert!(moved.iter().all(|&m| m > 0), "{moved:?}");
 }
 
 #[test]
@@ -473,6 +480,9 @@ fn planetary_free_vibration_has_the_known_structure() {
 #[test]
 fn planetary_derivatives_match_central_differences() {
     let nominal = [6.0, 1e9, 1e9, 5.0, 20.0];
+    // Entries that each variable moves, over every set: a variable that moved none would
+    // have its derivatives checked against nothing.
+    let mut moved = [0usize; 5];
     for set in DofSet::ALL {
         let sys = assemble::assemble(&model(&planetary_set(3, &nominal)), set).unwrap();
         let n = sys.len();
@@ -493,10 +503,12 @@ fn planetary_derivatives_match_central_differences() {
                 ("K", &sys.dk[d], &sp.k, &sm.k),
             ] {
                 let what = format!("{set:?} d{name}/d(design {d})");
-                matches_central_difference(&what, n, exact, p, q, hsi);
+                moved[d] += matches_central_difference(&what, n, exact, p, q, hsi);
             }
         }
     }
+    eprintln!("entries compared that each variable moves: {moved:?}");
+    assert!(moved.iter().all(|&m| m > 0), "{moved:?}");
 }
 
 /// A stiffer and stiffer mesh tends to the rigid gear constraint: the pinion and wheel turn
@@ -618,7 +630,8 @@ fn matches_central_difference(
     for i in 0..n {
         for j in 0..n {
             let fd = (dp[i][j] - dq[i][j]) / (2.0 * h);
-            moved += usize::from(fd.abs() > 1e-6 * scale);
+            // A comparison that can fail: the difference well above its rounding floor.
+            moved += usize::from(fd.abs() > 1e3 * f64::EPSILON * scale / h);
             assert!(
                 // Entries that cancel to round-off differ by eps * scale / step.
                 (ex[i][j] - fd).abs()

@@ -10,6 +10,7 @@ use common::check_text;
 use drivec::model::Analysis;
 use drivec::simulate::{self, Settings, SimError};
 use proptest::prelude::*;
+use proptest::test_runner::{Config, TestRunner};
 
 const EXAMPLES: &[&str] = &[
     include_str!("../examples/two_inertia.drive"),
@@ -47,11 +48,13 @@ fn numbers(text: &str) -> Vec<(usize, usize)> {
     out
 }
 
-fn simulate_mutant(text: &str) {
+/// Simulates every simulation of a mutant that checks clean; gives how many it ran.
+fn simulate_mutant(text: &str) -> usize {
     let (_, checked) = check_text(text);
     let Some(model) = checked.model else {
-        return;
+        return 0;
     };
+    let mut simulated = 0;
     for a in &model.analyses {
         let Analysis::Simulate(sim) = a else {
             continue;
@@ -63,6 +66,7 @@ fn simulate_mutant(text: &str) {
         sim.until = sim.until.min(sim.start + 0.02);
         sim.max_steps = 20_000;
         let span = sim.until - sim.start;
+        simulated += 1;
         match simulate::simulate(&model, &sim, &Settings::default()) {
             Ok(run) => {
                 // Never silently short: the last output is at the end (the grid adds it).
@@ -87,22 +91,39 @@ fn simulate_mutant(text: &str) {
             Err(_) => {}
         }
     }
+    simulated
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 200, failure_persistence: None, ..ProptestConfig::default() })]
-
-    #[test]
-    fn extreme_numbers_never_panic_the_simulation(
-        which in 0..EXAMPLES.len(),
-        edits in proptest::collection::vec((any::<usize>(), 0..VALUES.len()), 1..3),
-    ) {
-        let mut text = EXAMPLES[which].to_string();
-        for (k, v) in edits {
-            let spans = numbers(&text);
-            let (s, e) = spans[k % spans.len()];
-            text.replace_range(s..e, VALUES[v]);
-        }
-        simulate_mutant(&text);
-    }
+/// 200 mutants; the count of those simulated (their model still checks) must not be zero, or
+/// the property would hold of nothing.
+#[test]
+fn extreme_numbers_never_panic_the_simulation() {
+    let mut runner = TestRunner::new(Config {
+        cases: 200,
+        failure_persistence: None,
+        ..Config::default()
+    });
+    let simulated = std::cell::Cell::new(0usize);
+    let strategy = (
+        0..EXAMPLES.len(),
+        proptest::collection::vec((any::<usize>(), 0..VALUES.len()), 1..3),
+    );
+    runner
+        .run(&strategy, |(which, edits)| {
+            let mut text = EXAMPLES[which].to_string();
+            for (k, v) in edits {
+                let spans = numbers(&text);
+                let (s, e) = spans[k % spans.len()];
+                text.replace_range(s..e, VALUES[v]);
+            }
+            simulated.set(simulated.get() + simulate_mutant(&text));
+            Ok(())
+        })
+        .unwrap();
+    eprintln!("{} simulations of the 200 mutants ran", simulated.get());
+    assert!(
+        simulated.get() >= 20,
+        "only {} mutants simulated",
+        simulated.get()
+    );
 }

@@ -124,7 +124,21 @@ pub fn trajectory_differences(text: &str, sim: &Simulate, names: &[&str]) -> (f6
 
 /// Every output of `a` and `b` agrees to `tol` of its largest magnitude in `a`.
 pub fn assert_runs_agree(a: &simulate::Run, b: &simulate::Run, tol: f64) {
+    // Zipping runs of different shapes would compare a prefix and call it agreement.
+    assert_eq!(
+        a.outputs.len(),
+        b.outputs.len(),
+        "the runs have different outputs"
+    );
+    assert!(!a.outputs.is_empty(), "no outputs to compare");
     for (sa, sb) in a.outputs.iter().zip(&b.outputs) {
+        assert_eq!(sa.label, sb.label);
+        assert_eq!(
+            sa.values.len(),
+            sb.values.len(),
+            "{}: the runs have different output times",
+            sa.label
+        );
         let scale = sa.values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let worst = sa
             .values
