@@ -1,21 +1,31 @@
 //! `drivec check FILE...`: every mistake of every file, and a summary line per clean file.
 
+use super::Dofs;
 use super::{io, Format, Output, Stop};
 use drivec::diag;
 use drivec::elab::{self, Options};
-use drivec::model::{DofSet, Model};
+use drivec::model::Model;
 use drivec::source::SourceDb;
 use std::path::PathBuf;
 
+#[derive(clap::Args)]
 pub struct Args {
+    /// The files to check.
+    #[arg(required = true)]
     pub files: Vec<PathBuf>,
-    pub dofs: Option<DofSet>,
+    /// Also check the model in this DOF set.
+    #[arg(long, value_enum)]
+    pub dofs: Option<Dofs>,
+    /// Print the elaborated model as JSON on stdout (for a single clean file).
+    #[arg(long)]
     pub emit_model: bool,
+    #[command(flatten)]
+    pub shown: super::Shown,
 }
 
 pub fn run(args: &Args, out: Output) -> Result<(), Stop> {
     let opts = Options {
-        dofs: args.dofs,
+        dofs: args.dofs.map(Dofs::set),
         ..Default::default()
     };
     let mut any_error = false;

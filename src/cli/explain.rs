@@ -2,6 +2,15 @@
 
 use super::{io, Stop};
 
+#[derive(clap::Args)]
+pub struct Args {
+    /// The code; `drivec explain --list` lists them all.
+    pub code: Option<String>,
+    /// List every code with its title.
+    #[arg(long)]
+    pub list: bool,
+}
+
 pub fn run(code: Option<&str>, list: bool) -> Result<(), Stop> {
     match (code, list) {
         (Some(c), true) => {

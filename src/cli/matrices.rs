@@ -2,6 +2,7 @@
 //! Matrix Market files, with the DOF map as CSV.
 
 use super::{checked_model, failure, io, Output, Stop};
+use super::{Color, Dofs};
 use drivec::assemble::motor::{motor_matrices, MotorMatrices};
 use drivec::assemble::{Entries, System};
 use drivec::model::{DofSet, Model};
@@ -9,16 +10,23 @@ use drivec::report::matrices as mm;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+#[derive(clap::Args)]
 pub struct Args {
     pub file: PathBuf,
+    /// The directory to write into (created if missing).
+    #[arg(long)]
     pub out: PathBuf,
-    pub dofs: Option<DofSet>,
+    /// DOF set (default: the drive's).
+    #[arg(long, value_enum)]
+    pub dofs: Option<Dofs>,
+    #[arg(long, value_enum, default_value_t = Color::Auto)]
+    pub color: Color,
 }
 
 pub fn run(args: &Args, out: Output) -> Result<(), Stop> {
-    let checked = checked_model(&args.file, None, args.dofs, out)?;
+    let checked = checked_model(&args.file, None, args.dofs.map(Dofs::set), out)?;
     let model = &checked.model;
-    let set = args.dofs.unwrap_or(model.dofs);
+    let set = args.dofs.map(Dofs::set).unwrap_or(model.dofs);
     let sys = drivec::assemble::assemble(model, set).map_err(|e| {
         failure::report(
             out,

@@ -49,6 +49,24 @@ impl Stop {
     pub const QUIET: Stop = Stop(0);
 }
 
+/// How a command shows its results and diagnostics: the arguments every command that
+/// computes shares.
+#[derive(clap::Args, Clone, Copy, Debug)]
+pub struct Shown {
+    /// Human-readable output, or JSON for programs.
+    #[arg(long, value_enum, default_value_t = Format::Human)]
+    pub format: Format,
+    /// When to colour the output.
+    #[arg(long, value_enum, default_value_t = Color::Auto)]
+    pub color: Color,
+}
+
+impl Shown {
+    pub fn output(self) -> Output {
+        Output::new(self.format, self.color)
+    }
+}
+
 #[derive(Clone, Copy, ValueEnum, PartialEq, Eq, Debug)]
 pub enum Format {
     Human,

@@ -1,19 +1,32 @@
 //! `drivec modes FILE`: natural frequencies and mode shapes.
 
+use super::Dofs;
 use super::{checked_model, failure, io, pick, Format, Output, Stop};
-use drivec::model::{Analysis, DofSet};
+use drivec::model::Analysis;
 use std::path::PathBuf;
 
+#[derive(clap::Args)]
 pub struct Args {
     pub file: PathBuf,
+    /// The `modes` block to run (default: the file's first, else 10 modes in the drive's DOF set).
+    #[arg(long)]
     pub analysis: Option<String>,
-    pub count: Option<usize>,
-    pub dofs: Option<DofSet>,
+    /// Number of modes (overrides the block's `count`), at least 1.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub count: Option<u32>,
+    /// DOF set (overrides the block's `dofs`).
+    #[arg(long, value_enum)]
+    pub dofs: Option<Dofs>,
+    /// Also plot mode shapes into this SVG file (the block's `plot`, else the first
+    /// three elastic modes).
+    #[arg(long)]
     pub svg: Option<PathBuf>,
+    #[command(flatten)]
+    pub shown: super::Shown,
 }
 
 pub fn run(args: &Args, out: Output) -> Result<(), Stop> {
-    let checked = checked_model(&args.file, None, args.dofs, out)?;
+    let checked = checked_model(&args.file, None, args.dofs.map(Dofs::set), out)?;
     let model = &checked.model;
     let has_blocks = model
         .analyses
@@ -36,8 +49,16 @@ pub fn run(args: &Args, out: Output) -> Result<(), Stop> {
     };
     let planned: Vec<(PathBuf, ())> = args.svg.iter().map(|p| (p.clone(), ())).collect();
     io::check_planned(&checked.inputs(), &planned)?;
-    let set = args.dofs.or(block.map(|b| b.dofs)).unwrap_or(model.dofs);
-    let count = args.count.or(block.map(|b| b.count)).unwrap_or(10);
+    let set = args
+        .dofs
+        .map(Dofs::set)
+        .or(block.map(|b| b.dofs))
+        .unwrap_or(model.dofs);
+    let count = args
+        .count
+        .map(|c| c as usize)
+        .or(block.map(|b| b.count))
+        .unwrap_or(10);
     let result = drivec::modal::modes(model, set, count)
         .map_err(|e| failure::report(out, "modes", e.code(), &e.to_string(), &e.hint()))?;
     for w in &result.warnings {

@@ -8,10 +8,17 @@ use drivec::report::optimization as report;
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 
+#[derive(clap::Args)]
 pub struct Args {
     pub file: PathBuf,
+    /// The `optimize` block to run (default: the file's first).
+    #[arg(long)]
     pub analysis: Option<String>,
+    /// Write NAME.json, NAME.overlay.drive and NAME.svg into this directory.
+    #[arg(long)]
     pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub shown: super::Shown,
 }
 
 /// The files an optimization writes.

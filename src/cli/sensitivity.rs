@@ -11,14 +11,31 @@ use drivec::study_check;
 use std::io::Write;
 use std::path::PathBuf;
 
+#[derive(clap::Args)]
 pub struct Args {
     pub file: PathBuf,
+    /// The `sensitivity` block to run (default: the file's first).
+    #[arg(long)]
     pub analysis: Option<String>,
+    /// Write NAME.csv and NAME.json into this directory.
+    #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Also draw the predicted changes as a bar chart into this SVG file (one variable:
+    /// against the peaks of every pair, the paper's Fig. 12).
+    #[arg(long)]
     pub svg: Option<PathBuf>,
+    /// Study only this one of the block's variables (the paper's Fig. 12).
+    #[arg(long, value_name = "NAME")]
     pub variable: Option<String>,
+    /// Also re-simulate with each variable at +increase (one simulation each) and report
+    /// the actual change of every peak beside its prediction, flagged where they disagree.
+    #[arg(long)]
     pub resimulate: bool,
+    /// Apply these design values first (an overlay `drivec optimize` wrote).
+    #[arg(long)]
     pub overlay: Option<PathBuf>,
+    #[command(flatten)]
+    pub shown: super::Shown,
 }
 
 /// The files a study writes.

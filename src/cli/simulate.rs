@@ -9,17 +9,37 @@ use drivec::simulate::Settings;
 use std::io::Write;
 use std::path::PathBuf;
 
+#[derive(clap::Args)]
 pub struct Args {
     pub file: PathBuf,
+    /// The `simulate` block to run (default: the file's first).
+    #[arg(long)]
     pub analysis: Option<String>,
+    /// Write NAME.csv, NAME.json (and NAME_sens.csv with --sens) into this directory.
+    #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Report the sensitivities to the block's `vary` variables (to every design variable
+    /// when the block names none).
+    #[arg(long)]
     pub sens: bool,
+    /// Override the block's relative tolerance (in (0, 0.1)).
+    #[arg(long)]
     pub rtol: Option<f64>,
+    /// Override the block's absolute tolerance (in (0, 0.1)).
+    #[arg(long)]
     pub atol: Option<f64>,
+    /// Also plot the outputs into this SVG file.
+    #[arg(long)]
     pub svg: Option<PathBuf>,
+    /// Apply these design values (an overlay `drivec optimize` wrote).
+    #[arg(long)]
     pub overlay: Option<PathBuf>,
-    /// Overlays simulated beside the first run.
+    /// Also simulate with each of these overlays, and show every run's largest peaks
+    /// beside the first's and all runs together in `--svg` (the paper's Fig. 16).
+    #[arg(long, value_name = "OVERLAY")]
     pub compare: Vec<PathBuf>,
+    #[command(flatten)]
+    pub shown: super::Shown,
 }
 
 /// The files a run writes.
