@@ -1,5 +1,5 @@
-//! The optimization core of `drivec optimize`: the min-max of peaks by sequential linear
-//! programming (MODEL.md, section 6). [`slp`] drives the iterations against a black-box
+//! The optimization core of `drivec optimize`: the min-max of peaks under constraints by
+//! sequential linear programming (docs/language.md, `optimize`). [`slp`] drives the iterations against a black-box
 //! objective; [`lp`] solves each linearized problem with clarabel.
 
 pub mod constraints;

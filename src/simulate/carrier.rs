@@ -1,4 +1,5 @@
-//! The part of M, C and K that turns with the carriers of planetary sets (MODEL.md section 3):
+//! The part of M, C and K that turns with the carriers of planetary sets (ARCHITECTURE.md, "Planets in the carrier's
+//! turning frame"):
 //! the planets' position angles are `gamma_k0 + phi_carrier`, with `phi_carrier` the carrier's
 //! torsion coordinate, so these matrices depend on the state. They follow the carrier angles
 //! of each evaluation (cached while the angles stay the same), with their exact rates

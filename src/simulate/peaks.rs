@@ -1,7 +1,7 @@
 //! Peaks of an output: the local maxima of `psi = P^2` (the paper's objective), found between
 //! steps where `d psi/dt = 2 P P'` turns from positive to negative, and located inside the
 //! step on the integrator's own interpolant (not at the nearest step or grid point). At a peak
-//! `d psi/dt = 0`, so `d psi/db = 2 P dP/db` there (MODEL.md section 5).
+//! `d psi/dt = 0`, so `d psi/db = 2 P dP/db` there: the peak's shift in time adds nothing.
 
 use serde::Serialize;
 
