@@ -188,9 +188,35 @@ pub struct Node {
     pub origin: NodeOrigin,
     /// Position of the node in the global frame, if given.
     pub position: Option<Vec3>,
-    /// +1 or -1: the sense in which the node turns when the motor drives the train forward,
-    /// where the gear train determines it (external meshes reverse it); 0 where it does not.
-    pub direction: i8,
+    /// The sense in which the node turns when the motor drives the train forward, where the
+    /// gear train determines it (external meshes reverse it); `Open` where it does not.
+    pub direction: Sense,
+}
+
+/// Which way a part turns when the motors drive the train forward.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Sense {
+    Positive,
+    Negative,
+    /// Nothing fixes it (no motor reaches the part), or nothing needs it (a fan load opposes
+    /// the actual rotation, whichever it is).
+    Open,
+}
+
+impl Sense {
+    /// +1, -1, or 0 for `Open`.
+    pub fn sign(self) -> f64 {
+        match self {
+            Sense::Positive => 1.0,
+            Sense::Negative => -1.0,
+            Sense::Open => 0.0,
+        }
+    }
+
+    pub fn is_open(self) -> bool {
+        self == Sense::Open
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -439,9 +465,9 @@ pub enum SupplyEvent {
 pub struct Load {
     pub name: String,
     pub node: NodeId,
-    /// +1 or -1: the sense the node turns when driven (from the gear train or `direction`);
-    /// 0 for a pure fan load, which opposes the actual rotation whatever it is.
-    pub direction: i8,
+    /// The sense the node turns when driven (from the gear train or `direction`); `Open` for
+    /// a pure fan load, which opposes the actual rotation whatever it is.
+    pub direction: Sense,
     pub torque: Option<Param>,
     /// `T_n (omega / omega_n)^2`, opposing the actual rotation.
     pub fan: Option<Fan>,

@@ -160,7 +160,7 @@ modes f { count = 3 }
     assert!((m.planetaries[0].sun_radius.value - 0.095).abs() < 1e-15);
     assert!((m.shafts[0].material.e.value - 210e9).abs() < 1.0);
     // With the ring fixed, the carrier turns with the sun; the load brakes against it.
-    assert_eq!(m.loads[0].direction, 1);
+    assert_eq!(m.loads[0].direction, Sense::Positive);
 }
 
 #[test]
@@ -183,9 +183,9 @@ drive d {
 simulate s { until = 2 s }
 "#,
     );
-    assert_eq!(m.nodes[0].direction, 1);
-    assert_eq!(m.nodes[1].direction, -1);
-    assert_eq!(m.loads[0].direction, -1);
+    assert_eq!(m.nodes[0].direction, Sense::Positive);
+    assert_eq!(m.nodes[1].direction, Sense::Negative);
+    assert_eq!(m.loads[0].direction, Sense::Negative);
     assert!(
         matches!(&m.loads[0].steps[0], LoadStep::Relative { change, .. } if (change.value - 0.3).abs() < 1e-15)
     );

@@ -52,7 +52,7 @@ fn interpolate<T: Scalar>(points: &[(T, T)], x: T) -> T {
 /// The torque a load puts on its coordinate at time `t` and speed `w`; `val` reads a
 /// parameter (as a plain value or seeded with a derivative).
 fn torque<T: Scalar>(load: &Load, t: f64, w: T, val: &dyn Fn(&Param) -> T) -> T {
-    let d = T::cst(f64::from(load.direction));
+    let d = T::cst(load.direction.sign());
     let mut factor = T::cst(1.0);
     let mut extra = T::default();
     for step in &load.steps {
@@ -214,7 +214,7 @@ mod tests {
         Param::constant(v)
     }
 
-    fn load(direction: i8) -> Load {
+    fn load(direction: Sense) -> Load {
         Load {
             name: "l".into(),
             node: NodeId(0),
@@ -241,7 +241,7 @@ mod tests {
     #[test]
     fn torque_follows_its_laws() {
         let v = |p: &Param| p.value;
-        let l = load(-1);
+        let l = load(Sense::Negative);
         // Turning negative at 5 rad/s, before any step: brakes with +100 +10 (table) and the fan
         // opposes the rotation: +1000 * 0.25.
         assert!((torque(&l, 0.0, -5.0, &v) - (110.0 + 250.0)).abs() < 1e-12);
@@ -254,7 +254,7 @@ mod tests {
 
     #[test]
     fn derivatives_match_central_differences() {
-        let l = load(1);
+        let l = load(Sense::Positive);
         let v = |p: &Param| p.value;
         for w in [-12.0, 3.0, 15.0, 25.0] {
             let exact = torque(&l, 1.5, Dual::new(w, 1.0), &|p| Dual::cst(p.value)).eps;

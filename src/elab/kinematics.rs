@@ -11,6 +11,7 @@
 //! Joining groups rewrites only the smaller one, so a chain of n elements costs O(n log n).
 
 use super::wide::Wide;
+use crate::model::Sense;
 use std::cmp::Ordering;
 
 /// `sum c_i omega_i = 0` over nodes (by index).
@@ -86,9 +87,13 @@ impl Kinematics {
     }
 
     /// +1 or -1: whether x turns with y or against it in every motion, if it does.
-    pub fn sense(&self, x: usize, y: usize) -> Option<i8> {
+    pub fn sense(&self, x: usize, y: usize) -> Option<Sense> {
         let l = self.lambda(x, y)?;
-        (!l.is_zero()).then_some(if l.is_negative() { -1 } else { 1 })
+        (!l.is_zero()).then_some(if l.is_negative() {
+            Sense::Negative
+        } else {
+            Sense::Positive
+        })
     }
 
     fn lambda(&self, x: usize, y: usize) -> Option<Wide> {
@@ -330,8 +335,8 @@ mod tests {
             );
         }
         assert_eq!(k.ratio(n, 0), Some(0.0), "2^-3000 is below f64");
-        assert_eq!(k.sense(n, 0), Some(1));
-        assert_eq!(k.sense(n - 1, 0), Some(-1));
+        assert_eq!(k.sense(n, 0), Some(Sense::Positive));
+        assert_eq!(k.sense(n - 1, 0), Some(Sense::Negative));
         assert_eq!(k.ratio(n - 1, n), Some(-2.0));
         assert_eq!(k.apply(&[(0, 1.0), (n, -1.0)]), Applied::Jams);
         assert_eq!(k.apply(&[(n - 2, 1.0), (n, -4.0)]), Applied::Implied);

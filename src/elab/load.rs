@@ -159,13 +159,13 @@ impl<'a> Elab<'a> {
             }
         }
         let direction = match self.choice(&mut p, "direction", &["positive", "negative"]) {
-            Got::Ok("positive") => 1,
-            Got::Ok(_) => -1,
+            Got::Ok("positive") => Sense::Positive,
+            Got::Ok(_) => Sense::Negative,
             Got::Bad => {
                 ok = false;
-                0
+                Sense::Open
             }
-            Got::Absent => 0,
+            Got::Absent => Sense::Open,
         };
         if torque.is_absent() && !p.has("fan") && !p.has("table") && !p.has("step") {
             p.need("torque");

@@ -272,7 +272,7 @@ impl Elab<'_> {
         let rotors: Vec<usize> = self.m.motors.iter().map(|m| m.rotor.0).collect();
         for x in 0..self.m.nodes.len() {
             let sense = rotors.iter().find_map(|&r| k.sense(x, r));
-            self.m.nodes[x].direction = sense.unwrap_or(0);
+            self.m.nodes[x].direction = sense.unwrap_or(Sense::Open);
         }
     }
 
@@ -288,7 +288,7 @@ impl Elab<'_> {
                 ) else {
                     continue;
                 };
-                let d = if sense < 0 {
+                let d = if sense == Sense::Negative {
                     Some(self.motors_fight(i, j))
                 } else {
                     let wanted = synchronous(mj) / synchronous(mi);

@@ -158,7 +158,7 @@ impl<'a> Elab<'a> {
             name,
             origin,
             position: None,
-            direction: 0,
+            direction: Sense::Open,
         });
         self.node_spans.push(span);
         id

@@ -296,7 +296,7 @@ impl Elab<'_> {
     fn load_directions(&mut self) {
         for i in 0..self.m.loads.len() {
             let l = &self.m.loads[i];
-            if l.direction != 0 {
+            if !l.direction.is_open() {
                 continue;
             }
             let d = self.m.nodes[l.node.0].direction;
@@ -308,7 +308,7 @@ impl Elab<'_> {
                 || l.steps
                     .iter()
                     .any(|s| matches!(s, LoadStep::Absolute { .. }));
-            if d == 0 && needs {
+            if d.is_open() && needs {
                 let span = self.scopes[0]
                     .get(&l.name)
                     .map_or(self.node_spans[l.node.0], |s| s.name.span);
