@@ -4,7 +4,7 @@
 //! `cargo bench --bench simulate`; compare with `python3 cvodes_peer.py` in the peers' folder.
 
 use drivec::model::{Analysis, DesignId, Model, Simulate};
-use drivec::simulate::{simulate, Settings};
+use drivec::simulate::{simulate, Sensitivities, Settings};
 
 fn main() {
     divan::main();
@@ -39,7 +39,7 @@ fn setup(n: usize, p: usize) -> (Model, Simulate, Settings) {
         .map(|name| DesignId(m.designs.iter().position(|d| d.name == *name).unwrap()))
         .collect();
     let settings = Settings {
-        sensitivities: Some(ids),
+        sensitivities: Sensitivities::To(ids),
         ..Settings::default()
     };
     (m, sim, settings)
@@ -67,7 +67,11 @@ fn paper_study(bencher: divan::Bencher, (dofs, sens): (&str, bool)) {
     let (m, sim) = model_and_block(text, "startup");
     assert_eq!(format!("{:?}", sim.dofs).to_lowercase(), dofs);
     let settings = Settings {
-        sensitivities: (!sens).then(Vec::new),
+        sensitivities: if sens {
+            Sensitivities::OfAnalysis
+        } else {
+            Sensitivities::Off
+        },
         ..Settings::default()
     };
     bencher.bench(|| {

@@ -7,7 +7,7 @@
 //! change of 1e-12 relative shows how far the step count moves with rounding alone) and
 //! `ATOL`.
 use drivec::model::{Analysis, DesignId};
-use drivec::simulate::{simulate, Settings};
+use drivec::simulate::{simulate, Sensitivities, Settings};
 
 const ORDER: [&str; 10] = [
     "Lm", "Rr", "k_s", "Ls", "Rs", "J0", "k_z", "beta", "Rp", "Lp",
@@ -46,7 +46,7 @@ fn main() {
         .collect();
     let tight = std::env::var("TIGHT").is_ok();
     let settings = Settings {
-        sensitivities: Some(ids.clone()),
+        sensitivities: Sensitivities::To(ids.clone()),
         rtol: match std::env::var("RTOL") {
             Ok(r) => Some(r.parse().expect("RTOL a number")),
             Err(_) => tight.then_some(1e-10),

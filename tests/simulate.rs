@@ -8,7 +8,7 @@ use drivec::assemble;
 use drivec::model::*;
 use drivec::simulate::bdf::{Bdf, FirstStep};
 use drivec::simulate::coupled::Coupled;
-use drivec::simulate::{self, Settings};
+use drivec::simulate::{self, Sensitivities, Settings};
 
 /// The reference's CSV: t, w_rotor, M_el, T_safety, |i_s|.
 fn reference() -> Vec<[f64; 5]> {
@@ -126,7 +126,7 @@ fn peak_sensitivities_match_the_reference_and_differences() {
     let settings = |sens: Vec<DesignId>| Settings {
         rtol: Some(1e-10),
         atol: Some(1e-12),
-        sensitivities: Some(sens),
+        sensitivities: Sensitivities::To(sens),
     };
     let top = |run: &simulate::Run| simulate::peaks::largest(&run.peaks[0], 3, (0.0, 0.3));
     let run = simulate::simulate(&m, &sim, &settings(all.clone())).unwrap();
@@ -344,7 +344,7 @@ fn stationary_and_synchronous_frames_agree() {
         let tight = Settings {
             rtol: Some(1e-10),
             atol: Some(1e-12),
-            sensitivities: Some(vec![]),
+            sensitivities: Sensitivities::Off,
         };
         simulate::simulate(&m, &sim, &tight).unwrap()
     };
@@ -412,7 +412,7 @@ fn solver_statistics_are_pinned() {
     let mut text = String::new();
     for sens in [vec![], sim.sensitivities.clone()] {
         let settings = Settings {
-            sensitivities: Some(sens.clone()),
+            sensitivities: Sensitivities::To(sens.clone()),
             ..Settings::default()
         };
         let run = simulate::simulate(&m, &sim, &settings).unwrap();
@@ -448,7 +448,7 @@ fn solver_statistics_are_pinned() {
 #[test]
 fn tight_tolerances_reach_the_end() {
     let tight = |sens: Vec<DesignId>| Settings {
-        sensitivities: Some(sens),
+        sensitivities: Sensitivities::To(sens),
         rtol: Some(1e-10),
         atol: Some(1e-12),
     };
@@ -526,7 +526,7 @@ simulate run {{ until = 0.15 s, grid = 5 ms, outputs = [{outputs}] }}",
     let settings = |sens: Vec<DesignId>| Settings {
         rtol: Some(1e-10),
         atol: Some(1e-9),
-        sensitivities: Some(sens),
+        sensitivities: Sensitivities::To(sens),
     };
     let run = simulate::simulate(&m, &sim, &settings(ids)).unwrap();
     eprintln!("{dofs} planetary: {:?}", run.stats);

@@ -5,7 +5,7 @@
 mod common;
 
 use common::{first_simulation, model};
-use drivec::simulate::{self, Settings, SimError};
+use drivec::simulate::{self, Sensitivities, Settings, SimError};
 
 /// The peers' chain (its fan load puts the drive at the motor's rated point) started steady.
 fn steady_chain() -> String {
@@ -19,7 +19,7 @@ fn tight() -> Settings {
     Settings {
         rtol: Some(1e-10),
         atol: Some(1e-12),
-        sensitivities: Some(vec![]),
+        sensitivities: Sensitivities::Off,
     }
 }
 

@@ -5,7 +5,7 @@ use super::{checked_model, failure, io, pick, Format, Output, Stop};
 use drivec::model::{Analysis, DesignId};
 use drivec::report::simulation as report;
 use drivec::simulate::running_up::{self, End};
-use drivec::simulate::Settings;
+use drivec::simulate::{Sensitivities, Settings};
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -100,9 +100,9 @@ pub fn run(args: &Args, out: Output) -> Result<(), Stop> {
     inputs.extend(compared.iter().flat_map(|c| c.inputs.iter().skip(1)));
     io::check_planned(&inputs, &planned)?;
     let sensitivities = match (args.sens, block.sensitivities.is_empty()) {
-        (false, _) => Some(vec![]),
-        (true, true) => Some((0..model.designs.len()).map(DesignId).collect()),
-        (true, false) => None,
+        (false, _) => Sensitivities::Off,
+        (true, true) => Sensitivities::To((0..model.designs.len()).map(DesignId).collect()),
+        (true, false) => Sensitivities::OfAnalysis,
     };
     let settings = Settings {
         rtol: args.rtol,
@@ -167,7 +167,7 @@ fn compare_runs(
     out: Output,
 ) -> Result<Vec<(String, drivec::simulate::Run)>, Stop> {
     let settings = Settings {
-        sensitivities: Some(vec![]),
+        sensitivities: Sensitivities::Off,
         ..settings.clone()
     };
     paths

@@ -162,8 +162,20 @@ pub struct Settings {
     /// Overrides the analysis' tolerances (for convergence studies).
     pub rtol: Option<f64>,
     pub atol: Option<f64>,
-    /// Overrides the analysis' sensitivities.
-    pub sensitivities: Option<Vec<DesignId>>,
+    /// Which sensitivities to integrate.
+    pub sensitivities: Sensitivities,
+}
+
+/// Which sensitivities a run integrates.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub enum Sensitivities {
+    /// The analysis' own `vary`.
+    #[default]
+    OfAnalysis,
+    /// None: the state alone.
+    Off,
+    /// To these design variables, whatever the analysis says.
+    To(Vec<DesignId>),
 }
 
 /// The events in `(start, until)`, sorted.
@@ -192,10 +204,11 @@ pub fn simulate_with(
 ) -> Result<Run, SimError> {
     let rtol = settings.rtol.unwrap_or(sim.rtol);
     let atol = settings.atol.unwrap_or(sim.atol);
-    let sens = settings
-        .sensitivities
-        .clone()
-        .unwrap_or_else(|| sim.sensitivities.clone());
+    let sens = match &settings.sensitivities {
+        Sensitivities::OfAnalysis => sim.sensitivities.clone(),
+        Sensitivities::Off => Vec::new(),
+        Sensitivities::To(ids) => ids.clone(),
+    };
     let sys = assemble::assemble(model, sim.dofs)?;
     let mut c = Coupled::new(model, &sys, sens.clone(), rtol, atol)?;
     if !sens.is_empty() {

@@ -4,7 +4,7 @@
 use drivec::assemble::Entries;
 use drivec::elab::{self, Checked, Options};
 use drivec::model::{Analysis, DesignId, Model, Simulate};
-use drivec::simulate::{self, Settings};
+use drivec::simulate::{self, Sensitivities, Settings};
 use drivec::source::SourceDb;
 
 /// Checks a source text.
@@ -74,12 +74,12 @@ pub fn trajectory_differences(text: &str, sim: &Simulate, names: &[&str]) -> (f6
     let tight = Settings {
         rtol: Some(1e-10),
         atol: Some(1e-12),
-        sensitivities: Some(ids.clone()),
+        sensitivities: Sensitivities::To(ids.clone()),
     };
     let run = simulate::simulate(&m, sim, &tight).unwrap();
     eprintln!("stats with {} sensitivities: {:?}", ids.len(), run.stats);
     let plain = Settings {
-        sensitivities: Some(vec![]),
+        sensitivities: Sensitivities::Off,
         ..tight.clone()
     };
     // Central differences at h and 2 h, extrapolated (Richardson): the truncation error falls
