@@ -18,20 +18,6 @@ const MEASURES: &[&str] = &[
     "frequencies",
 ];
 
-/// The dimension of an output's values.
-pub(super) fn dim_of(q: &Quantity) -> Dim {
-    match q {
-        Quantity::SpringTorque(_) | Quantity::ShaftTorque { .. } | Quantity::MotorTorque(_) => {
-            Dim::TORQUE
-        }
-        Quantity::MeshForce(_) | Quantity::SpringForce { .. } => Dim::FORCE,
-        Quantity::Displacement { .. } => Dim::LENGTH,
-        Quantity::Speed(_) => Dim::ANGULAR_SPEED,
-        Quantity::Angle(_) => Dim::ANGLE,
-        Quantity::Current { .. } => Dim::CURRENT,
-    }
-}
-
 fn bad_measure(span: Span, found: impl std::fmt::Display) -> Diagnostic {
     Diagnostic::error("E0430", format!("a constraint cannot measure {found}"))
         .primary(span, "expected a measure of the drive")
@@ -257,7 +243,7 @@ impl<'a> Elab<'a> {
                     );
                     return None;
                 }
-                let dim = dim_of(&o.quantity);
+                let dim = super::outputs::dimension(&o.quantity);
                 let label = format!("{f}({})", o.label);
                 let m = match f {
                     "peak" => Measurement::Peak(o),
@@ -268,7 +254,7 @@ impl<'a> Elab<'a> {
             }
             ("crossing", [a, level]) if level.name.is_none() => {
                 let o = output_of(self, a)?;
-                let dim = dim_of(&o.quantity);
+                let dim = super::outputs::dimension(&o.quantity);
                 let q = self.eval_dim(&level.value, 0, dim, "`crossing`", "the level")?;
                 let label = format!("crossing({}, {})", o.label, six_digits(q.v, dim));
                 Some((
