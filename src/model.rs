@@ -14,6 +14,18 @@ pub struct DesignId(pub usize);
 pub struct NodeId(pub usize);
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
 pub struct GearId(pub usize);
+/// Index into `Model::springs` (springs and bearings).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+pub struct SpringId(pub usize);
+/// Index into `Model::shafts`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+pub struct ShaftId(pub usize);
+/// Index into `Model::meshes`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+pub struct MeshId(pub usize);
+/// Index into `Model::motors`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+pub struct MotorId(pub usize);
 
 /// A parameter value in SI units with its exact derivatives d value / d design variable,
 /// sorted by design variable; absent entries are zero.
@@ -510,24 +522,27 @@ pub struct Output {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Quantity {
-    /// Torque in spring `springs[i]` (torsion axis).
-    SpringTorque(usize),
-    /// Torque in element `element` (1-based) of shaft `shafts[i]`.
-    ShaftTorque { shaft: usize, element: usize },
-    /// Air-gap torque M_el of motor `motors[i]`.
-    MotorTorque(usize),
-    /// Normal force in mesh `meshes[i]`.
-    MeshForce(usize),
-    /// Force in spring or bearing `springs[i]`, along an axis or as the radial magnitude.
-    SpringForce { spring: usize, axis: Option<Axis> },
-    /// Elastic deflection of spring or bearing `springs[i]` along an axis.
-    Displacement { spring: usize, axis: Axis },
+    /// Torque in a spring (torsion axis).
+    SpringTorque(SpringId),
+    /// Torque in element `element` (1-based) of a shaft.
+    ShaftTorque { shaft: ShaftId, element: usize },
+    /// Air-gap torque M_el of a motor.
+    MotorTorque(MotorId),
+    /// Normal force in a mesh.
+    MeshForce(MeshId),
+    /// Force in a spring or bearing, along an axis or as the radial magnitude.
+    SpringForce {
+        spring: SpringId,
+        axis: Option<Axis>,
+    },
+    /// Elastic deflection of a spring or bearing along an axis.
+    Displacement { spring: SpringId, axis: Axis },
     /// Angular speed of a node.
     Speed(NodeId),
     /// Rotation angle of a node.
     Angle(NodeId),
-    /// Current magnitude of motor `motors[i]`, in one circuit.
-    Current { motor: usize, circuit: Circuit },
+    /// Current magnitude of a motor, in one circuit.
+    Current { motor: MotorId, circuit: Circuit },
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -676,7 +691,7 @@ pub enum Measurement {
     Steady(Output),
     /// A motor's efficiency at the steady operating point, shaft power over input power
     /// (index into `motors`).
-    SteadyEfficiency { motor: usize },
+    SteadyEfficiency { motor: MotorId },
     /// The natural frequency of mode `mode` (1-based, rigid-body modes counted, as `drivec
     /// modes` numbers them) in the simulation's DOF set, in Hz.
     Frequency { mode: usize },

@@ -248,7 +248,7 @@ simulate startup { until = 3 s, outputs = [torque(line, 1), speed(line[2])] }
     assert_eq!(
         s.outputs[0].quantity,
         Quantity::ShaftTorque {
-            shaft: 0,
+            shaft: ShaftId(0),
             element: 1
         }
     );

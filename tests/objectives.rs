@@ -80,7 +80,7 @@ fn integral_of_a_sine_squared_is_its_closed_form() {
     let run = sine_run(amp, f, 0.5);
     let pair = Output {
         label: "torque(shaft)".into(),
-        quantity: Quantity::SpringTorque(0),
+        quantity: Quantity::SpringTorque(SpringId(0)),
     };
     let mut compared = 0;
     for (a, b) in [(0.0, 0.5), (0.1, 0.3), (0.02, 0.42)] {

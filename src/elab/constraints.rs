@@ -350,7 +350,9 @@ impl<'a> Elab<'a> {
             return None;
         };
         Some((
-            Measurement::SteadyEfficiency { motor },
+            Measurement::SteadyEfficiency {
+                motor: MotorId(motor),
+            },
             Dim::NONE,
             format!("steady(efficiency({name}))"),
         ))

@@ -137,8 +137,8 @@ impl<'a> Elab<'a> {
             None
         };
         let quantity = match (f, sym.kind) {
-            ("torque", Kind::Spring) => Quantity::SpringTorque(idx?),
-            ("torque", Kind::Motor) => Quantity::MotorTorque(idx?),
+            ("torque", Kind::Spring) => Quantity::SpringTorque(SpringId(idx?)),
+            ("torque", Kind::Motor) => Quantity::MotorTorque(MotorId(idx?)),
             ("torque", Kind::Shaft) => {
                 let s = idx?;
                 let n = self.m.shafts[s].elements;
@@ -175,9 +175,12 @@ impl<'a> Elab<'a> {
                         None => return None,
                     },
                 };
-                Quantity::ShaftTorque { shaft: s, element }
+                Quantity::ShaftTorque {
+                    shaft: ShaftId(s),
+                    element,
+                }
             }
-            ("force", Kind::Mesh) => Quantity::MeshForce(idx?),
+            ("force", Kind::Mesh) => Quantity::MeshForce(MeshId(idx?)),
             ("force", Kind::Spring | Kind::Bearing)
             | ("displacement", Kind::Spring | Kind::Bearing) => {
                 let spring = idx?;
@@ -214,10 +217,13 @@ impl<'a> Elab<'a> {
                     return None;
                 }
                 if f == "force" {
-                    Quantity::SpringForce { spring, axis }
+                    Quantity::SpringForce {
+                        spring: SpringId(spring),
+                        axis,
+                    }
                 } else {
                     Quantity::Displacement {
-                        spring,
+                        spring: SpringId(spring),
                         axis: axis?,
                     }
                 }
@@ -261,7 +267,10 @@ impl<'a> Elab<'a> {
                         return None;
                     }
                 };
-                Quantity::Current { motor, circuit }
+                Quantity::Current {
+                    motor: MotorId(motor),
+                    circuit,
+                }
             }
             ("torque", _) => return bad(self, "torque"),
             ("force", _) => return bad(self, "force"),

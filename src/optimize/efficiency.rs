@@ -19,8 +19,8 @@ use crate::simulate::supply;
 
 /// The outputs the efficiency needs, in the order [`of`] takes them: the air-gap torque, the
 /// rotor's speed and the stator's current.
-pub fn outputs(model: &Model, motor: usize) -> [Output; 3] {
-    let m = &model.motors[motor];
+pub fn outputs(model: &Model, motor: MotorId) -> [Output; 3] {
+    let m = &model.motors[motor.0];
     [
         Output {
             label: format!("torque({})", m.name),
@@ -57,12 +57,12 @@ fn grad(p: &Param, vary: &[DesignId]) -> Vec<f64> {
 /// `start`, or the last switch-on if later).
 pub fn of(
     model: &Model,
-    motor: usize,
+    motor: MotorId,
     three: &[Measured],
     start: f64,
     vary: &[DesignId],
 ) -> Measured {
-    let m = &model.motors[motor];
+    let m = &model.motors[motor.0];
     let t0 = model
         .motors
         .iter()

@@ -66,7 +66,7 @@ pub fn probes(
     for o in outputs {
         let (kind, unit) = match &o.quantity {
             Quantity::SpringTorque(i) => {
-                let s = &model.springs[*i];
+                let s = &model.springs[i.0];
                 if s.orientation.is_some() || s.offset_a.is_some() || s.offset_b.is_some() {
                     return Err(Unsupported(format!(
                         "{}: the torque of a spring with offsets or an orientation",
@@ -81,7 +81,7 @@ pub fn probes(
                 (Kind::Spring { k, a, b }, "N*m")
             }
             Quantity::ShaftTorque { shaft, element } => {
-                let s = &model.shafts[*shaft];
+                let s = &model.shafts[shaft.0];
                 let (na, nb) = (s.nodes[element - 1], s.nodes[*element]);
                 // G J / (L / n) as a parameter expression is built at evaluation time.
                 let k = shaft_torsion(s);
@@ -89,9 +89,9 @@ pub fn probes(
                 let b = dof(nb, Axis::Torsion);
                 (Kind::Spring { k, a, b }, "N*m")
             }
-            Quantity::MotorTorque(i) => (Kind::Torque(*i), "N*m"),
+            Quantity::MotorTorque(i) => (Kind::Torque(i.0), "N*m"),
             Quantity::MeshForce(i) => {
-                let me = &model.meshes[*i];
+                let me = &model.meshes[i.0];
                 let (ga, gb) = (&model.gears[me.a.0], &model.gears[me.b.0]);
                 let map: Vec<Option<usize>> = dofs
                     .node(ga.node)
@@ -110,7 +110,7 @@ pub fn probes(
                 )
             }
             Quantity::SpringForce { spring, axis } => {
-                let s = &model.springs[*spring];
+                let s = &model.springs[spring.0];
                 if s.orientation.is_some() || s.offset_a.is_some() || s.offset_b.is_some() {
                     return Err(Unsupported(format!(
                         "{}: the force of a spring with offsets or an orientation",
@@ -150,7 +150,7 @@ pub fn probes(
                 }
             }
             Quantity::Displacement { spring, axis } => {
-                let s = &model.springs[*spring];
+                let s = &model.springs[spring.0];
                 let a = Some(need(dof(s.a, *axis), &o.label)?);
                 let b = s.b.and_then(|b| dof(b, *axis));
                 let unit = if matches!(axis, Axis::Torsion | Axis::TiltY | Axis::TiltZ) {
@@ -181,12 +181,12 @@ pub fn probes(
                     Circuit::Rotor => 1,
                     Circuit::Operating => 2,
                 };
-                if 2 * c >= motors[*motor].mx.n {
+                if 2 * c >= motors[motor.0].mx.n {
                     return Err(Unsupported(format!("{}: a single-cage motor", o.label)));
                 }
                 (
                     Kind::Current {
-                        motor: *motor,
+                        motor: motor.0,
                         circuit: c,
                     },
                     "A",
