@@ -2,7 +2,7 @@
 //! as the paper's Fig. 16 shows them. One panel per output (their units differ), one line
 //! and one legend entry per run; and the table of each run's largest |P| per output.
 
-use super::svg::esc;
+use super::svg::{esc, extent, Panel};
 use crate::simulate::Run;
 use std::fmt::Write as _;
 use std::io::{self, Write};
@@ -70,55 +70,23 @@ pub fn svg(title: &str, runs: &[(String, &Run)], out: &mut dyn Write) -> io::Res
     for o in 0..outputs {
         let py = top + legend + panel * o as f64;
         let ph = panel - 40.0;
-        let (lo, hi) = runs
-            .iter()
-            .filter_map(|(_, r)| r.outputs.get(o))
-            .flat_map(|s| s.values.iter())
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-                (a.min(*v), b.max(*v))
-            });
-        let (lo, hi) = if hi > lo {
-            (lo, hi)
-        } else {
-            (lo - 1.0, lo + 1.0)
-        };
-        let y = |v: f64| py + ph * (hi - v) / (hi - lo);
+        let range = extent(
+            runs.iter()
+                .filter_map(|(_, r)| r.outputs.get(o))
+                .flat_map(|s| s.values.iter()),
+        );
+        let at = Panel::new(left, pw, py, ph, range);
         let series = &first.outputs[o];
-        let _ = writeln!(
-            s,
-            r##"<rect x="{left}" y="{py:.1}" width="{pw}" height="{ph:.1}" fill="none" stroke="#888"/>"##
-        );
-        let _ = writeln!(
-            s,
-            r#"<text x="{:.1}" y="{:.1}">{} [{}]</text>"#,
-            left + 6.0,
-            py + 13.0,
-            esc(&series.label),
-            esc(&series.unit)
-        );
-        for v in [lo, hi] {
-            let _ = writeln!(
-                s,
-                r#"<text x="{:.1}" y="{:.1}" text-anchor="end">{v:.4e}</text>"#,
-                left - 4.0,
-                y(v) + 4.0
-            );
-        }
+        at.frame(&mut s, &series.label, &series.unit, "");
         for (k, (_, run)) in runs.iter().enumerate() {
             let Some(series) = run.outputs.get(o) else {
                 continue;
             };
-            let pts: Vec<String> = run
-                .times
-                .iter()
-                .zip(&series.values)
-                .map(|(t, v)| format!("{:.2},{:.2}", x(*t), y(*v)))
-                .collect();
-            let _ = writeln!(
-                s,
-                r#"<polyline fill="none" stroke="{}" stroke-width="1" points="{}"/>"#,
-                COLORS[k % COLORS.len()],
-                pts.join(" ")
+            at.line(
+                &mut s,
+                (&run.times, &series.values),
+                &x,
+                (COLORS[k % COLORS.len()], "1"),
             );
         }
         let _ = writeln!(

@@ -2,7 +2,7 @@
 //! JSON, and the objective's outputs before and after as SVG (the paper's Figs. 13, 14, 16).
 
 use super::objective::{references, relative, worst_name, worst_unit};
-use super::svg::esc;
+use super::svg::{esc, extent, Panel};
 use crate::model::{Normalize, Objective, ObjectiveKind};
 use crate::objective::{Measure, ObjectiveValue};
 use crate::optimize::drive::{OptimizationResult, Step};
@@ -227,51 +227,11 @@ pub fn before_after(r: &OptimizationResult, out: &mut dyn Write) -> io::Result<(
         let py = top + panel * k as f64;
         let ph = panel - 40.0;
         let (sb, sa) = (&before.outputs[o], &after.outputs[o]);
-        let (lo, hi) = sb
-            .values
-            .iter()
-            .chain(&sa.values)
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-                (a.min(*v), b.max(*v))
-            });
-        let (lo, hi) = if hi > lo {
-            (lo, hi)
-        } else {
-            (lo - 1.0, lo + 1.0)
-        };
-        let y = |v: f64| py + ph * (hi - v) / (hi - lo);
-        let _ = writeln!(
-            s,
-            r##"<rect x="{left}" y="{py:.1}" width="{pw}" height="{ph:.1}" fill="none" stroke="#888"/>"##
-        );
-        let _ = writeln!(
-            s,
-            r#"<text x="{:.1}" y="{:.1}">{} [{}]</text>"#,
-            left + 6.0,
-            py + 13.0,
-            esc(&sb.label),
-            esc(&sb.unit)
-        );
-        for v in [lo, hi] {
-            let _ = writeln!(
-                s,
-                r#"<text x="{:.1}" y="{:.1}" text-anchor="end">{v:.4e}</text>"#,
-                left - 4.0,
-                y(v) + 4.0
-            );
-        }
+        let at = Panel::new(left, pw, py, ph, extent(sb.values.iter().chain(&sa.values)));
+        let y = |v: f64| at.y(v);
+        at.frame(&mut s, &sb.label, &sb.unit, "");
         for (run, series, color) in [(before, sb, "#999999"), (after, sa, "#1f77b4")] {
-            let pts: Vec<String> = run
-                .times
-                .iter()
-                .zip(&series.values)
-                .map(|(t, v)| format!("{:.2},{:.2}", x(*t), y(*v)))
-                .collect();
-            let _ = writeln!(
-                s,
-                r#"<polyline fill="none" stroke="{color}" stroke-width="1.2" points="{}"/>"#,
-                pts.join(" ")
-            );
+            at.line(&mut s, (&run.times, &series.values), &x, (color, "1.2"));
         }
         for (peaks, color) in [(&r.peaks_before, "#555555"), (&r.peaks_after, "#1f77b4")] {
             for p in peaks

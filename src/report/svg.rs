@@ -116,6 +116,97 @@ pub(crate) fn esc(t: &str) -> String {
         .replace('>', "&gt;")
 }
 
+/// One panel of a plot over time: its frame, the series' label, the range's ends labelled,
+/// and the map from values to y (a range of zero width is widened to +-1).
+pub(crate) struct Panel {
+    left: f64,
+    pw: f64,
+    py: f64,
+    ph: f64,
+    lo: f64,
+    hi: f64,
+}
+
+impl Panel {
+    pub fn new(left: f64, pw: f64, py: f64, ph: f64, (lo, hi): (f64, f64)) -> Panel {
+        let (lo, hi) = if hi > lo {
+            (lo, hi)
+        } else {
+            (lo - 1.0, lo + 1.0)
+        };
+        Panel {
+            left,
+            pw,
+            py,
+            ph,
+            lo,
+            hi,
+        }
+    }
+
+    pub fn y(&self, v: f64) -> f64 {
+        self.py + self.ph * (self.hi - v) / (self.hi - self.lo)
+    }
+
+    /// The range's ends, as the value labels show them.
+    pub fn range(&self) -> (f64, f64) {
+        (self.lo, self.hi)
+    }
+
+    /// The frame, the label `text [unit]` (with `attrs` on its text element, such as a
+    /// fill) and the two ends of the range.
+    pub fn frame(&self, s: &mut String, label: &str, unit: &str, attrs: &str) {
+        let (left, py, pw, ph) = (self.left, self.py, self.pw, self.ph);
+        let _ = writeln!(
+            s,
+            r##"<rect x="{left}" y="{py:.1}" width="{pw}" height="{ph:.1}" fill="none" stroke="#888"/>"##
+        );
+        let _ = writeln!(
+            s,
+            r#"<text x="{:.1}" y="{:.1}"{attrs}>{} [{}]</text>"#,
+            left + 6.0,
+            py + 13.0,
+            esc(label),
+            esc(unit)
+        );
+        for v in [self.lo, self.hi] {
+            let _ = writeln!(
+                s,
+                r#"<text x="{:.1}" y="{:.1}" text-anchor="end">{v:.4e}</text>"#,
+                left - 4.0,
+                self.y(v) + 4.0
+            );
+        }
+    }
+
+    /// A series as a polyline, `x` mapping times.
+    pub fn line(
+        &self,
+        s: &mut String,
+        (times, values): (&[f64], &[f64]),
+        x: &dyn Fn(f64) -> f64,
+        (color, width): (&str, &str),
+    ) {
+        let pts: Vec<String> = times
+            .iter()
+            .zip(values)
+            .map(|(t, v)| format!("{:.2},{:.2}", x(*t), self.y(*v)))
+            .collect();
+        let _ = writeln!(
+            s,
+            r#"<polyline fill="none" stroke="{color}" stroke-width="{width}" points="{}"/>"#,
+            pts.join(" ")
+        );
+    }
+}
+
+/// The smallest and largest of some values.
+pub(crate) fn extent<'a>(values: impl Iterator<Item = &'a f64>) -> (f64, f64) {
+    values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(*v), b.max(*v))
+    })
+}
+
 /// Outputs of a simulation over time, one panel each (their units differ), with the largest
 /// peaks of P^2 marked. Plain SVG text, deterministic to the byte.
 pub fn time_series(
@@ -150,48 +241,27 @@ pub fn time_series(
         };
         let py = top + panel * k as f64;
         let ph = panel - 40.0;
-        let (lo, hi) = series
-            .values
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-                (a.min(*v), b.max(*v))
-            });
         let peaks = run
             .peaks
             .get(o)
             .map(|p| crate::simulate::peaks::largest(p, 3, (t0, t1)))
             .unwrap_or_default();
         // Peaks between output times may stand out of the sampled range.
-        let (lo, hi) = peaks
+        let range = peaks
             .iter()
-            .fold((lo, hi), |(a, b), p| (a.min(p.value), b.max(p.value)));
-        let (lo, hi) = if hi > lo {
-            (lo, hi)
-        } else {
-            (lo - 1.0, lo + 1.0)
-        };
-        let y = |v: f64| py + ph * (hi - v) / (hi - lo);
+            .fold(extent(series.values.iter()), |(a, b), p| {
+                (a.min(p.value), b.max(p.value))
+            });
+        let panel_at = Panel::new(left, pw, py, ph, range);
+        let (lo, hi) = panel_at.range();
+        let y = |v: f64| panel_at.y(v);
         let color = COLORS[k % COLORS.len()];
-        let _ = writeln!(
-            s,
-            r##"<rect x="{left}" y="{py:.1}" width="{pw}" height="{ph:.1}" fill="none" stroke="#888"/>"##
+        panel_at.frame(
+            &mut s,
+            &series.label,
+            &series.unit,
+            &format!(r#" fill="{color}""#),
         );
-        let _ = writeln!(
-            s,
-            r#"<text x="{:.1}" y="{:.1}" fill="{color}">{} [{}]</text>"#,
-            left + 6.0,
-            py + 13.0,
-            esc(&series.label),
-            esc(&series.unit)
-        );
-        for v in [lo, hi] {
-            let _ = writeln!(
-                s,
-                r#"<text x="{:.1}" y="{:.1}" text-anchor="end">{v:.4e}</text>"#,
-                left - 4.0,
-                y(v) + 4.0
-            );
-        }
         if lo < 0.0 && hi > 0.0 {
             let _ = writeln!(
                 s,
@@ -201,17 +271,7 @@ pub fn time_series(
                 y(0.0)
             );
         }
-        let pts: Vec<String> = run
-            .times
-            .iter()
-            .zip(&series.values)
-            .map(|(t, v)| format!("{:.2},{:.2}", x(*t), y(*v)))
-            .collect();
-        let _ = writeln!(
-            s,
-            r#"<polyline fill="none" stroke="{color}" stroke-width="1.2" points="{}"/>"#,
-            pts.join(" ")
-        );
+        panel_at.line(&mut s, (&run.times, &series.values), &x, (color, "1.2"));
         for p in peaks {
             let _ = writeln!(
                 s,
