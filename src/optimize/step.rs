@@ -62,8 +62,12 @@ impl Linearization<'_> {
         (lower, upper)
     }
 
-    fn check(&self, gradients: impl Iterator<Item = usize>) -> Result<(), Termination> {
+    fn check(&self, peaks: &[Peak], rows: &[Row]) -> Result<(), Termination> {
         let n = self.n();
+        let gradients = peaks
+            .iter()
+            .map(|p| p.gradient.len())
+            .chain(rows.iter().map(|r| r.gradient.len()));
         for len in gradients {
             if len != n {
                 return Err(Termination::LpFailed(format!(
@@ -89,6 +93,20 @@ fn solved(lp: &mut LpSolver, problem: &LpProblem, n: usize) -> Result<Vec<f64>, 
 
 fn linear(value: f64, g: &[f64], d: &[f64]) -> f64 {
     value + g.iter().zip(d).map(|(g, d)| g * d).sum::<f64>()
+}
+
+/// The largest of some linearized values `value + g . d`.
+fn largest_at<'a>(linearized: impl Iterator<Item = (f64, &'a Vec<f64>)>, d: &[f64]) -> f64 {
+    linearized
+        .map(|(v, g)| linear(v, g, d))
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// A constraint held infinitely (a crossing never reached, bounded below) bounds nothing.
+fn bounding(rows: &[Row]) -> Vec<&Row> {
+    rows.iter()
+        .filter(|r| r.value > f64::NEG_INFINITY)
+        .collect()
 }
 
 /// The peaks' rows `(grad psi_j . s d) / f - tau <= (worst - psi_j) / f` with `extra` zero
@@ -140,12 +158,7 @@ pub(super) fn descend(
     backoff: &dyn Fn(&Row) -> f64,
     within_slack: bool,
 ) -> Result<Step, Termination> {
-    at.check(
-        peaks
-            .iter()
-            .map(|p| p.gradient.len())
-            .chain(rows.iter().map(|r| r.gradient.len())),
-    )?;
+    at.check(peaks, rows)?;
     let n = at.n();
     let PeakRows {
         mut a,
@@ -153,8 +166,7 @@ pub(super) fn descend(
         scaled,
         f,
     } = peak_rows(at, peaks, worst, 0);
-    // A constraint held infinitely (a crossing never reached, bounded below) bounds nothing.
-    for r in rows.iter().filter(|r| r.value > f64::NEG_INFINITY) {
+    for r in bounding(rows) {
         a.push(at.scaled(&r.gradient).into_iter().chain([0.0]).collect());
         let b = backoff(r).max(0.0);
         let b = if within_slack {
@@ -175,11 +187,7 @@ pub(super) fn descend(
         upper,
     };
     let d = solved(lp, &problem, n)?;
-    let model = peaks
-        .iter()
-        .zip(&scaled)
-        .map(|(p, g)| linear(p.value, g, &d))
-        .fold(f64::NEG_INFINITY, f64::max);
+    let model = largest_at(peaks.iter().map(|p| p.value).zip(&scaled), &d);
     Ok(Step {
         d,
         model,
@@ -203,16 +211,8 @@ pub(super) fn restore(
     worst: f64,
     rows: &[Row],
 ) -> Result<Step, Termination> {
-    at.check(
-        peaks
-            .iter()
-            .map(|p| p.gradient.len())
-            .chain(rows.iter().map(|r| r.gradient.len())),
-    )?;
-    let rows: Vec<&Row> = rows
-        .iter()
-        .filter(|r| r.value > f64::NEG_INFINITY)
-        .collect();
+    at.check(peaks, rows)?;
+    let rows = bounding(rows);
     let n = at.n();
     let scaled_rows: Vec<Vec<f64>> = rows.iter().map(|r| at.scaled(&r.gradient)).collect();
     let magnitude = magnitude_of(rows.iter().map(|r| r.value), &scaled_rows);
@@ -241,11 +241,7 @@ pub(super) fn restore(
         upper,
     };
     let d = solved(lp, &problem, n)?;
-    let model = rows
-        .iter()
-        .zip(&scaled_rows)
-        .map(|(r, g)| linear(r.value, g, &d))
-        .fold(f64::NEG_INFINITY, f64::max);
+    let model = largest_at(rows.iter().map(|r| r.value).zip(&scaled_rows), &d);
     Ok(Step {
         d,
         model,
