@@ -199,6 +199,24 @@ impl<'a> Elab<'a> {
                 return None;
             }
         };
+        let relative = match &bound {
+            Bound::AtMost(l) | Bound::AtLeast(l) => matches!(l, Limit::OfStart(_)),
+            Bound::Outside(a, b) | Bound::Within(a, b) => {
+                matches!(a, Limit::OfStart(_)) || matches!(b, Limit::OfStart(_))
+            }
+        };
+        if relative && matches!(m, Measurement::Frequencies) {
+            // Every mode has its own start value: a band in % of "the start" means none.
+            self.err(
+                Diagnostic::error(
+                    "E0431",
+                    "the band of `frequencies` cannot be a percentage of the start",
+                )
+                .primary(limit.span, "every mode has its own start value")
+                .help("give the band in Hz, such as `outside 45 Hz .. 55 Hz`, or bound one mode: `frequency(3) outside 90 % .. 110 %`"),
+            );
+            return None;
+        }
         Some(Constraint {
             label,
             measure: m,

@@ -66,6 +66,11 @@ fn rejected() -> Vec<Case> {
             "E0430",
         ),
         check(
+            "a band of every mode in % of the start",
+            with("    require frequencies outside 90 % .. 110 %"),
+            "E0431",
+        ),
+        check(
             "a negative percentage",
             with("    require steady(current(m1)) <= -10 %"),
             "E0430",
