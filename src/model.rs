@@ -592,7 +592,7 @@ pub struct Simulate {
     pub initial: Start,
     pub outputs: Vec<Output>,
     /// Design variables whose sensitivities are computed.
-    pub sensitivities: Vec<DesignId>,
+    pub vary: Vec<DesignId>,
     /// The accepted steps the run may take: a time scale far below the run's (a supply at
     /// 1 GHz) would otherwise keep it going for days, filling memory with its outputs.
     pub max_steps: usize,

@@ -63,7 +63,7 @@ fn measured(m: &Model, o: &Optimize, vary: &[DesignId]) -> Vec<Vec<Measured>> {
     let mut sim = sim.clone();
     sim.rtol = 1e-10;
     sim.atol = 1e-12;
-    sim.sensitivities = vary.to_vec();
+    sim.vary = vary.to_vec();
     let index = constraints::outputs_for(&mut sim, &o.constraints);
     let run = simulate::simulate(m, &sim, &Default::default()).unwrap();
     constraints::measure(m, &sim, &run, &index, &o.constraints, vary).unwrap()
@@ -127,7 +127,7 @@ fn the_steady_operating_point_is_where_the_run_settles() {
     long.until = 6.0;
     long.rtol = 1e-9;
     long.atol = 1e-11;
-    long.sensitivities.clear();
+    long.vary.clear();
     let run = simulate::simulate(&m, &long, &Default::default()).unwrap();
     let op = simulate::operating_point(&m, &long).unwrap();
     let mut compared = 0;

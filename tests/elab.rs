@@ -63,7 +63,7 @@ fn design_variables_bind_parameters_with_exact_derivatives() {
         Analysis::Simulate(s) => s,
         _ => unreachable!(),
     };
-    assert_eq!(sim.sensitivities, vec![DesignId(0)]);
+    assert_eq!(sim.vary, vec![DesignId(0)]);
     assert_eq!(sim.outputs.len(), 4);
     assert_eq!(sim.outputs[0].label, "torque(s)");
 }

@@ -28,7 +28,7 @@ fn reference() -> Vec<[f64; 5]> {
 fn chain_start_matches_the_peers_reference() {
     let m = model(&std::fs::read_to_string("examples/chain_8.drive").unwrap());
     let mut sim = first_simulation(&m).clone();
-    sim.sensitivities.clear();
+    sim.vary.clear();
     let run = simulate::simulate(&m, &sim, &Settings::default()).unwrap();
     let r = reference();
     assert_eq!(run.times.len(), r.len());
@@ -410,7 +410,7 @@ fn solver_statistics_are_pinned() {
     let m = model(&std::fs::read_to_string("examples/chain_8.drive").unwrap());
     let sim = first_simulation(&m).clone();
     let mut text = String::new();
-    for sens in [vec![], sim.sensitivities.clone()] {
+    for sens in [vec![], sim.vary.clone()] {
         let settings = Settings {
             sensitivities: Sensitivities::To(sens.clone()),
             ..Settings::default()
@@ -456,10 +456,7 @@ fn tight_tolerances_reach_the_end() {
     let sim8 = first_simulation(&m8).clone();
     let m64 = model(&drivec::generate::chain(64));
     let sim64 = first_simulation(&m64).clone();
-    for (m, sim, sens) in [
-        (&m8, &sim8, sim8.sensitivities.clone()),
-        (&m64, &sim64, vec![]),
-    ] {
+    for (m, sim, sens) in [(&m8, &sim8, sim8.vary.clone()), (&m64, &sim64, vec![])] {
         let run = simulate::simulate(m, sim, &tight(sens.clone())).unwrap();
         let st = run.stats;
         eprintln!("rtol 1e-10, {} sensitivities: {st:?}", sens.len());
@@ -548,7 +545,7 @@ simulate run {{ until = 0.15 s, grid = 5 ms, outputs = [{outputs}] }}",
             for j in (2..series.values.len()).step_by(2) {
                 let v = |r: usize| runs[r].outputs[o].values[j];
                 let fd = (4.0 * (v(0) - v(1)) / (2.0 * h) - (v(2) - v(3)) / (4.0 * h)) / 3.0;
-                let exact = series.sens[k][j] * b;
+                let exact = series.sensitivities[k][j] * b;
                 let err = (exact - fd).abs() / scale;
                 assert!(
                     err < 1e-4,

@@ -78,7 +78,7 @@ fn simulate_mutant(text: &str) -> usize {
                 );
                 for s in &run.outputs {
                     assert!(s.values.iter().all(|v| v.is_finite()), "{}", s.label);
-                    for d in &s.sens {
+                    for d in &s.sensitivities {
                         assert!(d.iter().all(|v| v.is_finite()), "d{}", s.label);
                     }
                 }

@@ -149,7 +149,7 @@ pub struct Scope<'a> {
     /// carrier angle.
     pub keep_zeros: bool,
     /// Only these design variables' derivatives (all when `None`).
-    pub designs: Option<&'a [DesignId]>,
+    pub vary: Option<&'a [DesignId]>,
 }
 
 impl Default for Scope<'_> {
@@ -157,7 +157,7 @@ impl Default for Scope<'_> {
         Scope {
             which: Which::All,
             keep_zeros: false,
-            designs: None,
+            vary: None,
         }
     }
 }
@@ -285,7 +285,7 @@ impl Asm<'_> {
         let mut part = Entries::default();
         let keep = self.scope.keep_zeros;
         scatter(&mut part, &f(&seed(params, None)), map, |v| v.re, keep);
-        for d in designs_of(params, self.scope.designs) {
+        for d in designs_of(params, self.scope.vary) {
             let out = match target {
                 Target::M => &mut self.sys.dm[d.0],
                 Target::K => &mut self.sys.dk[d.0],
@@ -336,7 +336,7 @@ impl Asm<'_> {
         map: &[Option<usize>],
         f: &dyn Fn(&[Dual2]) -> SMatrix<Dual2, N, N>,
     ) {
-        for d in designs_of(params, scope.designs) {
+        for d in designs_of(params, scope.vary) {
             let seeded: Vec<Dual2> = params
                 .iter()
                 .enumerate()

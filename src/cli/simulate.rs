@@ -72,7 +72,7 @@ pub fn run(args: &Args, out: Style) -> Result<(), Stop> {
     let mut inputs = checked.inputs();
     inputs.extend(compared.iter().flat_map(|c| c.inputs.iter().skip(1)));
     io::check_planned(&inputs, &planned)?;
-    let sensitivities = match (args.sens, block.sensitivities.is_empty()) {
+    let sensitivities = match (args.sens, block.vary.is_empty()) {
         (false, _) => Sensitivities::Off,
         (true, true) => Sensitivities::To((0..model.designs.len()).map(DesignId).collect()),
         (true, false) => Sensitivities::OfAnalysis,

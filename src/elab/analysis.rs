@@ -265,7 +265,7 @@ impl<'a> Elab<'a> {
             grid: grid?,
             initial: initial?,
             outputs: outputs?,
-            sensitivities: vary?,
+            vary: vary?,
             max_steps: max_steps?,
         })
     }

@@ -9,7 +9,8 @@ use crate::simulate::Run;
 /// The integral of `P^2` of output `o` of `run` over `window`.
 pub(super) fn of(run: &Run, o: usize, window: (f64, f64)) -> ObjectiveValue {
     let series = &run.outputs[o];
-    let (psi, gradient) = integral_of_squares(&run.times, &series.values, &series.sens, window);
+    let (psi, gradient) =
+        integral_of_squares(&run.times, &series.values, &series.sensitivities, window);
     ObjectiveValue {
         label: series.label.clone(),
         unit: series.unit.clone(),

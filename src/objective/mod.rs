@@ -101,7 +101,7 @@ pub fn simulation_for(
             }
         })
         .collect();
-    s.sensitivities = vary.to_vec();
+    s.vary = vary.to_vec();
     (s, index)
 }
 

@@ -199,7 +199,7 @@ pub fn steady_values(
     }
     let mut s = sim.clone();
     s.outputs = outputs;
-    s.sensitivities = vary.to_vec();
+    s.vary = vary.to_vec();
     let op = simulate::operating_point(model, &s).map_err(MeasureError::Simulation)?;
     let mut values = op
         .values
@@ -289,7 +289,7 @@ fn frequency(m: &modal::Mode, index: usize, vary: &[DesignId]) -> Measured {
 /// The largest |P| of output `o`: its largest local maximum or an end of the run.
 fn peak(run: &Run, o: usize) -> Measured {
     let series = &run.outputs[o];
-    let p = series.sens.len();
+    let p = series.sensitivities.len();
     let mut best: Option<Measured> = None;
     let mut offer = |m: Measured| {
         if best.as_ref().is_none_or(|b| m.value > b.value) {
@@ -315,7 +315,9 @@ fn peak(run: &Run, o: usize) -> Measured {
         if let Some(&v) = series.values.get(i) {
             offer(Measured {
                 value: v.abs(),
-                gradient: (0..p).map(|k| v.signum() * series.sens[k][i]).collect(),
+                gradient: (0..p)
+                    .map(|k| v.signum() * series.sensitivities[k][i])
+                    .collect(),
                 t: Some(run.times[i]),
                 mode: None,
             });
@@ -334,7 +336,7 @@ fn at_end(run: &Run, o: usize) -> Measured {
     let i = run.times.len() - 1;
     Measured {
         value: series.values[i],
-        gradient: series.sens.iter().map(|s| s[i]).collect(),
+        gradient: series.sensitivities.iter().map(|s| s[i]).collect(),
         t: Some(run.times[i]),
         mode: None,
     }
@@ -357,7 +359,7 @@ fn crossing(run: &Run, o: usize, level: f64) -> Option<Measured> {
     };
     let slope = (y1 - y0) / (t1 - t0);
     let gradient = series
-        .sens
+        .sensitivities
         .iter()
         .map(|s| -((1.0 - theta) * s[i - 1] + theta * s[i]) / slope)
         .collect();

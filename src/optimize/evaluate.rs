@@ -128,7 +128,7 @@ impl<'a> Drive<'a> {
         let vary: &[DesignId] = match dofs {
             Some(set) => {
                 sim.dofs = set;
-                sim.sensitivities.clear();
+                sim.vary.clear();
                 &[]
             }
             None => &self.block.vary,

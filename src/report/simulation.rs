@@ -39,7 +39,7 @@ pub fn csv(run: &Run, out: &mut dyn Write) -> io::Result<()> {
 pub fn sensitivity_csv(model: &Model, run: &Run, out: &mut dyn Write) -> io::Result<()> {
     write!(out, "t [s]")?;
     for s in &run.outputs {
-        for d in &run.designs {
+        for d in &run.vary {
             let d = &model.designs[d.0];
             let unit = if d.unit.is_empty() { "1" } else { &d.unit };
             write!(out, ",d({})/d{} [{}/({unit})]", s.label, d.name, s.unit)?;
@@ -49,8 +49,8 @@ pub fn sensitivity_csv(model: &Model, run: &Run, out: &mut dyn Write) -> io::Res
     for (j, t) in run.times.iter().enumerate() {
         write!(out, "{t}")?;
         for s in &run.outputs {
-            for k in 0..run.designs.len() {
-                write!(out, ",{}", s.sens[k][j])?;
+            for k in 0..run.vary.len() {
+                write!(out, ",{}", s.sensitivities[k][j])?;
             }
         }
         writeln!(out)?;
@@ -83,7 +83,7 @@ pub fn json(
 }
 
 fn design_names<'a>(model: &'a Model, run: &Run) -> Vec<&'a str> {
-    run.designs
+    run.vary
         .iter()
         .map(|d| model.designs[d.0].name.as_str())
         .collect()
@@ -136,7 +136,7 @@ pub fn summary(model: &Model, run: &Run, out: &mut dyn Write) -> io::Result<()> 
             }
         )?;
     }
-    if !run.designs.is_empty() {
+    if !run.vary.is_empty() {
         writeln!(out)?;
         writeln!(
             out,
@@ -152,7 +152,7 @@ pub fn summary(model: &Model, run: &Run, out: &mut dyn Write) -> io::Result<()> 
                 continue;
             };
             write!(out, "{:<24}", s.label)?;
-            for (k, d) in run.designs.iter().enumerate() {
+            for (k, d) in run.vary.iter().enumerate() {
                 let b = model.designs[d.0].nominal;
                 // dpsi/db = 2 P dP/db
                 let rel = p.gradient[k] / (2.0 * p.value) * b / p.value;
@@ -168,7 +168,7 @@ pub fn summary(model: &Model, run: &Run, out: &mut dyn Write) -> io::Result<()> 
         "{} steps ({} rejected), {} right-hand sides, {} factorizations, {} solves",
         st.steps, st.rejected_steps, st.rhs_evaluations, st.factorizations, st.solves
     )?;
-    if !run.designs.is_empty() {
+    if !run.vary.is_empty() {
         writeln!(out, "{}", leading_errors(model, run))?;
     }
     Ok(())

@@ -16,7 +16,7 @@ use std::cell::RefCell;
 pub struct Carriers {
     model: Model,
     set: DofSet,
-    sens: Vec<DesignId>,
+    vary: Vec<DesignId>,
     /// The torsion coordinate of each set's carrier.
     pub coordinates: Vec<usize>,
     /// The matrices as trigonometric polynomials of the angles, when that form is confirmed.
@@ -36,7 +36,7 @@ impl Carriers {
         model: &Model,
         set: DofSet,
         dofs: &assemble::DofMap,
-        sens: &[DesignId],
+        vary: &[DesignId],
     ) -> Result<Option<Carriers>, AssembleError> {
         if model.planetaries.is_empty() || set == DofSet::Torsional {
             return Ok(None);
@@ -51,11 +51,11 @@ impl Carriers {
                     })
             })
             .collect::<Result<Vec<usize>, AssembleError>>()?;
-        let fit = fit::Fit::new(model, set, sens, coordinates.len());
+        let fit = fit::Fit::new(model, set, vary, coordinates.len());
         let mut carriers = Carriers {
             model: model.clone(),
             set,
-            sens: sens.to_vec(),
+            vary: vary.to_vec(),
             coordinates,
             fit,
             rows: Default::default(),
@@ -85,14 +85,14 @@ impl Carriers {
                 let mut old = cache.take().map(|(_, sys)| sys);
                 match old.as_mut().and_then(std::rc::Rc::get_mut) {
                     Some(sys) => {
-                        fit.update(&angles, &self.sens, sys);
+                        fit.update(&angles, &self.vary, sys);
                         old.expect("just rewritten")
                     }
-                    None => std::rc::Rc::new(fit.at(&angles, &self.sens)),
+                    None => std::rc::Rc::new(fit.at(&angles, &self.vary)),
                 }
             }
             None => {
-                let scope = turning_scope(&self.sens);
+                let scope = turning_scope(&self.vary);
                 std::rc::Rc::new(
                     assemble::assemble_scoped(&self.model, self.set, &angles, scope)
                         .expect("assembled once at construction, with the same model"),
@@ -103,19 +103,19 @@ impl Carriers {
         sys
     }
 
-    /// The design derivatives of sensitivity `k`'s variable, in the order of `sens`.
+    /// The design derivatives of sensitivity `k`'s variable, in the order of `vary`.
     pub fn design(&self, k: usize) -> DesignId {
-        self.sens[k]
+        self.vary[k]
     }
 }
 
 /// What the turning part's assemblies compute: the planetary sets alone, zeros kept (so the
 /// pattern does not change with the angle), the derivatives of the sensitivities' designs.
-fn turning_scope(sens: &[DesignId]) -> Scope<'_> {
+fn turning_scope(vary: &[DesignId]) -> Scope<'_> {
     Scope {
         which: Which::OnlyPlanetary,
         keep_zeros: true,
-        designs: Some(sens),
+        vary: Some(vary),
     }
 }
 

@@ -50,7 +50,7 @@ pub struct Coupled {
     /// The part of M, C, K that turns with planetary carriers.
     pub(super) carriers: Option<Carriers>,
     /// The design variables of the sensitivities, and their nominal magnitudes.
-    pub sens: Vec<DesignId>,
+    pub vary: Vec<DesignId>,
     scale_b: Vec<f64>,
     pub scales: Scales,
     /// The absolute part of each state component's tolerance.
@@ -65,7 +65,7 @@ impl Coupled {
     pub fn new(
         model: &Model,
         sys: &System,
-        sens: Vec<DesignId>,
+        vary: Vec<DesignId>,
         rtol: f64,
         atol: f64,
     ) -> Result<Coupled, crate::assemble::AssembleError> {
@@ -97,7 +97,7 @@ impl Coupled {
             ne += nm;
         }
         let loads = Loads::new(model, &sys.dofs)?;
-        let carriers = Carriers::new(model, sys.dofs.set, &sys.dofs, &sens)?;
+        let carriers = Carriers::new(model, sys.dofs.set, &sys.dofs, &vary)?;
         // With planetary sets, the fixed part of the matrices is assembled without them.
         let without;
         let fixed = if carriers.is_some() {
@@ -112,9 +112,9 @@ impl Coupled {
             sys
         };
         let pick = |v: &[Entries]| -> Vec<Triplets> {
-            sens.iter().map(|d| Triplets::new(&v[d.0].0)).collect()
+            vary.iter().map(|d| Triplets::new(&v[d.0].0)).collect()
         };
-        let scale_b = sens
+        let scale_b = vary
             .iter()
             .map(|d| {
                 let v = model.designs[d.0].nominal.abs();
@@ -136,10 +136,10 @@ impl Coupled {
             dm: pick(&fixed.dm),
             dk: pick(&fixed.dk),
             dc: pick(&fixed.dc),
-            loads_depend: sens.iter().map(|d| loads.depends_on(*d)).collect(),
+            loads_depend: vary.iter().map(|d| loads.depends_on(*d)).collect(),
             loads,
             carriers,
-            sens,
+            vary,
             scale_b,
             floors: tolerance::floors(&scales, Layout { ne, n }),
             scales,
@@ -148,7 +148,7 @@ impl Coupled {
             linear: Linearization::default(),
             work: Default::default(),
         };
-        c.newton = Reduced::new(&c.parts(), !c.sens.is_empty());
+        c.newton = Reduced::new(&c.parts(), !c.vary.is_empty());
         Ok(c)
     }
 
@@ -338,12 +338,12 @@ impl NewtonSystem for Coupled {
 
 impl Parameters for Coupled {
     fn params(&self) -> usize {
-        self.sens.len()
+        self.vary.len()
     }
 
     fn sens_rhs(&mut self, k: usize, t: f64, y: &[f64], z: &[f64], c: f64, out: &mut [f64]) {
         let (iq, iv, n) = (self.ne, self.ne + self.n, self.n);
-        let d = self.sens[k];
+        let d = self.vary[k];
         out.iter_mut().for_each(|v| *v = 0.0);
         let mut w = self.work.borrow_mut();
         let Work { li, om, .. } = &mut *w;

@@ -125,13 +125,15 @@ impl From<AssembleError> for SimError {
     }
 }
 
-/// One output over time, with its sensitivities (`sens[k][j]` is dP/db_k at time j).
+/// One output over time, with its sensitivities: `sensitivities[k][j]` is dP/db at time j for
+/// the run's `vary[k]`.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Series {
     pub label: String,
     pub unit: String,
     pub values: Vec<f64>,
-    pub sens: Vec<Vec<f64>>,
+    #[serde(rename = "sens")]
+    pub sensitivities: Vec<Vec<f64>>,
 }
 
 #[derive(Clone, Debug, serde::Serialize)]
@@ -141,7 +143,7 @@ pub struct Run {
     pub outputs: Vec<Series>,
     /// The design variables of the sensitivities (reports name them from the model).
     #[serde(skip)]
-    pub designs: Vec<DesignId>,
+    pub vary: Vec<DesignId>,
     pub stats: Stats,
     /// For the state and then each sensitivity, the accepted steps whose error was the
     /// largest of them: which one set the step size (a sensitivity's often does, and then
@@ -190,12 +192,12 @@ pub fn simulate_with(
 ) -> Result<Run, SimError> {
     let rtol = settings.rtol.unwrap_or(sim.rtol);
     let atol = settings.atol.unwrap_or(sim.atol);
-    let sens = match &settings.sensitivities {
-        Sensitivities::OfAnalysis => sim.sensitivities.clone(),
+    let vary = match &settings.sensitivities {
+        Sensitivities::OfAnalysis => sim.vary.clone(),
         Sensitivities::Off => Vec::new(),
         Sensitivities::To(ids) => ids.clone(),
     };
-    let mut transient = Transient::new(model, sim, sens, (rtol, atol))?;
+    let mut transient = Transient::new(model, sim, vary, (rtol, atol))?;
     let mut y = transient.start()?;
     let guard = transient.guard();
     let (mut t, mut h) = (sim.start, None);

@@ -19,8 +19,8 @@ pub struct OperatingPoint {
 /// on (the simulation's start, or the last switch-on if that is later): `sim.outputs` there,
 /// and their derivatives to `sim.sensitivities` from the steady solver's own.
 pub fn operating_point(model: &Model, sim: &Simulate) -> Result<OperatingPoint, SimError> {
-    let sens = sim.sensitivities.clone();
-    let (sys, c, probes) = drive_problem(model, sim, sens.clone(), (sim.rtol, sim.atol))?;
+    let vary = sim.vary.clone();
+    let (sys, c, probes) = drive_problem(model, sim, vary.clone(), (sim.rtol, sim.atol))?;
     let t0 = model
         .motors
         .iter()
@@ -32,7 +32,7 @@ pub fn operating_point(model: &Model, sim: &Simulate) -> Result<OperatingPoint, 
     let gradients = probes
         .iter()
         .map(|p| {
-            sens.iter()
+            vary.iter()
                 .enumerate()
                 .map(|(k, d)| p.derivative(&c.motors, &y[..n], &y[n * (1 + k)..n * (2 + k)], *d))
                 .collect()

@@ -66,7 +66,7 @@ pub fn initial_state(
         m.frame = Frame::Synchronous;
     }
     let scales = run.scales();
-    let mut cs = Coupled::new(&sync, sys, run.sens.clone(), scales.rtol, scales.atol)
+    let mut cs = Coupled::new(&sync, sys, run.vary.clone(), scales.rtol, scales.atol)
         .map_err(|e| NoSteadyState(e.to_string()))?;
     let x = solve(&mut cs, t0)?;
     let len = cs.len();
@@ -368,7 +368,7 @@ fn to_run_frames(run: &Coupled, t0: f64, y: &mut [f64]) {
         let at = super::supply::at(&mp.supply, t0, &|p| p.value);
         let (sn, co) = at.theta.sin_cos();
         let dtheta: Vec<f64> = run
-            .sens
+            .vary
             .iter()
             .map(|d| {
                 super::supply::at(&mp.supply, t0, &|p| Dual::new(p.value, p.derivative(*d)))

@@ -15,7 +15,7 @@ pub(super) struct Transient<'a> {
     sys: System,
     c: Coupled,
     probes: Vec<probes::Probe>,
-    sens: Vec<DesignId>,
+    vary: Vec<DesignId>,
     /// The output times (the start alone without a grid: every step is recorded then).
     grid: Vec<f64>,
     next_grid: usize,
@@ -23,16 +23,16 @@ pub(super) struct Transient<'a> {
     run: Run,
 }
 
-/// The assembled system, the drive's problem with sensitivities to `sens`, and the probes of
+/// The assembled system, the drive's problem with sensitivities to `vary`, and the probes of
 /// `sim`'s outputs: what a transient run and an operating point both start from.
 pub(super) fn drive_problem(
     model: &Model,
     sim: &Simulate,
-    sens: Vec<DesignId>,
+    vary: Vec<DesignId>,
     (rtol, atol): (f64, f64),
 ) -> Result<(System, Coupled, Vec<probes::Probe>), SimError> {
     let sys = assemble::assemble(model, sim.dofs)?;
-    let c = Coupled::new(model, &sys, sens, rtol, atol)?;
+    let c = Coupled::new(model, &sys, vary, rtol, atol)?;
     let probes = probes::probes(
         model,
         &sys.dofs,
@@ -45,18 +45,18 @@ pub(super) fn drive_problem(
 }
 
 impl<'a> Transient<'a> {
-    /// The drive's problem with sensitivities to `sens`, and an empty run.
+    /// The drive's problem with sensitivities to `vary`, and an empty run.
     pub fn new(
         model: &'a Model,
         sim: &'a Simulate,
-        sens: Vec<DesignId>,
+        vary: Vec<DesignId>,
         (rtol, atol): (f64, f64),
     ) -> Result<Transient<'a>, SimError> {
-        let (sys, c, probes) = drive_problem(model, sim, sens.clone(), (rtol, atol))?;
-        if !sens.is_empty() {
+        let (sys, c, probes) = drive_problem(model, sim, vary.clone(), (rtol, atol))?;
+        if !vary.is_empty() {
             no_designed_event_times(model, &c)?;
         }
-        let p = sens.len();
+        let p = vary.len();
         let run = Run {
             analysis: sim.name.clone(),
             times: Vec::new(),
@@ -66,10 +66,10 @@ impl<'a> Transient<'a> {
                     label: pr.label.clone(),
                     unit: pr.unit.to_string(),
                     values: Vec::new(),
-                    sens: vec![Vec::new(); p],
+                    sensitivities: vec![Vec::new(); p],
                 })
                 .collect(),
-            designs: sens.clone(),
+            vary: vary.clone(),
             stats: Stats::default(),
             leading_errors: vec![0; 1 + p],
             peaks: vec![Vec::new(); probes.len()],
@@ -82,7 +82,7 @@ impl<'a> Transient<'a> {
             tracker: peaks::Tracker::new(probes.len()),
             c,
             probes,
-            sens,
+            vary,
             grid: grid(sim),
             next_grid: 0,
             run,
@@ -91,7 +91,7 @@ impl<'a> Transient<'a> {
 
     /// The stacked state `[y; s_1; ..]` at the start, recorded when the grid starts there.
     pub fn start(&mut self) -> Result<Vec<f64>, SimError> {
-        let (n, p) = (self.c.len(), self.sens.len());
+        let (n, p) = (self.c.len(), self.vary.len());
         let sim = self.sim;
         let y = match sim.initial {
             Start::Rest => vec![0.0; n * (1 + p)],
@@ -188,9 +188,9 @@ impl<'a> Transient<'a> {
         self.run.times.push(t);
         for (series, pr) in self.run.outputs.iter_mut().zip(&self.probes) {
             series.values.push(pr.value(motors, &y[..n]));
-            for (k, d) in self.sens.iter().enumerate() {
+            for (k, d) in self.vary.iter().enumerate() {
                 let s = &y[n * (1 + k)..n * (2 + k)];
-                series.sens[k].push(pr.derivative(motors, &y[..n], s, *d));
+                series.sensitivities[k].push(pr.derivative(motors, &y[..n], s, *d));
             }
         }
     }
@@ -228,7 +228,7 @@ impl<'a> Transient<'a> {
             integ.interpolate(t, &mut all);
             let value = pr.value(&c.motors, &all[..n]);
             let gradient = self
-                .sens
+                .vary
                 .iter()
                 .enumerate()
                 .map(|(k, d)| {

@@ -104,7 +104,7 @@ pub fn trajectory_differences(text: &str, sim: &Simulate, names: &[&str]) -> (f6
                 let d1 = (v(0) - v(1)) / (2.0 * h * b);
                 let d2 = (v(2) - v(3)) / (4.0 * h * b);
                 let fd = (4.0 * d1 - d2) / 3.0;
-                let exact = series.sens[k][j];
+                let exact = series.sensitivities[k][j];
                 // Relative to the output's own scale: b dP/db against max |P|.
                 let err = (exact - fd).abs() * b / scale;
                 assert!(

@@ -41,15 +41,15 @@ pub struct Fit {
 
 /// The matrices the simulation reads, in a fixed order: M, K, C, then dM, dK, dC of each
 /// sensitivity's design variable.
-fn slots<'a>(sys: &'a System, sens: &[DesignId]) -> Vec<&'a Entries> {
+fn slots<'a>(sys: &'a System, vary: &[DesignId]) -> Vec<&'a Entries> {
     let mut out = vec![&sys.m, &sys.k, &sys.c];
-    for d in sens {
+    for d in vary {
         out.extend([&sys.dm[d.0], &sys.dk[d.0], &sys.dc[d.0]]);
     }
     out
 }
 
-fn slots_mut<'a>(sys: &'a mut System, sens: &[DesignId]) -> Vec<&'a mut Entries> {
+fn slots_mut<'a>(sys: &'a mut System, vary: &[DesignId]) -> Vec<&'a mut Entries> {
     let System {
         m,
         k,
@@ -64,7 +64,7 @@ fn slots_mut<'a>(sys: &'a mut System, sens: &[DesignId]) -> Vec<&'a mut Entries>
     let mut derivatives: Vec<_> = (dm.iter_mut().zip(dk.iter_mut()).zip(dc.iter_mut()))
         .map(Some)
         .collect();
-    for d in sens {
+    for d in vary {
         if let Some(((dm, dk), dc)) = derivatives[d.0].take() {
             out.extend([dm, dk, dc]);
         }
@@ -99,19 +99,19 @@ fn agree(a: &Entries, b: &Entries, tol: f64) -> bool {
 impl Fit {
     /// The fit of the planetary part of `model` in `set`, or `None` when the assemblies do
     /// not keep one pattern or the form is not confirmed.
-    pub fn new(model: &Model, set: DofSet, sens: &[DesignId], sets: usize) -> Option<Fit> {
-        let scope = super::turning_scope(sens);
+    pub fn new(model: &Model, set: DofSet, vary: &[DesignId], sets: usize) -> Option<Fit> {
+        let scope = super::turning_scope(vary);
         let at = |angles: &[f64]| assemble::assemble_scoped(model, set, angles, scope).ok();
-        let mut distinct = sens.to_vec();
+        let mut distinct = vary.to_vec();
         distinct.sort_by_key(|d| d.0);
         distinct.dedup();
-        if distinct.len() != sens.len() {
+        if distinct.len() != vary.len() {
             return None;
         }
         let mut base = at(&vec![0.0; sets])?;
         let samples = (0..sets)
             .map(|s| {
-                set_samples(&base, sens, |phi| {
+                set_samples(&base, vary, |phi| {
                     let mut angles = vec![0.0; sets];
                     angles[s] = phi;
                     at(&angles)
@@ -119,7 +119,7 @@ impl Fit {
             })
             .collect::<Option<Vec<_>>>()?;
         // Each slot's largest entry at any sample: the scale of its round-off.
-        let size: Vec<f64> = (0..slots(&base, sens).len())
+        let size: Vec<f64> = (0..slots(&base, vary).len())
             .map(|k| {
                 let values = samples.iter().flat_map(|set| set[k].iter().flatten());
                 values.fold(0.0f64, |m, v| m.max(v.abs()))
@@ -136,7 +136,7 @@ impl Fit {
             })
             .collect();
         let (mut moving, mut moving_coefficients) = (Vec::new(), Vec::new());
-        for (k, slot) in slots(&base, sens).iter().enumerate() {
+        for (k, slot) in slots(&base, vary).iter().enumerate() {
             let turns = |e: &usize| coefficients.iter().any(|c| c[k][*e] != [0.0; 4]);
             let entries: Vec<usize> = (0..slot.0.len()).filter(turns).collect();
             let of_entry = |&e: &usize| coefficients.iter().map(move |c| c[k][e]);
@@ -166,7 +166,7 @@ impl Fit {
         // Confirmed at angles that are none of the samples, each set at its own.
         for trial in [[0.37, 1.9], [-2.3, 0.81]] {
             let angles: Vec<f64> = (0..sets).map(|s| trial[0] + trial[1] * s as f64).collect();
-            if !fit.matches(&at(&angles)?, &angles, sens, &size) {
+            if !fit.matches(&at(&angles)?, &angles, vary, &size) {
                 return None;
             }
         }
@@ -175,9 +175,9 @@ impl Fit {
 
     /// Whether the fit at `angles` agrees with the assembly `exact` there, values and rates,
     /// to 1e-11 of each slot's largest sampled entry `size`.
-    fn matches(&self, exact: &System, angles: &[f64], sens: &[DesignId], size: &[f64]) -> bool {
-        let fitted = self.at(angles, sens);
-        let (f, e) = (slots(&fitted, sens), slots(exact, sens));
+    fn matches(&self, exact: &System, angles: &[f64], vary: &[DesignId], size: &[f64]) -> bool {
+        let fitted = self.at(angles, vary);
+        let (f, e) = (slots(&fitted, vary), slots(exact, vary));
         let values = (f.iter().zip(&e).zip(size)).all(|((f, e), &size)| agree(f, e, 1e-11 * size));
         let rates = (0..angles.len()).all(|s| {
             [
@@ -192,7 +192,7 @@ impl Fit {
     }
 
     /// The matrices and their carrier rates at `angles` (one per set).
-    pub fn at(&self, angles: &[f64], sens: &[DesignId]) -> System {
+    pub fn at(&self, angles: &[f64], vary: &[DesignId]) -> System {
         let mut sys = self.base.clone();
         for turning in &self.turning {
             let rates = |k: usize, base: &Entries| {
@@ -206,22 +206,22 @@ impl Fit {
             sys.dk_dcarrier.push(rates(1, &self.base.k));
             sys.dc_dcarrier.push(rates(2, &self.base.c));
         }
-        self.update(angles, sens, &mut sys);
+        self.update(angles, vary, &mut sys);
         sys
     }
 
-    /// Overwrites the values and rates of `sys`, made by [`Fit::at`] for the same `sens`,
+    /// Overwrites the values and rates of `sys`, made by [`Fit::at`] for the same `vary`,
     /// with those at `angles`: no allocation, and the entries that do not turn keep the
     /// values `at` gave them.
-    pub fn update(&self, angles: &[f64], sens: &[DesignId], sys: &mut System) {
+    pub fn update(&self, angles: &[f64], vary: &[DesignId], sys: &mut System) {
         let turns: Vec<([f64; 4], [f64; 4])> = angles.iter().map(|&p| basis(p)).collect();
         // Against the values at angle zero: `cos - 1` for the cosines.
         let terms: Vec<[f64; 4]> = turns
             .iter()
             .map(|(b, _)| [b[0] - 1.0, b[1], b[2] - 1.0, b[3]])
             .collect();
-        let base = slots(&self.base, sens);
-        for (k, (slot, base)) in slots_mut(sys, sens).into_iter().zip(base).enumerate() {
+        let base = slots(&self.base, vary);
+        for (k, (slot, base)) in slots_mut(sys, vary).into_iter().zip(base).enumerate() {
             let coefficients = self.moving_coefficients[k].chunks_exact(terms.len());
             for (&e, cs) in self.moving[k].iter().zip(coefficients) {
                 let mut v = base.0[e].2;
@@ -253,10 +253,10 @@ impl Fit {
 /// when an assembly fails or changes the pattern.
 fn set_samples(
     base: &System,
-    sens: &[DesignId],
+    vary: &[DesignId],
     at: impl Fn(f64) -> Option<System>,
 ) -> Option<Vec<Vec<Vec<f64>>>> {
-    let mut values: Vec<Vec<Vec<f64>>> = slots(base, sens)
+    let mut values: Vec<Vec<Vec<f64>>> = slots(base, vary)
         .iter()
         .map(|e| e.0.iter().map(|x| vec![x.2]).collect())
         .collect();
@@ -264,8 +264,8 @@ fn set_samples(
         let sys = at(phi)?;
         for ((v, a), b) in values
             .iter_mut()
-            .zip(slots(base, sens))
-            .zip(slots(&sys, sens))
+            .zip(slots(base, vary))
+            .zip(slots(&sys, vary))
         {
             if !aligned(a, b) {
                 return None;
@@ -302,13 +302,13 @@ mod tests {
     }
 
     /// Every slot and rate of `sys`, summed.
-    fn summed_all(sys: &System, sens: &[DesignId]) -> Vec<BTreeMap<(usize, usize), f64>> {
+    fn summed_all(sys: &System, vary: &[DesignId]) -> Vec<BTreeMap<(usize, usize), f64>> {
         let rates = sys
             .dm_dcarrier
             .iter()
             .chain(&sys.dk_dcarrier)
             .chain(&sys.dc_dcarrier);
-        slots(sys, sens)
+        slots(sys, vary)
             .into_iter()
             .chain(rates)
             .map(summed)
@@ -362,18 +362,18 @@ drive d {{
             set("p2", "s2", "c2"),
         );
         let m = model(&text);
-        let sens: Vec<DesignId> = (0..3).map(DesignId).collect();
+        let vary: Vec<DesignId> = (0..3).map(DesignId).collect();
         for dofs in [DofSet::Planar, DofSet::Spatial] {
-            let fit = Fit::new(&m, dofs, &sens, 2).expect("the form holds");
-            let scope = super::super::turning_scope(&sens);
+            let fit = Fit::new(&m, dofs, &vary, 2).expect("the form holds");
+            let scope = super::super::turning_scope(&vary);
             // Rewritten in place from angle to angle, as the simulation does.
-            let mut reused = fit.at(&[0.0, 0.0], &sens);
+            let mut reused = fit.at(&[0.0, 0.0], &vary);
             for angles in [[0.9, -1.3], [2.2, 3.0], [-0.4, 0.05]] {
                 let exact = assemble::assemble_scoped(&m, dofs, &angles, scope).unwrap();
-                let fitted = fit.at(&angles, &sens);
-                fit.update(&angles, &sens, &mut reused);
-                assert_eq!(summed_all(&fitted, &sens), summed_all(&reused, &sens));
-                let (e, f) = (slots(&exact, &sens), slots(&fitted, &sens));
+                let fitted = fit.at(&angles, &vary);
+                fit.update(&angles, &vary, &mut reused);
+                assert_eq!(summed_all(&fitted, &vary), summed_all(&reused, &vary));
+                let (e, f) = (slots(&exact, &vary), slots(&fitted, &vary));
                 assert_eq!(e.len(), 12);
                 for (k, (e, f)) in e.iter().zip(&f).enumerate() {
                     let size = largest(e);
