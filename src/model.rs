@@ -28,6 +28,21 @@ pub struct MeshId(pub usize);
 /// Index into `Model::motors`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
 pub struct MotorId(pub usize);
+/// Index into `Model::rigids`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+pub struct RigidId(pub usize);
+/// Index into `Model::planetaries`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+pub struct PlanetaryId(pub usize);
+/// Index into `Model::analyses`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+pub struct AnalysisId(pub usize);
+
+impl RigidId {
+    /// The rigid element of a node declared `rigid` whose body is not read yet. A body that
+    /// fails to read leaves it, and the model with errors is never returned.
+    pub const UNREAD: RigidId = RigidId(usize::MAX);
+}
 
 /// A parameter value in SI units with its exact derivatives d value / d design variable,
 /// sorted by design variable; absent entries are zero.
@@ -239,11 +254,11 @@ pub enum NodeOrigin {
     /// `node n { ... }`: a massless joint.
     Declared,
     /// `rigid n { ... }`: the node of rigid element `rigids[i]`.
-    Rigid(usize),
+    Rigid(RigidId),
     /// The `index`-th interior node (1-based) of shaft `shafts[i]`.
-    ShaftInterior { shaft: usize, index: usize },
+    ShaftInterior { shaft: ShaftId, index: usize },
     /// Planet `index` (1-based) of planetary set `planetaries[i]`.
-    Planet { set: usize, index: usize },
+    Planet { set: PlanetaryId, index: usize },
 }
 
 /// A rigid finite element (5.1): `M = diag(m, m, m, Ix, Iy, Iz)` in its principal axes.
@@ -643,8 +658,8 @@ pub enum Normalize {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Sensitivity {
     pub name: String,
-    /// Index into `analyses` of the simulation it runs.
-    pub simulation: usize,
+    /// The simulation it runs.
+    pub simulation: AnalysisId,
     pub objective: Objective,
     pub vary: Vec<DesignId>,
     /// Relative parameter increase for the predicted change (0.1 = +10 %).
@@ -654,7 +669,8 @@ pub struct Sensitivity {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Optimize {
     pub name: String,
-    pub simulation: usize,
+    /// The simulation it runs.
+    pub simulation: AnalysisId,
     pub objective: Objective,
     pub vary: Vec<DesignId>,
     pub max_iterations: usize,

@@ -57,7 +57,7 @@ fn block(m: &Model) -> Optimize {
 
 /// Every constraint measured at the model `m`, from a run at tight tolerances.
 fn measured(m: &Model, o: &Optimize, vary: &[DesignId]) -> Vec<Vec<Measured>> {
-    let Analysis::Simulate(sim) = &m.analyses[o.simulation] else {
+    let Analysis::Simulate(sim) = &m.analyses[o.simulation.0] else {
         unreachable!()
     };
     let mut sim = sim.clone();
@@ -120,7 +120,7 @@ fn every_constraint_kinds_gradient_matches_central_differences_of_whole_runs() {
 fn the_steady_operating_point_is_where_the_run_settles() {
     let (m, _) = parsed();
     let o = block(&m);
-    let Analysis::Simulate(sim) = &m.analyses[o.simulation] else {
+    let Analysis::Simulate(sim) = &m.analyses[o.simulation.0] else {
         unreachable!()
     };
     let mut long = sim.clone();
@@ -170,7 +170,7 @@ fn study_with_efficiency() -> (Model, Parsed, Optimize) {
 }
 
 fn efficiency_at(m: &Model, o: &Optimize, vary: &[DesignId]) -> Measured {
-    let Analysis::Simulate(sim) = &m.analyses[o.simulation] else {
+    let Analysis::Simulate(sim) = &m.analyses[o.simulation.0] else {
         unreachable!()
     };
     let mut sim = sim.clone();

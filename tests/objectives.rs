@@ -188,7 +188,7 @@ fn separation_counts_distinct_peaks() {
     // The same run as the study's (its sensitivities take part in the step size control).
     let m = model(&two_inertia("0.6 s", "1e-6", &block("")));
     let b = first_study(&m);
-    let Analysis::Simulate(sim) = &m.analyses[b.simulation] else {
+    let Analysis::Simulate(sim) = &m.analyses[b.simulation.0] else {
         unreachable!()
     };
     let (sim, index) = objective::simulation_for(sim, &b.objective, &b.vary);

@@ -318,7 +318,7 @@ impl<'a> Elab<'a> {
         p: &mut Props<'a>,
         sims: &HashMap<String, usize>,
         count: usize,
-    ) -> Option<usize> {
+    ) -> Option<AnalysisId> {
         match p.find("simulation") {
             Some((_, value, module)) => {
                 let ast::ExprKind::Name(path) = &value.kind else {
@@ -331,10 +331,10 @@ impl<'a> Elab<'a> {
                     &[DeclKind::Simulate],
                     &format!("`simulation` of {}", p.owner),
                 )?;
-                sims.get(&s.name.name).copied()
+                sims.get(&s.name.name).copied().map(AnalysisId)
             }
             None => match count {
-                1 => sims.values().next().copied(),
+                1 => sims.values().next().copied().map(AnalysisId),
                 0 => {
                     let span = p.span;
                     self.err(e0405_no_simulation(&p.owner, span));

@@ -64,13 +64,13 @@ impl<'a> Elab<'a> {
     pub(super) fn verify_setting(
         &mut self,
         p: &mut Props<'a>,
-        sim: Option<usize>,
+        sim: Option<AnalysisId>,
     ) -> Option<Option<DofSet>> {
         let Some((_, value, _)) = p.find("verify") else {
             return Some(None);
         };
         let set = self.dofs_value(value)?;
-        if let Some(Analysis::Simulate(s)) = sim.and_then(|i| self.m.analyses.get(i)) {
+        if let Some(Analysis::Simulate(s)) = sim.and_then(|i| self.m.analyses.get(i.0)) {
             if rank(set) <= rank(s.dofs) {
                 self.err(e0432_verify_adds_nothing(set, s, value.span));
                 return None;
@@ -83,9 +83,9 @@ impl<'a> Elab<'a> {
     pub(super) fn constraints(
         &mut self,
         b: &'a ast::Block,
-        sim: Option<usize>,
+        sim: Option<AnalysisId>,
     ) -> Option<Vec<Constraint>> {
-        let dofs = match sim.and_then(|i| self.m.analyses.get(i)) {
+        let dofs = match sim.and_then(|i| self.m.analyses.get(i.0)) {
             Some(Analysis::Simulate(s)) => s.dofs,
             _ => self.m.dofs,
         };

@@ -200,7 +200,7 @@ impl<'a> Elab<'a> {
             return;
         }
         let origin = if b.kind.name == "rigid" {
-            NodeOrigin::Rigid(usize::MAX)
+            NodeOrigin::Rigid(RigidId::UNREAD)
         } else {
             NodeOrigin::Declared
         };
@@ -290,7 +290,7 @@ impl<'a> Elab<'a> {
         self.finish_with(p, dofs_note);
         let Some(inertia) = inertia else { return };
         let idx = self.m.rigids.len();
-        self.m.nodes[node.0].origin = NodeOrigin::Rigid(idx);
+        self.m.nodes[node.0].origin = NodeOrigin::Rigid(RigidId(idx));
         self.m.nodes[node.0].position = position;
         self.m.rigids.push(Rigid {
             name: Self::name_of(b),

@@ -26,7 +26,7 @@ impl<'a> Elab<'a> {
     pub(super) fn objective(
         &mut self,
         value: &'a ast::Expr,
-        sim: Option<usize>,
+        sim: Option<AnalysisId>,
     ) -> Option<Objective> {
         let ast::ExprKind::Call { func, args } = &value.kind else {
             return self.bad_objective(value);
@@ -37,7 +37,7 @@ impl<'a> Elab<'a> {
             _ => return self.bad_objective(value),
         };
         let f = func.name.as_str();
-        let (dofs, run) = match sim.and_then(|i| self.m.analyses.get(i)) {
+        let (dofs, run) = match sim.and_then(|i| self.m.analyses.get(i.0)) {
             Some(Analysis::Simulate(s)) => (s.dofs, Some((s.start, s.until))),
             _ => (self.m.dofs, None),
         };

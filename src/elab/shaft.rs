@@ -211,7 +211,7 @@ impl<'a> Elab<'a> {
         let mut nodes = vec![a];
         for k in 1..n {
             let origin = NodeOrigin::ShaftInterior {
-                shaft: idx,
+                shaft: ShaftId(idx),
                 index: k,
             };
             nodes.push(self.add_node(format!("{name}[{k}]"), origin, span));

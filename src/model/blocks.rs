@@ -2,7 +2,7 @@
 //! [`Model::analyses`], by name for the command line's `--analysis`, and by index for the
 //! studies and optimizations, each of which runs a simulate block.
 
-use super::{Analysis, Model, Modes, Optimize, Sensitivity, Simulate};
+use super::{Analysis, AnalysisId, Model, Modes, Optimize, Sensitivity, Simulate};
 
 /// One kind of analysis block, as [`Model::analyses`] holds it.
 pub trait AnalysisBlock: Sized + 'static {
@@ -81,8 +81,8 @@ pub fn find<'m, T: AnalysisBlock>(model: &'m Model, name: Option<&str>) -> Optio
 
 /// The simulate block at `index` of [`Model::analyses`], which a sensitivity or optimize
 /// block runs.
-pub fn simulation(model: &Model, index: usize) -> &Simulate {
-    match &model.analyses[index] {
+pub fn simulation(model: &Model, id: AnalysisId) -> &Simulate {
+    match &model.analyses[id.0] {
         Analysis::Simulate(s) => s,
         _ => unreachable!("the elaborator points every study and optimization at a simulate block"),
     }

@@ -274,7 +274,7 @@ impl<'a> Elab<'a> {
             let node = self.add_node(
                 format!("{}.planet[{}]", m.name, k + 1),
                 NodeOrigin::Planet {
-                    set: index,
+                    set: PlanetaryId(index),
                     index: k + 1,
                 },
                 m.span,
