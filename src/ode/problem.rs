@@ -8,12 +8,9 @@
 
 use super::rms;
 
-/// The Newton matrix is singular in unknown `index` (none: not finite, or no one unknown to
-/// blame).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Singular {
-    pub index: Option<usize>,
-}
+/// The Newton matrix failed to factor: linalg's one failure of a factorization, so that a
+/// problem passes its solver's error straight on.
+pub use crate::linalg::Singular;
 
 /// The right-hand side `f(t, y)`.
 pub trait Rhs {

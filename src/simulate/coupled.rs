@@ -318,7 +318,7 @@ impl NewtonSystem for Coupled {
         let mut newton = std::mem::take(&mut self.newton);
         let r = newton.factor(self, t, y, z, c);
         self.newton = newton;
-        r.map_err(|e| Singular { index: e.index })
+        r
     }
 
     fn solve(&mut self, r: &mut [f64]) {
