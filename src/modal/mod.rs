@@ -89,7 +89,8 @@ pub struct Mode {
     pub sensitivities: Vec<(DesignId, f64)>,
 }
 
-pub struct Modes {
+/// The modes of one DOF set: what `modes` computes.
+pub struct ModeSet {
     pub set: DofSet,
     pub dofs: Vec<(NodeId, Axis)>,
     pub modes: Vec<Mode>,
@@ -99,17 +100,17 @@ pub struct Modes {
 }
 
 /// The lowest `count` modes of `model` in `set`.
-pub fn modes(model: &Model, set: DofSet, count: usize) -> Result<Modes, ModalError> {
+pub fn modes(model: &Model, set: DofSet, count: usize) -> Result<ModeSet, ModalError> {
     let sys = assemble::assemble(model, set)?;
     solve(&sys, count)
 }
 
 /// The lowest `count` modes of an assembled system.
-pub fn solve(sys: &System, count: usize) -> Result<Modes, ModalError> {
+pub fn solve(sys: &System, count: usize) -> Result<ModeSet, ModalError> {
     solve_with(sys, count, Method::Auto)
 }
 
-pub fn solve_with(sys: &System, count: usize, method: Method) -> Result<Modes, ModalError> {
+pub fn solve_with(sys: &System, count: usize, method: Method) -> Result<ModeSet, ModalError> {
     let n = sys.len();
     let count = count.min(n);
     let use_dense = match method {
@@ -139,7 +140,7 @@ pub fn solve_with(sys: &System, count: usize, method: Method) -> Result<Modes, M
         }
     }
     let warnings = inaccurate(sys, &modes).into_iter().collect();
-    Ok(Modes {
+    Ok(ModeSet {
         set: sys.dofs.set,
         dofs: sys.dofs.dofs.clone(),
         modes,

@@ -231,7 +231,7 @@ fn modes_for(
     model: &Model,
     set: DofSet,
     constraints: &[Constraint],
-) -> Result<Option<modal::Modes>, MeasureError> {
+) -> Result<Option<modal::ModeSet>, MeasureError> {
     let mut count = 0;
     let mut above = 0.0f64;
     for c in constraints {

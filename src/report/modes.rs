@@ -2,7 +2,7 @@
 //! mode's energy and the relative sensitivities of the frequencies, and the same as JSON.
 
 use super::files::Plan;
-use crate::modal::Modes;
+use crate::modal::ModeSet;
 use crate::model::Model;
 use serde::Serialize;
 use std::io::{self, Write};
@@ -16,7 +16,7 @@ fn relative(model: &Model, lambda: f64, d: usize, dl: f64) -> f64 {
     model.designs[d].nominal / (2.0 * lambda) * dl
 }
 
-pub fn table(model: &Model, modes: &Modes, out: &mut dyn Write) -> io::Result<()> {
+pub fn table(model: &Model, modes: &ModeSet, out: &mut dyn Write) -> io::Result<()> {
     writeln!(
         out,
         "modes of drive `{}`: {} DOF set, {} coordinates",
@@ -135,7 +135,7 @@ struct JsonModes<'a> {
     warnings: Vec<JsonWarning>,
 }
 
-pub fn json(model: &Model, modes: &Modes, out: &mut dyn Write) -> io::Result<()> {
+pub fn json(model: &Model, modes: &ModeSet, out: &mut dyn Write) -> io::Result<()> {
     let j = JsonModes {
         drive: &model.name,
         dofs: modes.set.name(),
@@ -212,7 +212,7 @@ pub fn files(svg: Option<&Path>) -> Plan<ModesFile> {
 }
 
 /// The modes a plot shows: those asked for (1-based), else the first three elastic ones.
-pub fn plotted(asked: &[usize], modes: &Modes) -> Vec<usize> {
+pub fn plotted(asked: &[usize], modes: &ModeSet) -> Vec<usize> {
     if !asked.is_empty() {
         return asked.to_vec();
     }
@@ -226,7 +226,7 @@ pub fn plotted(asked: &[usize], modes: &Modes) -> Vec<usize> {
 pub fn write_file(
     file: ModesFile,
     model: &Model,
-    modes: &Modes,
+    modes: &ModeSet,
     plot: &[usize],
     out: &mut dyn Write,
 ) -> io::Result<()> {

@@ -2,7 +2,7 @@
 //! of each node (normalized to the mode's largest), nodes in model order. Plain SVG text,
 //! deterministic to the byte.
 
-use crate::modal::Modes;
+use crate::modal::ModeSet;
 use crate::model::{Axis, Model};
 use std::fmt::Write as _;
 use std::io::{self, Write};
@@ -14,7 +14,7 @@ const COLORS: [&str; 6] = [
 /// Plots modes `which` (1-based) of `modes`; a mode without torsion at any node is left out.
 pub fn mode_shapes(
     model: &Model,
-    modes: &Modes,
+    modes: &ModeSet,
     which: &[usize],
     out: &mut dyn Write,
 ) -> io::Result<()> {
