@@ -105,7 +105,7 @@ impl Dim {
 
     /// The SI unit of the dimension, written as a user would: `N*m/rad`, `kg*m^2`, `1/s`.
     pub fn unit_text(self) -> String {
-        if let Some(k) = KINDS.iter().find(|k| k.dim == self) {
+        if let Some(k) = DIM_NAMES.iter().find(|k| k.dim == self) {
             return k.unit.to_string();
         }
         let mut num = Vec::new();
@@ -138,7 +138,7 @@ impl Dim {
 
     /// "a torsional stiffness (N*m/rad)", or the plain unit for an unnamed dimension.
     pub fn describe(self) -> String {
-        match KINDS.iter().find(|k| k.dim == self) {
+        match DIM_NAMES.iter().find(|k| k.dim == self) {
             Some(k) if self.is_none() => k.name.to_string(),
             Some(k) => format!("{} ({})", k.name, k.unit),
             None => format!("a quantity in {}", self.unit_text()),
@@ -152,114 +152,114 @@ impl fmt::Display for Dim {
     }
 }
 
-struct Kind {
+struct DimName {
     dim: Dim,
     name: &'static str,
     unit: &'static str,
 }
 
-const KINDS: &[Kind] = &[
-    Kind {
+const DIM_NAMES: &[DimName] = &[
+    DimName {
         dim: Dim::NONE,
         name: "a plain number",
         unit: "1",
     },
-    Kind {
+    DimName {
         dim: Dim::MASS,
         name: "a mass",
         unit: "kg",
     },
-    Kind {
+    DimName {
         dim: Dim::LENGTH,
         name: "a length",
         unit: "m",
     },
-    Kind {
+    DimName {
         dim: Dim::TIME,
         name: "a time",
         unit: "s",
     },
-    Kind {
+    DimName {
         dim: Dim::CURRENT,
         name: "a current",
         unit: "A",
     },
-    Kind {
+    DimName {
         dim: Dim::ANGLE,
         name: "an angle",
         unit: "rad",
     },
-    Kind {
+    DimName {
         dim: Dim::FREQUENCY,
         name: "a frequency",
         unit: "Hz",
     },
-    Kind {
+    DimName {
         dim: Dim::ANGULAR_SPEED,
         name: "an angular speed",
         unit: "rad/s",
     },
-    Kind {
+    DimName {
         dim: Dim::FORCE,
         name: "a force",
         unit: "N",
     },
-    Kind {
+    DimName {
         dim: Dim::TORQUE,
         name: "a torque",
         unit: "N*m",
     },
-    Kind {
+    DimName {
         dim: Dim::STIFFNESS,
         name: "a stiffness",
         unit: "N/m",
     },
-    Kind {
+    DimName {
         dim: Dim::TORSIONAL_STIFFNESS,
         name: "a torsional stiffness",
         unit: "N*m/rad",
     },
-    Kind {
+    DimName {
         dim: Dim::DAMPING,
         name: "a damping coefficient",
         unit: "N*s/m",
     },
-    Kind {
+    DimName {
         dim: Dim::TORSIONAL_DAMPING,
         name: "a torsional damping coefficient",
         unit: "N*m*s/rad",
     },
-    Kind {
+    DimName {
         dim: Dim::INERTIA,
         name: "a moment of inertia",
         unit: "kg*m^2",
     },
-    Kind {
+    DimName {
         dim: Dim::VOLTAGE,
         name: "a voltage",
         unit: "V",
     },
-    Kind {
+    DimName {
         dim: Dim::RESISTANCE,
         name: "a resistance",
         unit: "ohm",
     },
-    Kind {
+    DimName {
         dim: Dim::INDUCTANCE,
         name: "an inductance",
         unit: "H",
     },
-    Kind {
+    DimName {
         dim: Dim::PRESSURE,
         name: "a modulus or pressure",
         unit: "Pa",
     },
-    Kind {
+    DimName {
         dim: Dim::DENSITY,
         name: "a density",
         unit: "kg/m^3",
     },
-    Kind {
+    DimName {
         dim: Dim::POWER,
         name: "a power",
         unit: "W",

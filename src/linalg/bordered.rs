@@ -51,19 +51,19 @@ enum Dest {
 }
 
 #[derive(Clone, Copy)]
-struct Run {
+struct Stretch {
     reduced: usize,
     local: usize,
     len: usize,
 }
 
-/// The runs of consecutive values in the increasing `unknowns`.
-fn runs(unknowns: &[usize]) -> Vec<Run> {
-    let mut out: Vec<Run> = Vec::new();
+/// The stretches of consecutive values in the increasing `unknowns`.
+fn stretches(unknowns: &[usize]) -> Vec<Stretch> {
+    let mut out: Vec<Stretch> = Vec::new();
     for (local, &reduced) in unknowns.iter().enumerate() {
         match out.last_mut() {
             Some(r) if r.reduced + r.len == reduced => r.len += 1,
-            _ => out.push(Run {
+            _ => out.push(Stretch {
                 reduced,
                 local,
                 len: 1,
@@ -74,15 +74,15 @@ fn runs(unknowns: &[usize]) -> Vec<Run> {
 }
 
 /// `local[run] = reduced[run]` for every run.
-fn gather(runs: &[Run], reduced: &[f64], local: &mut [f64]) {
-    for r in runs {
+fn gather(stretches: &[Stretch], reduced: &[f64], local: &mut [f64]) {
+    for r in stretches {
         local[r.local..r.local + r.len].copy_from_slice(&reduced[r.reduced..r.reduced + r.len]);
     }
 }
 
 /// `reduced[run] = local[run]` for every run.
-fn scatter(runs: &[Run], local: &[f64], reduced: &mut [f64]) {
-    for r in runs {
+fn scatter(stretches: &[Stretch], local: &[f64], reduced: &mut [f64]) {
+    for r in stretches {
         reduced[r.reduced..r.reduced + r.len].copy_from_slice(&local[r.local..r.local + r.len]);
     }
 }
@@ -123,10 +123,10 @@ impl Interior {
 pub struct Bordered {
     interior: Vec<usize>,
     border: Vec<usize>,
-    /// The interior and the border as runs of consecutive reduced unknowns (reduced start,
+    /// The interior and the border as stretches of consecutive reduced unknowns (reduced start,
     /// local start, length): a chain's interior is one run, copied instead of indexed.
-    interior_runs: Vec<Run>,
-    border_runs: Vec<Run>,
+    interior_stretches: Vec<Stretch>,
+    border_stretches: Vec<Stretch>,
     fixed_to: Vec<Dest>,
     /// The index into S of each state entry.
     state_to: Vec<usize>,
@@ -218,8 +218,8 @@ impl Bordered {
             })
             .collect();
         Some(Bordered {
-            interior_runs: runs(&interior),
-            border_runs: runs(&border),
+            interior_stretches: stretches(&interior),
+            border_stretches: stretches(&border),
             interior,
             border,
             fixed_to,
@@ -343,8 +343,8 @@ impl Bordered {
             .zip(bi_rhs.chunks_exact_mut(ni))
             .zip(bb_rhs.chunks_exact_mut(nb))
         {
-            gather(&self.interior_runs, r, yi);
-            gather(&self.border_runs, r, yb);
+            gather(&self.interior_stretches, r, yi);
+            gather(&self.border_stretches, r, yb);
         }
         self.a.solve_many(bi_rhs, count);
         for (yi, yb) in bi_rhs.chunks_exact(ni).zip(bb_rhs.chunks_exact_mut(nb)) {
@@ -364,8 +364,8 @@ impl Bordered {
                     *y -= x * xb;
                 }
             }
-            scatter(&self.interior_runs, yi, r);
-            scatter(&self.border_runs, yb, r);
+            scatter(&self.interior_stretches, yi, r);
+            scatter(&self.border_stretches, yb, r);
         }
     }
 }

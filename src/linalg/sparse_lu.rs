@@ -16,7 +16,7 @@ use faer::{Conj, MatMut, Par};
 /// Up to this many unknowns the dense LU is used.
 pub const DENSE_MAX: usize = 24;
 
-enum Kind {
+enum Factors {
     Dense(DenseLu),
     Faer(Box<FaerLu>),
 }
@@ -37,7 +37,7 @@ struct FaerLu {
 /// above. Counts its factorizations and solves for the integrator's statistics.
 pub struct SparseLu {
     pattern: Pattern,
-    kind: Kind,
+    factors: Factors,
     pub factorizations: usize,
     pub solves: usize,
 }
@@ -45,8 +45,8 @@ pub struct SparseLu {
 impl SparseLu {
     pub fn new(pattern: Pattern) -> SparseLu {
         let n = pattern.n();
-        let kind = if n <= DENSE_MAX {
-            Kind::Dense(DenseLu::new(n))
+        let factors = if n <= DENSE_MAX {
+            Factors::Dense(DenseLu::new(n))
         } else {
             let matrix = pattern
                 .matrix(vec![0.0; pattern.nnz()])
@@ -57,7 +57,7 @@ impl SparseLu {
                 symbolic.factorize_numeric_lu_scratch::<f64>(Par::Seq, Default::default()),
             );
             let solve_mem = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
-            Kind::Faer(Box::new(FaerLu {
+            Factors::Faer(Box::new(FaerLu {
                 matrix,
                 symbolic,
                 numeric: NumericLu::new(),
@@ -69,7 +69,7 @@ impl SparseLu {
         };
         SparseLu {
             pattern,
-            kind,
+            factors,
             factorizations: 0,
             solves: 0,
         }
@@ -83,14 +83,14 @@ impl SparseLu {
     pub fn factor(&mut self, values: &[f64]) -> Result<(), Singular> {
         self.factorizations += 1;
         let n = self.pattern.n();
-        match &mut self.kind {
-            Kind::Dense(d) => {
+        match &mut self.factors {
+            Factors::Dense(d) => {
                 let lu = d.matrix_mut();
                 lu.fill(0.0);
                 self.pattern.for_each(values, |i, j, v| lu[i * n + j] += v);
                 d.factor()
             }
-            Kind::Faer(lu) => {
+            Factors::Faer(lu) => {
                 let FaerLu {
                     matrix,
                     symbolic,
@@ -133,9 +133,9 @@ impl SparseLu {
     pub fn solve_many(&mut self, rhs: &mut [f64], count: usize) {
         self.solves += count;
         let n = self.pattern.n();
-        match &mut self.kind {
-            Kind::Dense(d) => d.solve_many(&mut rhs[..n * count]),
-            Kind::Faer(lu) => {
+        match &mut self.factors {
+            Factors::Dense(d) => d.solve_many(&mut rhs[..n * count]),
+            Factors::Faer(lu) => {
                 let FaerLu {
                     symbolic,
                     numeric,

@@ -13,7 +13,7 @@ use crate::assemble::{DofMap, MeshGeometry};
 use crate::model::*;
 use std::f64::consts::PI;
 
-enum Kind {
+enum Formula {
     /// `k (x_a - x_b)` over one axis of two nodes (b may be ground).
     Spring {
         k: Param,
@@ -43,7 +43,7 @@ enum Kind {
 pub struct Probe {
     pub label: String,
     pub unit: &'static str,
-    kind: Kind,
+    formula: Formula,
 }
 
 /// Why an output cannot be computed in this DOF set.
@@ -64,7 +64,7 @@ pub fn probes(
     };
     let mut out = Vec::new();
     for o in outputs {
-        let (kind, unit) = match &o.quantity {
+        let (formula, unit) = match &o.quantity {
             Quantity::SpringTorque(i) => {
                 let s = &model.springs[i.0];
                 if s.orientation.is_some() || s.offset_a.is_some() || s.offset_b.is_some() {
@@ -78,7 +78,7 @@ pub fn probes(
                     .unwrap_or(Param::constant(0.0));
                 let a = dof(s.a, Axis::Torsion);
                 let b = s.b.and_then(|b| dof(b, Axis::Torsion));
-                (Kind::Spring { k, a, b }, "N*m")
+                (Formula::Spring { k, a, b }, "N*m")
             }
             Quantity::ShaftTorque { shaft, element } => {
                 let s = &model.shafts[shaft.0];
@@ -87,9 +87,9 @@ pub fn probes(
                 let k = shaft_torsion(s);
                 let a = dof(na, Axis::Torsion);
                 let b = dof(nb, Axis::Torsion);
-                (Kind::Spring { k, a, b }, "N*m")
+                (Formula::Spring { k, a, b }, "N*m")
             }
-            Quantity::MotorTorque(i) => (Kind::Torque(i.0), "N*m"),
+            Quantity::MotorTorque(i) => (Formula::Torque(i.0), "N*m"),
             Quantity::MeshForce(i) => {
                 let me = &model.meshes[i.0];
                 let (ga, gb) = (&model.gears[me.a.0], &model.gears[me.b.0]);
@@ -101,7 +101,7 @@ pub fn probes(
                     .collect();
                 let geometry = MeshGeometry::new(model, me);
                 (
-                    Kind::Line {
+                    Formula::Line {
                         k: me.stiffness.clone(),
                         geometry,
                         map,
@@ -126,7 +126,7 @@ pub fn probes(
                     Some(ax) => {
                         let a = Some(need(dof(s.a, *ax), &o.label)?);
                         let b = s.b.and_then(|b| dof(b, *ax));
-                        (Kind::Spring { k: kk(*ax), a, b }, "N")
+                        (Formula::Spring { k: kk(*ax), a, b }, "N")
                     }
                     None => {
                         let axes = [Axis::LateralY, Axis::LateralZ];
@@ -139,7 +139,7 @@ pub fn probes(
                             s.b.and_then(|b| dof(b, axes[1])),
                         ];
                         (
-                            Kind::Radial {
+                            Formula::Radial {
                                 k: [kk(axes[0]), kk(axes[1])],
                                 a,
                                 b,
@@ -159,7 +159,7 @@ pub fn probes(
                     "m"
                 };
                 (
-                    Kind::Spring {
+                    Formula::Spring {
                         k: Param::constant(1.0),
                         a,
                         b,
@@ -169,11 +169,11 @@ pub fn probes(
             }
             Quantity::Speed(n) => {
                 let d = need(dofs.get(*n, Axis::Torsion), &o.label)?;
-                (Kind::State(iv + d), "rad/s")
+                (Formula::State(iv + d), "rad/s")
             }
             Quantity::Angle(n) => {
                 let d = need(dof(*n, Axis::Torsion), &o.label)?;
-                (Kind::State(d), "rad")
+                (Formula::State(d), "rad")
             }
             Quantity::Current { motor, circuit } => {
                 let c = match circuit {
@@ -185,7 +185,7 @@ pub fn probes(
                     return Err(Unsupported(format!("{}: a single-cage motor", o.label)));
                 }
                 (
-                    Kind::Current {
+                    Formula::Current {
                         motor: motor.0,
                         circuit: c,
                     },
@@ -196,7 +196,7 @@ pub fn probes(
         out.push(Probe {
             label: o.label.clone(),
             unit,
-            kind,
+            formula,
         });
     }
     Ok(out)
@@ -234,9 +234,9 @@ impl Probe {
         lm: &dyn Fn(&MotorPart) -> T,
     ) -> T {
         let at = |i: Option<usize>| i.map_or(T::default(), y);
-        match &self.kind {
-            Kind::Spring { k, a, b } => p(k) * (at(*a) - at(*b)),
-            Kind::Line { k, geometry, map } => {
+        match &self.formula {
+            Formula::Spring { k, a, b } => p(k) * (at(*a) - at(*b)),
+            Formula::Line { k, geometry, map } => {
                 let gp: Vec<T> = geometry.params().iter().map(|x| p(x)).collect();
                 let w = geometry.line(&gp);
                 let mut d = T::default();
@@ -245,13 +245,13 @@ impl Probe {
                 }
                 p(k) * d
             }
-            Kind::Radial { k, a, b } => {
+            Formula::Radial { k, a, b } => {
                 let fy = p(&k[0]) * (at(a[0]) - at(b[0]));
                 let fz = p(&k[1]) * (at(a[1]) - at(b[1]));
                 (fy * fy + fz * fz).sqrt()
             }
-            Kind::State(i) => y(*i),
-            Kind::Torque(m) => {
+            Formula::State(i) => y(*i),
+            Formula::Torque(m) => {
                 let mp = &motors[*m];
                 let (mut mx, mut my) = (T::default(), T::default());
                 for b in 0..mp.mx.n / 2 {
@@ -261,7 +261,7 @@ impl Probe {
                 let (isx, isy) = (y(mp.offset), y(mp.offset + 1));
                 T::cst(mp.mx.pole_pairs) * lm(mp) * (mx * isy - my * isx)
             }
-            Kind::Current { motor, circuit } => {
+            Formula::Current { motor, circuit } => {
                 let mp = &motors[*motor];
                 let (x, z) = (y(mp.offset + 2 * circuit), y(mp.offset + 2 * circuit + 1));
                 (x * x + z * z).sqrt() / T::cst(3f64.sqrt())
