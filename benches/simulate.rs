@@ -3,7 +3,8 @@
 //! parameters are the peers' first P of Lm, Rr, k_s, Ls, Rs, J0, k_z, beta, Rp, Lp. Run with
 //! `cargo bench --bench simulate`; compare with `python3 cvodes_peer.py` in the peers' folder.
 
-use drivec::model::{Analysis, DesignId, Model, Simulate};
+use drivec::model::blocks;
+use drivec::model::{DesignId, Model, Simulate};
 use drivec::simulate::{simulate, Sensitivities, Settings};
 
 fn main() {
@@ -21,13 +22,8 @@ fn model_and_block(text: String, name: &str) -> (Model, Simulate) {
     let m = drivec::elab::check(&mut db, id, &Default::default())
         .model
         .expect("the drive checks clean");
-    let sim = m
-        .analyses
-        .iter()
-        .find_map(|a| match a {
-            Analysis::Simulate(s) if s.name == name => Some(s.clone()),
-            _ => None,
-        })
+    let sim = blocks::find::<Simulate>(&m, Some(name))
+        .cloned()
         .expect("the simulate block");
     (m, sim)
 }

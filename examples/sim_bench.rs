@@ -6,7 +6,8 @@
 //! `TABLE` (with `REF`: prints each relative peak sensitivity), `RTOL` (another rtol: a
 //! change of 1e-12 relative shows how far the step count moves with rounding alone) and
 //! `ATOL`.
-use drivec::model::{Analysis, DesignId};
+use drivec::model::blocks;
+use drivec::model::{DesignId, Simulate};
 use drivec::simulate::{simulate, Sensitivities, Settings};
 
 const ORDER: [&str; 10] = [
@@ -24,13 +25,8 @@ fn main() {
     let m = drivec::elab::check(&mut db, id, &Default::default())
         .model
         .expect("checks");
-    let mut sim = m
-        .analyses
-        .iter()
-        .find_map(|a| match a {
-            Analysis::Simulate(s) => Some(s.clone()),
-            _ => None,
-        })
+    let mut sim = blocks::find::<Simulate>(&m, None)
+        .cloned()
         .expect("a simulate block");
     if let Ok(u) = std::env::var("UNTIL") {
         sim.until = u.parse().expect("UNTIL in seconds");

@@ -2,6 +2,7 @@
 //! whole runs, and the steady operating point against the end of a long run.
 
 use drivec::elab::{self, Options, Parsed};
+use drivec::model::blocks;
 use drivec::model::*;
 use drivec::optimize::constraints::{self, Measured};
 use drivec::simulate;
@@ -46,13 +47,7 @@ fn parsed() -> (Model, Parsed) {
 }
 
 fn block(m: &Model) -> Optimize {
-    m.analyses
-        .iter()
-        .find_map(|a| match a {
-            Analysis::Optimize(o) => Some(o.clone()),
-            _ => None,
-        })
-        .unwrap()
+    blocks::find::<Optimize>(m, None).cloned().unwrap()
 }
 
 /// Every constraint measured at the model `m`, from a run at tight tolerances.
@@ -158,14 +153,7 @@ fn study_with_efficiency() -> (Model, Parsed, Optimize) {
         panic!("{}", drivec::diag::render_plain(&db, &c.diagnostics));
     }
     let m = c.model.unwrap();
-    let o = m
-        .analyses
-        .iter()
-        .find_map(|a| match a {
-            Analysis::Optimize(o) if o.name == "eff" => Some(o.clone()),
-            _ => None,
-        })
-        .unwrap();
+    let o = blocks::find::<Optimize>(&m, Some("eff")).cloned().unwrap();
     (m, c.parsed.unwrap(), o)
 }
 

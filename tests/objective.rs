@@ -4,6 +4,7 @@
 mod common;
 
 use common::{model, with_design};
+use drivec::model::blocks;
 use drivec::model::*;
 use drivec::objective;
 
@@ -26,14 +27,7 @@ sensitivity peaks {{
 
 fn study(text: &str) -> objective::Study {
     let m = model(text);
-    let block = m
-        .analyses
-        .iter()
-        .find_map(|a| match a {
-            Analysis::Sensitivity(s) => Some(s.clone()),
-            _ => None,
-        })
-        .unwrap();
+    let block = blocks::find::<Sensitivity>(&m, None).cloned().unwrap();
     objective::sensitivity_study(&m, &block, &mut |_| {}).unwrap()
 }
 

@@ -6,6 +6,7 @@
 mod common;
 
 use common::{model, with_design};
+use drivec::model::blocks;
 use drivec::model::*;
 use drivec::objective::{self, Measure, NormalizedBy};
 use drivec::optimize::drive;
@@ -24,12 +25,8 @@ fn two_inertia(until: &str, rtol: &str, extra: &str) -> String {
 }
 
 fn first_study(m: &Model) -> Sensitivity {
-    m.analyses
-        .iter()
-        .find_map(|a| match a {
-            Analysis::Sensitivity(s) => Some(s.clone()),
-            _ => None,
-        })
+    blocks::find::<Sensitivity>(m, None)
+        .cloned()
         .expect("a sensitivity block")
 }
 
@@ -228,14 +225,7 @@ fn a_normalized_optimization_compares_relative_values() {
     );
     let (_, checked) = common::check_text(&text);
     let (m, parsed) = (checked.model.unwrap(), checked.parsed.unwrap());
-    let block = m
-        .analyses
-        .iter()
-        .find_map(|a| match a {
-            Analysis::Optimize(o) => Some(o.clone()),
-            _ => None,
-        })
-        .unwrap();
+    let block = blocks::find::<Optimize>(&m, None).cloned().unwrap();
     let started = std::time::Instant::now();
     let r = drive::optimize(&parsed, &m, &block, &mut |_| {}, &mut |_| {}).unwrap();
     eprintln!(

@@ -3,6 +3,7 @@
 //! re-simulated to check the constraints independently.
 
 use drivec::elab::{self, Options, Overlay};
+use drivec::model::blocks;
 use drivec::model::*;
 use drivec::optimize::drive::{self, OptimizationResult};
 use drivec::source::SourceDb;
@@ -21,14 +22,7 @@ fn study(text: &str) -> (Model, elab::Parsed) {
 }
 
 fn optimize(parsed: &elab::Parsed, model: &Model, name: &str) -> OptimizationResult {
-    let block = model
-        .analyses
-        .iter()
-        .find_map(|a| match a {
-            Analysis::Optimize(o) if o.name == name => Some(o),
-            _ => None,
-        })
-        .unwrap();
+    let block = blocks::find::<Optimize>(model, Some(name)).unwrap();
     drive::optimize(parsed, model, block, &mut |_| {}, &mut |_| {}).unwrap()
 }
 
@@ -101,12 +95,8 @@ fn requirements(m: &Model) -> Requirements {
 
 /// The study's design-study simulation.
 fn run_up(m: &Model) -> Simulate {
-    m.analyses
-        .iter()
-        .find_map(|a| match a {
-            Analysis::Simulate(s) if s.name == "run_up" => Some(s.clone()),
-            _ => None,
-        })
+    blocks::find::<Simulate>(m, Some("run_up"))
+        .cloned()
         .unwrap()
 }
 

@@ -6,6 +6,7 @@
 mod common;
 
 use drivec::elab::{self, Options, Parsed};
+use drivec::model::blocks;
 use drivec::model::*;
 use drivec::objective::{self, Measure, ObjectiveValue, Study};
 use drivec::report::sensitivity as report;
@@ -25,12 +26,8 @@ fn parsed(text: &str) -> (Model, Parsed) {
 
 /// The sensitivity block named `name`.
 fn block(m: &Model, name: &str) -> Sensitivity {
-    m.analyses
-        .iter()
-        .find_map(|a| match a {
-            Analysis::Sensitivity(s) if s.name == name => Some(s.clone()),
-            _ => None,
-        })
+    blocks::find::<Sensitivity>(m, Some(name))
+        .cloned()
         .unwrap_or_else(|| panic!("no sensitivity block `{name}`"))
 }
 

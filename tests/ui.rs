@@ -7,6 +7,7 @@
 //! as `drivec modes` prints them, with code and help line, is the snapshot.
 
 use drivec::elab::{self, Options, Overlay};
+use drivec::model::blocks;
 use drivec::source::SourceDb;
 use std::path::Path;
 
@@ -47,13 +48,7 @@ fn run_modes(path: &Path) -> (String, Vec<&'static str>, bool) {
     let model = checked
         .model
         .unwrap_or_else(|| panic!("{} must check clean", path.display()));
-    let block = model
-        .analyses
-        .iter()
-        .find_map(|a| match a {
-            drivec::model::Analysis::Modes(m) => Some(m),
-            _ => None,
-        })
+    let block = blocks::find::<drivec::model::Modes>(&model, None)
         .unwrap_or_else(|| panic!("{} needs a modes block", path.display()));
     match drivec::modal::modes(&model, block.dofs, block.count) {
         Err(e) => (

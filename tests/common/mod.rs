@@ -3,7 +3,8 @@
 
 use drivec::assemble::Entries;
 use drivec::elab::{self, Checked, Options};
-use drivec::model::{Analysis, DesignId, Model, Simulate};
+use drivec::model::blocks;
+use drivec::model::{DesignId, Model, Simulate};
 use drivec::simulate::{self, Sensitivities, Settings};
 use drivec::source::SourceDb;
 
@@ -35,13 +36,7 @@ pub fn dense(n: usize, e: &Entries) -> Vec<Vec<f64>> {
 
 /// The first simulate block of a model.
 pub fn first_simulation(m: &Model) -> &Simulate {
-    m.analyses
-        .iter()
-        .find_map(|a| match a {
-            Analysis::Simulate(s) => Some(s),
-            _ => None,
-        })
-        .expect("a simulate block")
+    blocks::find::<Simulate>(m, None).expect("a simulate block")
 }
 
 /// The source text with design variable `name`'s nominal value times `factor`.
