@@ -113,11 +113,11 @@ pub struct Bdf {
 }
 
 /// How far below the error test's tolerance the Newton iteration converges: scipy's
-/// `max(10 eps / rtol, min(0.03, sqrt(rtol)))`, but never below 1e-3. Below rtol 1e-6 scipy's
-/// rule asks for corrections the round-off of the elastic forces of absolute angles, over
-/// small inertias, does not allow: at rtol 1e-10 (N = 64) Newton failed at 716k of 855k
-/// steps, each failure halving the step. A thousandth of the tolerance leaves the Newton
-/// error far below the local error it serves (CVODES converges to about a tenth).
+/// `max(10 eps / rtol, min(0.03, sqrt(rtol)))`, but never below 1e-3. At tight tolerances
+/// scipy's rule can ask for corrections below the round-off of the right-hand side itself, and
+/// then every step fails its Newton iteration; a thousandth of the tolerance leaves the Newton
+/// error far below the local error it serves (CVODES converges to about a tenth). The
+/// measurements behind the floor are in docs/decisions/transient.md.
 fn newton_tol(rtol: f64) -> f64 {
     roundoff(rtol).max(0.03f64.min(rtol.sqrt())).max(1e-3)
 }
