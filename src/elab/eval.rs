@@ -8,7 +8,7 @@ mod unknown;
 #[cfg(test)]
 mod deep_tests;
 
-use super::outputs::{output_spec, OutputSpec};
+use super::outputs::{e0414_objective_out_of_place, output_spec, OutputSpec, OBJECTIVES};
 use super::quantity::Q;
 use super::symbols::DeclKind;
 use super::wording::form;
@@ -24,8 +24,6 @@ use order::Definition;
 const FUNCTIONS: &[&str] = &[
     "sqrt", "sin", "cos", "tan", "atan", "abs", "exp", "ln", "min", "max",
 ];
-/// What else a call in a value may name: the peaks of outputs, an objective.
-const NOT_VALUES: &[&str] = &["peaks"];
 
 impl<'a> Elab<'a> {
     /// Evaluates an expression in the scope of `module`. `None`: an error was reported.
@@ -350,8 +348,11 @@ impl<'a> Elab<'a> {
 fn not_a_function_call(func: &ast::Ident, args: &[ast::Arg], e: &ast::Expr) -> Option<Diagnostic> {
     let name = func.name.as_str();
     let output = output_spec(name);
-    if output.is_some() || NOT_VALUES.contains(&name) {
+    if let Some(output) = output {
         return Some(e0414_output_as_value(name, output, e.span));
+    }
+    if OBJECTIVES.contains(&name) {
+        return Some(e0414_objective_out_of_place(name, "a number", e.span));
     }
     if !FUNCTIONS.contains(&name) {
         return Some(e0201_unknown_function(func));
@@ -487,9 +488,9 @@ fn e0304_no_whole_power(whole: Span, dim: Dim, n: f64) -> Diagnostic {
     .help("only plain numbers take any power; a quantity takes powers that leave whole powers of its units")
 }
 
-fn e0414_output_as_value(name: &str, output: Option<&OutputSpec>, span: Span) -> Diagnostic {
+fn e0414_output_as_value(name: &str, output: &OutputSpec, span: Span) -> Diagnostic {
     let help = output
-        .and_then(|o| o.as_value_help)
+        .as_value_help
         .unwrap_or("outputs belong in `outputs = [...]` of a `simulate` block or in an objective");
     Diagnostic::error(
         "E0414",

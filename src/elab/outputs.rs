@@ -107,7 +107,7 @@ const ANGLE: OutputSpec = OutputSpec {
     of_node: Some(Quantity::Angle),
     second: SecondArg::Nothing,
     dim: Dim::ANGLE,
-    noun: "speed",
+    noun: "angle",
     doc: "speed(..) and angle(..) are of a node or a motor",
     as_value_help: None,
     read: |el, c| el.node_output(c),
@@ -124,6 +124,9 @@ const CURRENT: OutputSpec = OutputSpec {
     as_value_help: None,
     read: |el, c| el.current_output(c),
 };
+
+/// The objectives: calls of outputs that are neither values nor outputs themselves.
+pub(crate) const OBJECTIVES: &[&str] = &["peaks", "integral"];
 
 /// The output called `name`.
 pub(crate) fn output_spec(name: &str) -> Option<&'static OutputSpec> {
@@ -179,7 +182,15 @@ impl<'a> Elab<'a> {
             return None;
         };
         let Some(spec) = output_spec(&func.name) else {
-            self.err(e0201_unknown_output(func));
+            if OBJECTIVES.contains(&func.name.as_str()) {
+                self.err(e0414_objective_out_of_place(
+                    &func.name,
+                    "an output",
+                    e.span,
+                ));
+            } else {
+                self.err(e0201_unknown_output(func));
+            }
             return None;
         };
         let f = spec.name;
@@ -200,6 +211,10 @@ impl<'a> Elab<'a> {
         };
         if args.len() > 2 {
             self.err(e0414_too_many_arguments(e.span, f));
+            return None;
+        }
+        if let (SecondArg::Nothing, Some(extra)) = (spec.second, second) {
+            self.err(e0414_takes_one_argument(extra.span, f));
             return None;
         }
         if path.index.is_some() {
@@ -378,6 +393,16 @@ fn e0414_not_an_output(e: &ast::Expr) -> Diagnostic {
         .help(format!("outputs are {}", calls.join(", ")))
 }
 
+/// `peaks(..)` or `integral(..)` where a number or an output is expected.
+pub(crate) fn e0414_objective_out_of_place(name: &str, expected: &str, span: Span) -> Diagnostic {
+    Diagnostic::error(
+        "E0414",
+        format!("`{name}(...)` is an objective, not {expected}"),
+    )
+    .primary(span, "an objective of outputs over a run")
+    .help("an objective follows `minimize` in an `optimize` block or `objective =` in a `sensitivity` block")
+}
+
 fn e0201_unknown_output(func: &ast::Ident) -> Diagnostic {
     let f = &func.name;
     Diagnostic::error(
@@ -412,6 +437,14 @@ fn e0414_too_many_arguments(span: Span, f: &str) -> Diagnostic {
         .help(format!("write `{f}(NAME)` or `{f}(NAME, ...)`"))
 }
 
+fn e0414_takes_one_argument(span: Span, f: &str) -> Diagnostic {
+    Diagnostic::error("E0414", format!("`{f}` takes one argument"))
+        .primary(span, "not an argument of this output")
+        .help(format!(
+            "write `{f}(NAME)` with the name of a node or a motor"
+        ))
+}
+
 fn e0203_node_has_no(spec: &OutputSpec, path: &ast::Path) -> Diagnostic {
     let (f, target) = (spec.name, path.text());
     Diagnostic::error("E0203", format!("`{f}({target})`: `{target}` is a node"))
@@ -433,7 +466,7 @@ fn e0203_no_such_output(
             kind.article()
         ),
     )
-    .primary(path.span, format!("not an element with a {what}"))
+    .primary(path.span, format!("has no {what}"))
     .secondary(declared, "declared here")
     .help(spec.doc)
 }
