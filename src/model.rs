@@ -220,6 +220,9 @@ pub struct Node {
     /// The sense in which the node turns when the motor drives the train forward, where the
     /// gear train determines it (external meshes reverse it); `Open` where it does not.
     pub direction: Sense,
+    /// The node's speed per unit speed of the first motor whose rotor moves with it in every
+    /// motion of the drive (negative: turning against it); `None` where no motor fixes it.
+    pub spin: Option<f64>,
 }
 
 /// Which way a part turns when the motors drive the train forward.
@@ -620,6 +623,11 @@ pub struct Modes {
     pub count: usize,
     /// Mode numbers (1-based) to plot.
     pub plot: Vec<usize>,
+    /// Speeds of the first motor's rotor (rad/s, ascending) at which the spinning drive's
+    /// modes are wanted; empty: the modes at rest.
+    pub speeds: Vec<f64>,
+    /// Excitation orders per revolution of the first motor's rotor, for the critical speeds.
+    pub orders: Vec<f64>,
 }
 
 /// An objective: per output (pair) one or more values of `psi = P^2` in a time window.

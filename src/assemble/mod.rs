@@ -4,6 +4,7 @@
 
 mod dofs;
 pub mod elements;
+pub mod gyroscopic;
 pub mod loads;
 pub mod motor;
 pub mod planetary;

@@ -44,6 +44,9 @@ pub fn run(args: &Args, out: Style) -> Result<(), Stop> {
         .map(|c| c as usize)
         .or(block.map(|b| b.count))
         .unwrap_or(10);
+    if let Some(b) = block.filter(|b| !b.speeds.is_empty()) {
+        return campbell(args, out, model, b, (set, count));
+    }
     let result = drivec::modal::modes(model, set, count)
         .map_err(|e| failure::report(out, "modes", e.code(), &e.to_string(), &e.hint()))?;
     for w in &result.warnings {
@@ -56,5 +59,30 @@ pub fn run(args: &Args, out: Style) -> Result<(), Stop> {
     io::print(|w| match out.format {
         Format::Human => report::table(model, &result, w),
         Format::Json => report::json(model, &result, w),
+    })
+}
+
+/// A modes block with `speeds`: the spinning drive's Campbell diagram.
+fn campbell(
+    args: &Args,
+    out: Style,
+    model: &drivec::model::Model,
+    block: &Modes,
+    (set, count): (drivec::model::DofSet, usize),
+) -> Result<(), Stop> {
+    if args.svg.file.is_some() {
+        return Err(failure::report(
+            out,
+            "modes",
+            "E0456",
+            "a Campbell diagram has no SVG yet",
+            "leave out --svg; the table and --format json give the diagram's numbers",
+        ));
+    }
+    let c = drivec::modal::campbell::campbell(model, set, count, &block.speeds, &block.orders)
+        .map_err(|e| failure::report(out, "modes", e.code(), &e.to_string(), &e.hint()))?;
+    io::print(|w| match out.format {
+        Format::Human => drivec::report::campbell::table(model, &c, w),
+        Format::Json => drivec::report::campbell::json(model, &c, w),
     })
 }

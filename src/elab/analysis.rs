@@ -35,6 +35,12 @@ const MODES_KEYS: &[Key] = &[
     key("count", "the number of modes"),
     key("dofs", "`torsional`, `planar` or `spatial`"),
     key("plot", "a list of mode numbers to plot"),
+    key(
+        "speeds",
+        "a speed or a range of speeds of the motor's rotor",
+    ),
+    key("steps", "the number of speeds of the range"),
+    key("orders", "a list of excitation orders per revolution"),
 ];
 const SENSITIVITY_KEYS: &[Key] = &[
     key("simulation", "the `simulate` block to run"),
@@ -304,12 +310,16 @@ impl<'a> Elab<'a> {
                 self.err(e0414_plot_list(value.span));
             }
         }
+        let speeds = self.speeds(&mut p);
+        let orders = self.orders(&mut p);
         self.finish(p);
         Some(Modes {
             name: Self::name_of(b),
             dofs: dofs?,
             count: count? as usize,
             plot: plot?,
+            speeds: speeds?,
+            orders: orders?,
         })
     }
 

@@ -274,6 +274,9 @@ impl Elab<'_> {
         for x in 0..self.m.nodes.len() {
             let sense = rotors.iter().find_map(|&r| k.sense(x, r));
             self.m.nodes[x].direction = sense.unwrap_or(Sense::Open);
+            self.m.nodes[x].spin = rotors
+                .iter()
+                .find_map(|&r| k.ratio(x, r).filter(|v| v.is_finite() && *v != 0.0));
         }
     }
 

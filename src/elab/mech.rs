@@ -190,6 +190,7 @@ impl<'a> Elab<'a> {
             origin,
             position: None,
             direction: Sense::Open,
+            spin: None,
         });
         id
     }

@@ -22,6 +22,7 @@ mod planetary;
 mod props;
 mod quantity;
 mod shaft;
+mod speeds;
 mod spring;
 mod symbols;
 mod timing;

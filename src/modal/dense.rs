@@ -9,7 +9,7 @@ use faer::linalg::cholesky::llt::factor::LltError;
 use faer::linalg::evd::{self, SelfAdjointEvdParams};
 use faer::{Auto, Mat, MatRef, Side};
 
-fn dense(n: usize, e: &Entries) -> Mat<f64> {
+pub(super) fn dense(n: usize, e: &Entries) -> Mat<f64> {
     let mut m = Mat::<f64>::zeros(n, n);
     for &(i, j, v) in &e.0 {
         m[(i, j)] += v;

@@ -15,6 +15,7 @@
 //! how small an eigenvalue came out.
 
 mod accuracy;
+pub mod campbell;
 mod dense;
 mod energy;
 mod error;
@@ -23,6 +24,7 @@ mod lanczos;
 mod rigid;
 mod ritz;
 mod shares;
+pub mod whirl;
 
 pub use error::{ModalError, ModalWarning};
 

@@ -1,5 +1,6 @@
 //! Reports over `impl Write`: tables for people and JSON for programs. Computes no physics.
 
+pub mod campbell;
 pub mod chart;
 pub mod compare;
 pub mod constraints;

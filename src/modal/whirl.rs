@@ -1,0 +1,182 @@
+//! Modes at speed: the free motion `M q'' + Omega G q' + K q = 0` of the spinning drive, with
+//! `G` the gyroscopic matrix per unit reference speed (the first motor's). Undamped, so that
+//! the frequencies are those a Campbell diagram plots; with `M = L L^T` and `q = L^-T y` it
+//! is `y'' + Omega G~ y' + K~ y = 0`, whose first-order form `[[0, I], [-K~, -Omega G~]]` has
+//! the eigenvalues `+/- i omega`. A mode whirls forward when its orbit turns with the spin of
+//! the parts that carry it, backward when against; modes without lateral motion do not whirl.
+//!
+//! Dense (the first-order form is twice the size of the system and not symmetric), so up to
+//! [`super::DENSE_LIMIT`] coordinates.
+
+use super::dense::dense;
+use super::ModalError;
+use crate::assemble::{gyroscopic, Entries, System};
+use crate::model::{Axis, Model};
+use faer::linalg::cholesky::llt::factor::LltError;
+use faer::{Mat, Side};
+
+/// Which way a mode's orbit turns relative to the spin of the parts that move in it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Whirl {
+    Forward,
+    Backward,
+    /// Lateral orbits of both senses (neither carries three quarters of the orbits' sum).
+    Mixed,
+    /// Too little lateral motion to whirl (under 1 % of the mode's orbits at its largest), or
+    /// the drive stands still.
+    None,
+}
+
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct SpinningMode {
+    /// Natural frequency at the speed, in Hz.
+    pub frequency: f64,
+    pub whirl: Whirl,
+}
+
+/// A model's spin-dependent system: M, K and G over one DOF set.
+pub struct Spinning {
+    pub sys: System,
+    pub g: Entries,
+    /// The spin of each coordinate's node (per unit reference speed; 0 where nothing drives
+    /// it): the sense a forward orbit turns in.
+    spins: Vec<f64>,
+    /// Lateral coordinate pairs `(y, z)` and `(tilt_y, tilt_z)` of one node.
+    pairs: Vec<(usize, usize)>,
+}
+
+impl Spinning {
+    pub fn new(model: &Model, sys: System) -> Spinning {
+        let g = gyroscopic::assemble(model, &sys.dofs);
+        let spins = sys
+            .dofs
+            .dofs
+            .iter()
+            .map(|(node, _)| model.nodes[node.0].spin.unwrap_or(0.0))
+            .collect();
+        let mut pairs = Vec::new();
+        for node in 0..model.nodes.len() {
+            let at = sys.dofs.node(crate::model::NodeId(node));
+            for (a, b) in [(Axis::LateralY, Axis::LateralZ), (Axis::TiltY, Axis::TiltZ)] {
+                if let (Some(i), Some(j)) = (at[a.index()], at[b.index()]) {
+                    pairs.push((i, j));
+                }
+            }
+        }
+        Spinning {
+            sys,
+            g,
+            spins,
+            pairs,
+        }
+    }
+
+    /// The lowest `count` elastic modes at reference speed `omega` (rad/s), skipping the
+    /// `rigid` rigid-body modes.
+    pub fn modes_at(
+        &self,
+        omega: f64,
+        count: usize,
+        rigid: usize,
+    ) -> Result<Vec<SpinningMode>, ModalError> {
+        let n = self.sys.len();
+        if n > super::DENSE_LIMIT {
+            return Err(ModalError::TooLarge { dofs: n });
+        }
+        let m = dense(n, &self.sys.m);
+        let llt = m.llt(Side::Lower).map_err(|e| {
+            let LltError::NonPositivePivot { index } = e;
+            ModalError::MassSingular {
+                coordinate: self.sys.dofs.describe(index),
+            }
+        })?;
+        let l = llt.L();
+        let reduce = |a: &Mat<f64>| {
+            let mut x = a.clone();
+            l.solve_lower_triangular_in_place(x.as_mut());
+            let mut y = x.transpose().to_owned();
+            l.solve_lower_triangular_in_place(y.as_mut());
+            y.transpose().to_owned()
+        };
+        let k = reduce(&dense(n, &self.sys.k));
+        let g = reduce(&dense(n, &self.g));
+        let a = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+            (true, true) => 0.0,
+            (true, false) => f64::from(u8::from(j - n == i)),
+            (false, true) => -k[(i - n, j)],
+            (false, false) => -omega * g[(i - n, j - n)],
+        });
+        let not_finite = (0..2 * n).find(|&i| (0..2 * n).any(|j| !a[(i, j)].is_finite()));
+        if let Some(i) = not_finite {
+            return Err(ModalError::Overflow {
+                coordinate: self.sys.dofs.describe(i % n),
+            });
+        }
+        let evd = a.eigen().map_err(|_| ModalError::NoConvergence)?;
+        let (s, u) = (evd.S(), evd.U());
+        // The rigid-body modes are the 2 r eigenvalues nearest zero; of each elastic pair
+        // +/- i omega the one with positive imaginary part.
+        let mut order: Vec<usize> = (0..2 * n).collect();
+        order.sort_by(|&x, &y| s[x].norm().total_cmp(&s[y].norm()).then(x.cmp(&y)));
+        let mut elastic: Vec<usize> = order[(2 * rigid).min(2 * n)..]
+            .iter()
+            .copied()
+            .filter(|&c| s[c].im > 0.0)
+            .collect();
+        elastic.sort_by(|&x, &y| s[x].im.total_cmp(&s[y].im).then(x.cmp(&y)));
+        let mut out = Vec::new();
+        for &c in elastic.iter().take(count) {
+            // q = L^-T y for the real and imaginary parts of the mode's displacement part.
+            let mut q = Mat::<f64>::from_fn(n, 2, |r, part| {
+                let z = u[(r, c)];
+                if part == 0 {
+                    z.re
+                } else {
+                    z.im
+                }
+            });
+            l.transpose().solve_upper_triangular_in_place(q.as_mut());
+            out.push(SpinningMode {
+                frequency: s[c].im / (2.0 * std::f64::consts::PI),
+                whirl: self.whirl(&q, omega),
+            });
+        }
+        Ok(out)
+    }
+
+    /// The sense of the mode's orbits, each `Im(q_y conj q_z)` (positive: turning from y to z,
+    /// about +x) against the spin of its node.
+    fn whirl(&self, q: &Mat<f64>, omega: f64) -> Whirl {
+        let (mut with, mut against, mut largest) = (0.0f64, 0.0f64, 0.0f64);
+        for c in 0..q.nrows() {
+            largest = largest.max(q[(c, 0)].hypot(q[(c, 1)]));
+        }
+        let mut orbits = 0.0;
+        for &(i, j) in &self.pairs {
+            // Im((a + i b)(c - i d)) = b c - a d
+            let turn = q[(i, 1)] * q[(j, 0)] - q[(i, 0)] * q[(j, 1)];
+            let size = q[(i, 0)].hypot(q[(i, 1)]) * q[(j, 0)].hypot(q[(j, 1)]);
+            orbits += size;
+            let sense = turn * (self.spins[i] * omega).signum();
+            if self.spins[i] * omega == 0.0 {
+                continue;
+            }
+            if sense > 0.0 {
+                with += sense;
+            } else {
+                against -= sense;
+            }
+        }
+        if orbits <= 1e-4 * largest * largest || with + against == 0.0 {
+            return Whirl::None;
+        }
+        if with >= 0.75 * (with + against) {
+            Whirl::Forward
+        } else if against >= 0.75 * (with + against) {
+            Whirl::Backward
+        } else {
+            Whirl::Mixed
+        }
+    }
+}
