@@ -622,13 +622,6 @@ the mode and the coordinate where its shape peaks. Check the inertias and stiffn
 against their units.",
     ),
     c(
-        "E0456",
-        "no plot of this result",
-        "`drivec modes --svg` plots mode shapes; a modes block with `speeds` gives a Campbell
-diagram, which has no SVG yet. Its table and `--format json` hold the frequencies at every
-speed, the excitations and the critical speeds.",
-    ),
-    c(
         "W0430",
         "modes that rounding reaches",
         "The frequencies of some modes may be off by more than a millionth of their value, as the

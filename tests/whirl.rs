@@ -155,3 +155,58 @@ fn at_rest_and_in_torsion_the_spinning_modes_are_the_modes_at_rest() {
     }
     assert!(compared >= 40, "compared {compared}");
 }
+
+/// The Campbell SVG's structure: round-number ticks on both axes, every text anchored inside
+/// the canvas, and one circle per critical speed.
+#[test]
+fn the_campbell_svg_has_ticks_and_keeps_its_labels_inside() {
+    let text = "import motors.sc15_400v
+drive long_rotor {
+    dofs = spatial
+    rigid rotor { inertia = 0.3 kg*m^2, inertia_y = 0.5 kg*m^2, inertia_z = 0.5 kg*m^2, mass = 120 kg }
+    spring b1: rotor -- ground { radial = 4e7 N/m, axial = 9e7 N/m, tilt = 2e5 N*m/rad }
+    motor m1: sc15_400v { rotor = rotor }
+}
+";
+    let model = common::model(text);
+    let speeds: Vec<f64> = (0..13).map(|i| 100.0 * f64::from(i)).collect();
+    let c = drivec::modal::campbell::campbell(&model, DofSet::Spatial, 5, &speeds, &[1.0, 2.0])
+        .unwrap();
+    let mut svg = Vec::new();
+    drivec::report::campbell_svg::write(&model, &c, &mut svg).unwrap();
+    let svg = String::from_utf8(svg).unwrap();
+    let number = |s: &str, key: &str| -> Option<f64> {
+        let at = s.find(&format!(" {key}=\""))? + key.len() + 3;
+        s[at..].split('"').next()?.parse().ok()
+    };
+    let (w, h) = (
+        number(&svg, "width").unwrap(),
+        number(&svg, "height").unwrap(),
+    );
+    let mut texts = 0;
+    let mut labels = Vec::new();
+    for piece in svg.split("<text").skip(1) {
+        let (x, y) = (number(piece, "x").unwrap(), number(piece, "y").unwrap());
+        let content = piece.split('>').nth(1).unwrap().split('<').next().unwrap();
+        assert!(
+            (0.0..=w).contains(&x) && (0.0..=h).contains(&y),
+            "{content} at ({x}, {y})"
+        );
+        assert!(!content.contains("e-"), "round-off label {content}");
+        labels.push(content.to_string());
+        texts += 1;
+    }
+    // 0 .. 12000 rpm in steps of 2000 and 0 .. 190 Hz in steps of 20 or 50.
+    for tick in ["0", "2000", "4000", "10000", "50", "100"] {
+        assert!(
+            labels.iter().any(|l| l == tick),
+            "no tick {tick}: {labels:?}"
+        );
+    }
+    assert_eq!(svg.matches("<circle").count(), c.critical.len());
+    assert!(
+        c.critical.len() >= 6 && texts > 20,
+        "{} critical, {texts} texts",
+        c.critical.len()
+    );
+}

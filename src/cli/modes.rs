@@ -45,7 +45,7 @@ pub fn run(args: &Args, out: Style) -> Result<(), Stop> {
         .or(block.map(|b| b.count))
         .unwrap_or(10);
     if let Some(b) = block.filter(|b| !b.speeds.is_empty()) {
-        return campbell(args, out, model, b, (set, count));
+        return campbell(args, out, model, b, (set, count), &checked.inputs());
     }
     let result = drivec::modal::modes(model, set, count)
         .map_err(|e| failure::report(out, "modes", e.code(), &e.to_string(), &e.hint()))?;
@@ -69,18 +69,14 @@ fn campbell(
     model: &drivec::model::Model,
     block: &Modes,
     (set, count): (drivec::model::DofSet, usize),
+    inputs: &[&io::Input],
 ) -> Result<(), Stop> {
-    if args.svg.file.is_some() {
-        return Err(failure::report(
-            out,
-            "modes",
-            "E0456",
-            "a Campbell diagram has no SVG yet",
-            "leave out --svg; the table and --format json give the diagram's numbers",
-        ));
-    }
     let c = drivec::modal::campbell::campbell(model, set, count, &block.speeds, &block.orders)
         .map_err(|e| failure::report(out, "modes", e.code(), &e.to_string(), &e.hint()))?;
+    let svg: Vec<(PathBuf, ())> = args.svg.file.iter().map(|p| (p.clone(), ())).collect();
+    io::write_planned(inputs, svg, |(), w| {
+        drivec::report::campbell_svg::write(model, &c, w)
+    })?;
     io::print(|w| match out.format {
         Format::Human => drivec::report::campbell::table(model, &c, w),
         Format::Json => drivec::report::campbell::json(model, &c, w),

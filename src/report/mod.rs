@@ -1,6 +1,7 @@
 //! Reports over `impl Write`: tables for people and JSON for programs. Computes no physics.
 
 pub mod campbell;
+pub mod campbell_svg;
 pub mod chart;
 pub mod compare;
 pub mod constraints;
