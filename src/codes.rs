@@ -452,6 +452,14 @@ nothing: name a fuller set, or leave `verify` out.",
 constant speed. A drive without a motor has none: bound the run's `final(OUTPUT)` instead.",
     ),
     c(
+        "E0434",
+        "no physical Poisson's ratio",
+        "A Timoshenko shaft (`beam = timoshenko`, or a squat shaft by default) takes its shear
+coefficient from Poisson's ratio `nu = E / (2 G) - 1` of its material (Cowper 1966). An
+isotropic material has `nu` of at most 0.5 (steel 0.3, cast iron 0.26); a larger one comes from
+a slip in `E` or `G`, such as `G = 8.1 GPa` for 81 GPa. Check both values and their units.",
+    ),
+    c(
         "E0427",
         "objective of mixed units",
         "A `peaks(...)` or `integral(...)` objective names outputs of different units, such as a

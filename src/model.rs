@@ -291,6 +291,33 @@ pub struct Shaft {
     pub outer_diameter: Param,
     pub inner_diameter: Param,
     pub material: Material,
+    /// The beam theory of its bending (axial and torsion are the same in both).
+    pub beam: BeamTheory,
+}
+
+/// How a shaft element bends.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum BeamTheory {
+    /// Plane sections stay normal to the axis: no shear deformation, no rotary inertia.
+    EulerBernoulli,
+    /// Shear deformation (Cowper's shear coefficient) and the section's rotary inertia.
+    Timoshenko,
+}
+
+impl BeamTheory {
+    /// A shaft without a `beam` key is Timoshenko below this slenderness `L / r_g` (length over
+    /// the section's radius of gyration `sqrt(I / A)`): there Euler-Bernoulli's first free-free
+    /// bending frequency of a steel shaft errs by more than 1 % for some circular section, solid
+    /// to thin-walled (the crossings lie at 65 to 74; `tests/timoshenko.rs` measures them).
+    pub const SQUAT: f64 = 75.0;
+
+    /// The word of the `beam` key.
+    pub fn word(self) -> &'static str {
+        match self {
+            BeamTheory::EulerBernoulli => "euler_bernoulli",
+            BeamTheory::Timoshenko => "timoshenko",
+        }
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]

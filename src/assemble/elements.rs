@@ -3,7 +3,9 @@
 //! coordinates `[ux, uy, uz, rx, ry, rz]` per node (x the shaft axis). The algebra is
 //! nalgebra's fixed-size types: no heap, and the sizes are checked by the compiler.
 
+use super::timoshenko;
 use crate::ad::Scalar;
+use crate::model::BeamTheory;
 use nalgebra::{Matrix2, Matrix3, Matrix4, Matrix6, SMatrix, SVector, Vector3, Vector6};
 
 /// An element matrix over two nodes.
@@ -99,11 +101,19 @@ pub fn section<T: Scalar>(outer: T, inner: T) -> (T, T, T) {
     (a, i, i + i)
 }
 
-/// Euler-Bernoulli beam element of length `l` along x (axial, torsion, bending in x-y and
-/// x-z): consistent stiffness and mass, 12 x 12. Rotary inertia of the cross-section is left
-/// out of the bending mass (slender shafts); torsion and axial motion are exact linear
-/// elements, so the torsional DOF set gets `GJ/l [[1, -1], [-1, 1]]` and `rho J l / 6 [[2, 1], [1, 2]]`.
-pub fn beam<T: Scalar>(e: T, g: T, rho: T, outer: T, inner: T, l: T) -> (Mat12<T>, Mat12<T>) {
+/// Beam element of length `l` along x (axial, torsion, bending in x-y and x-z): consistent
+/// stiffness and mass, 12 x 12. Torsion and axial motion are exact linear elements whatever
+/// the `theory`, so the torsional DOF set gets `GJ/l [[1, -1], [-1, 1]]` and
+/// `rho J l / 6 [[2, 1], [1, 2]]`. Euler-Bernoulli bending is the Hermite cubic without the
+/// section's rotary inertia (slender shafts); Timoshenko's adds shear deformation and rotary
+/// inertia (`timoshenko.rs`).
+pub fn beam<T: Scalar>(
+    theory: BeamTheory,
+    (e, g, rho): (T, T, T),
+    outer: T,
+    inner: T,
+    l: T,
+) -> (Mat12<T>, Mat12<T>) {
     let (a, i, j) = section(outer, inner);
     let mut k = Mat12::zeros();
     let mut m = Mat12::zeros();
@@ -116,12 +126,34 @@ pub fn beam<T: Scalar>(e: T, g: T, rho: T, outer: T, inner: T, l: T) -> (Mat12<T
     add_on(&mut k, g * j / l, &bar_k, [3, 9]);
     add_on(&mut m, rho * j * l / T::cst(6.0), &bar_m, [3, 9]);
     // Bending: (v, rz) in x-y with +slope, (w, ry) in x-z with -slope.
+    let bent = match theory {
+        BeamTheory::EulerBernoulli => None,
+        BeamTheory::Timoshenko => Some(timoshenko::Section {
+            e,
+            g,
+            rho,
+            area: a,
+            i,
+            kappa: timoshenko::shear_coefficient(e / (two * g) - T::one(), inner / outer),
+        }),
+    };
     let c = e * i / l.powi(3);
     let mm = rho * a * l / T::cst(420.0);
     for (tr, rot, s) in [(1, 5, 1.0), (2, 4, -1.0)] {
-        let (kb, mb) = bending(T::cst(s), l);
-        add_on(&mut k, c, &kb, [tr, rot, 6 + tr, 6 + rot]);
-        add_on(&mut m, mm, &mb, [tr, rot, 6 + tr, 6 + rot]);
+        let at = [tr, rot, 6 + tr, 6 + rot];
+        match &bent {
+            None => {
+                let (kb, mb) = bending(T::cst(s), l);
+                add_on(&mut k, c, &kb, at);
+                add_on(&mut m, mm, &mb, at);
+            }
+            Some(section) => {
+                let b = timoshenko::bending(section, l, T::cst(s));
+                add_on(&mut k, T::one(), &b.stiffness, at);
+                add_on(&mut m, T::one(), &b.translational, at);
+                add_on(&mut m, T::one(), &b.rotary, at);
+            }
+        }
     }
     (k, m)
 }
@@ -368,7 +400,13 @@ mod tests {
 
     #[test]
     fn beam_is_symmetric_and_has_rigid_body_modes() {
-        let (k, m) = beam(210e9, 81e9, 7850.0, 0.1, 0.02, 0.5);
+        let (k, m) = beam(
+            BeamTheory::EulerBernoulli,
+            (210e9, 81e9, 7850.0),
+            0.1,
+            0.02,
+            0.5,
+        );
         for i in 0..12 {
             for j in 0..12 {
                 assert!((k[(i, j)] - k[(j, i)]).abs() <= 1e-6 * k[(i, i)].abs().max(1.0));
@@ -392,5 +430,63 @@ mod tests {
         let (a, _, _) = section(0.1, 0.02);
         let mt = (trans.transpose() * m * trans)[0];
         assert!((mt - 7850.0 * a * l).abs() < 1e-9 * mt);
+    }
+
+    /// With shear made negligible (`G` 1e18 times steel's, `phi` below 1e-15) the
+    /// Timoshenko element's stiffness and translational mass are the Hermite element's to
+    /// rounding, and what is left of the mass is the rotary inertia alone.
+    #[test]
+    fn timoshenko_without_shear_is_the_hermite_element() {
+        let mut compared = 0;
+        for (outer, inner, l) in [(0.1, 0.0, 0.5), (0.3, 0.2, 0.05), (0.06, 0.01, 1.5)] {
+            let (a, i, _) = section(outer, inner);
+            let shear_free = timoshenko::Section {
+                e: 210e9,
+                g: 81e27,
+                rho: 7850.0,
+                area: a,
+                i,
+                kappa: timoshenko::shear_coefficient(0.3, inner / outer),
+            };
+            for s in [1.0, -1.0] {
+                let t = timoshenko::bending(&shear_free, l, s);
+                let (kb, mb) = bending(s, l);
+                let (kb, mb) = (kb * (210e9 * i / l.powi(3)), mb * (7850.0 * a * l / 420.0));
+                let close = |x: f64, y: f64, scale: f64| (x - y).abs() <= 1e-11 * scale;
+                let (ks, ms) = (kb.abs().max(), mb.abs().max());
+                for (p, q) in (0..4).flat_map(|p| (0..4).map(move |q| (p, q))) {
+                    assert!(close(t.stiffness[(p, q)], kb[(p, q)], ks), "K[{p},{q}]");
+                    assert!(close(t.translational[(p, q)], mb[(p, q)], ms), "M[{p},{q}]");
+                    compared += 2;
+                }
+                // The rotary part is rho I / (30 l) [[36, 3l, ..]]: no shear left in it.
+                let r = 7850.0 * i / (30.0 * l);
+                assert!((t.rotary[(0, 0)] - 36.0 * r).abs() <= 1e-11 * 36.0 * r);
+                assert!((t.rotary[(0, 1)] - s * 3.0 * l * r).abs() <= 1e-11 * 36.0 * r);
+            }
+        }
+        assert_eq!(compared, 3 * 2 * 32);
+    }
+
+    /// The axial and torsion entries, and every entry that couples them to bending, are the
+    /// same bits in both theories: the torsional DOF set cannot tell them apart.
+    #[test]
+    fn axial_and_torsion_entries_do_not_depend_on_the_theory() {
+        let mut compared = 0;
+        for (outer, inner, l) in [(0.1, 0.0, 0.5), (0.42, 0.2, 0.3), (0.06, 0.01, 1.5)] {
+            let material = (210e9, 81e9, 7850.0);
+            let (ke, me) = beam(BeamTheory::EulerBernoulli, material, outer, inner, l);
+            let (kt, mt) = beam(BeamTheory::Timoshenko, material, outer, inner, l);
+            for p in [0, 3, 6, 9] {
+                for q in 0..12 {
+                    for (x, y) in [(ke[(p, q)], kt[(p, q)]), (me[(p, q)], mt[(p, q)])] {
+                        assert_eq!(x.to_bits(), y.to_bits(), "[{p},{q}]");
+                        compared += 1;
+                    }
+                }
+            }
+            assert_ne!(ke, kt, "the bending differs");
+        }
+        assert_eq!(compared, 3 * 4 * 12 * 2);
     }
 }

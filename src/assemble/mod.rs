@@ -7,6 +7,7 @@ pub mod elements;
 pub mod loads;
 pub mod motor;
 pub mod planetary;
+pub mod timoshenko;
 
 pub use dofs::DofMap;
 
@@ -429,8 +430,9 @@ impl Asm<'_> {
                 };
                 for target in [Target::K, Target::M] {
                     self.add(target, &name, &params, &map, &|p| {
+                        let material = (p[0], p[1], p[2]);
                         let (kk, mm) =
-                            elements::beam(p[0], p[1], p[2], p[3], p[4], p[5] / Dual::cst(n));
+                            elements::beam(s.beam, material, p[3], p[4], p[5] / Dual::cst(n));
                         if target == Target::K {
                             kk
                         } else {

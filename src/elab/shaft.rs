@@ -28,6 +28,7 @@ const SHAFT_KEYS: &[Key] = &[
     key("G", "the shear modulus in Pa"),
     key("rho", "the density in kg/m^3"),
     key("elements", "the number of beam elements"),
+    key("beam", "`timoshenko` or `euler_bernoulli`"),
 ];
 
 const MATERIAL_KEYS: &[Key] = &[
@@ -141,6 +142,7 @@ impl<'a> Elab<'a> {
         let diameter = self.num(&mut p, "diameter", Dim::LENGTH, Check::Positive);
         let bore = self.num(&mut p, "bore", Dim::LENGTH, Check::NonNegative);
         let elements = self.int(&mut p, "elements", 1);
+        let beam = self.choice(&mut p, "beam", &["timoshenko", "euler_bernoulli"]);
         let material = self.material(&mut p);
         let length = match (length, na, nb) {
             (Got::Absent, Some(a), Some(bn)) => match self.distance(a, bn) {
@@ -174,12 +176,28 @@ impl<'a> Elab<'a> {
                 return;
             }
         }
+        let beam = match beam {
+            Got::Ok("timoshenko") => Some(BeamTheory::Timoshenko),
+            Got::Ok(_) => Some(BeamTheory::EulerBernoulli),
+            Got::Absent => match (&length, &diameter, &bore) {
+                (Some(l), Some(d), Some(bo)) => Some(default_theory(l, d, bo)),
+                _ => None,
+            },
+            Got::Bad => None,
+        };
+        if let (Some(BeamTheory::Timoshenko), Some(m)) = (beam, &material) {
+            if !self.poisson_in_range(&mut p, m) {
+                self.finish(p);
+                return;
+            }
+        }
         self.finish(p);
         let (Some(a), Some(bn), Some(length), Some(diameter), Some(bore), Some(n), Some(material)) =
             (na, nb, length, diameter, bore, elements, material)
         else {
             return;
         };
+        let Some(beam) = beam else { return };
         let idx = self.m.shafts.len();
         let name = Self::name_of(b);
         let nodes = self.shaft_nodes(b, idx, (a, bn), n as usize);
@@ -194,7 +212,28 @@ impl<'a> Elab<'a> {
             outer_diameter: diameter,
             inner_diameter: bore,
             material,
+            beam,
         });
+    }
+
+    /// Cowper's shear coefficient takes Poisson's ratio `nu = E / (2 G) - 1` of an isotropic
+    /// material, at most 1/2; a larger one is a slip in `E` or `G` (a factor 10 in `G` makes
+    /// `nu` about 12). `E` and `G` are positive, so `nu > -1` holds already.
+    fn poisson_in_range(&mut self, p: &mut Props<'a>, m: &Material) -> bool {
+        let nu = m.e.value / (2.0 * m.g.value) - 1.0;
+        if nu <= MAX_POISSON {
+            return true;
+        }
+        let span = ["G", "E", "material"]
+            .iter()
+            .find_map(|k| p.find(k).map(|(_, v, _)| v.span))
+            .unwrap_or(p.span);
+        self.err(e0434_poisson_out_of_range(
+            &p.owner,
+            span,
+            (m.e.value, m.g.value, nu),
+        ));
+        false
     }
 
     /// The nodes of shaft `idx` from end to end: its ends and, between them, the interior
@@ -240,6 +279,21 @@ impl<'a> Elab<'a> {
             }
         }
         Some(Param { value: l, grad })
+    }
+}
+
+/// Poisson's ratio of an isotropic material lies in (-1, 1/2].
+const MAX_POISSON: f64 = 0.5;
+
+/// The theory of a shaft without a `beam` key: Timoshenko where the shaft is squat.
+fn default_theory(length: &Param, outer: &Param, inner: &Param) -> BeamTheory {
+    let (d, b) = (outer.value, inner.value);
+    // r_g = sqrt(I / A) = sqrt(D^2 + d^2) / 4 for a circular tube.
+    let gyration = (d * d + b * b).sqrt() / 4.0;
+    if length.value / gyration < BeamTheory::SQUAT {
+        BeamTheory::Timoshenko
+    } else {
+        BeamTheory::EulerBernoulli
     }
 }
 
@@ -315,6 +369,25 @@ fn e0402_bore_too_large(owner: &str, span: Span, (bore, diameter): (f64, f64)) -
     )
     .primary(span, format!("bore {bore} m, diameter {diameter} m"))
     .help("the bore (inner diameter) must be smaller than the outer diameter")
+}
+
+/// `(E, G, nu)`, in Pa and plain.
+fn e0434_poisson_out_of_range(owner: &str, span: Span, (e, g, nu): (f64, f64, f64)) -> Diagnostic {
+    use super::wording::fmt_num;
+    Diagnostic::error(
+        "E0434",
+        format!("the material of {owner} has no physical Poisson's ratio"),
+    )
+    .primary(
+        span,
+        format!(
+            "E = {} Pa and G = {} Pa make nu = E / (2 G) - 1 = {nu:.2}",
+            fmt_num(e),
+            fmt_num(g),
+        ),
+    )
+    .note("a Timoshenko shaft's shear coefficient needs nu = E / (2 G) - 1 of at most 0.5 (steel's is 0.3)")
+    .help("check `E` and `G` and their units (steel: E = 210 GPa, G = 81 GPa)")
 }
 
 fn w0411_out_of_scale(
