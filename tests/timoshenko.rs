@@ -491,3 +491,70 @@ fn timoshenko_derivatives_match_central_differences() {
     eprintln!("entries each design variable moves: {moved:?}, {compared} compared");
     assert!(moved.iter().all(|&m| m > 0), "{moved:?}");
 }
+
+/// A motor driving a gear pair through a squat shaft (L / r_g = 13, Timoshenko by default):
+/// the mesh force bends the shaft, whose diameter and shear modulus are design variables.
+fn geared_drive(dofs: &str, theory: &str) -> String {
+    format!(
+        "import materials.steel
+design dia = 0.09 m in 0.05 m .. 0.2 m
+design shear = 81e9 Pa in 5e10 Pa .. 1e11 Pa
+drive d {{
+    dofs = {dofs}
+    rigid r {{ inertia = 0.2 kg*m^2, mass = 60 kg, inertia_y = 1 kg*m^2, inertia_z = 1 kg*m^2, position = (0 m, 0 m, 0 m) }}
+    rigid p {{ inertia = 0.02 kg*m^2, mass = 8 kg, inertia_y = 0.05 kg*m^2, inertia_z = 0.05 kg*m^2, position = (0.3 m, 0 m, 0 m) }}
+    rigid w {{ inertia = 3 kg*m^2, mass = 80 kg, inertia_y = 2 kg*m^2, inertia_z = 2 kg*m^2, position = (0.3 m, 0.4 m, 0 m) }}
+    bearing br on r {{ radial = 5e8 N/m, axial = 5e8 N/m, tilt = 1e6 N*m/rad }}
+    bearing bp on p {{ radial = 5e8 N/m, axial = 5e8 N/m }}
+    bearing bw on w {{ radial = 1e9 N/m, axial = 1e9 N/m, tilt = 1e7 N*m/rad }}
+    shaft s: r -- p {{ diameter = dia, material = steel, G = shear, elements = 2{theory} }}
+    gear z1 on p {{ radius = 0.1 m, pressure_angle = 20 deg }}
+    gear z2 on w {{ radius = 0.3 m }}
+    mesh m: z1 -- z2 {{ stiffness = 1e9 N/m, damping = 1e3 N*s/m }}
+    motor m1: single_cage {{
+        pole_pairs = 2, Rs = 171 mohm, Ls = 1.46 mH, Lm = 54.6 mH, Rr = 164 mohm, Lr = 1.46 mH
+        rotor = r
+        supply {{ voltage = 400 V, frequency = 50 Hz, connection = star }}
+    }}
+    load l on w {{ fan = 300 N*m at 50 rad/s }}
+    damping rayleigh {{ alpha = 0 1/s, beta = 2e-5 s }}
+}}
+simulate startup {{ until = 0.1 s, grid = 1 ms, outputs = [torque(s, 1), force(m), speed(w)] }}"
+    )
+}
+
+/// The Timoshenko shaft in the spatial transient: its sensitivities against extrapolated
+/// central differences of whole runs, and the theory visible in the mesh force, while the
+/// torsional transient does not see it at all.
+#[test]
+fn spatial_transient_with_a_squat_shaft_has_exact_sensitivities() {
+    use drivec::simulate::{self, Sensitivities, Settings};
+    let text = geared_drive("spatial", "");
+    let m = model(&text);
+    assert_eq!(m.shafts[0].beam, BeamTheory::Timoshenko);
+    let sim = common::first_simulation(&m).clone();
+    let (worst, compared) = common::trajectory_differences(&text, &sim, &["dia", "shear"]);
+    eprintln!("spatial Timoshenko shaft: largest deviation {worst:.2e}, {compared} compared");
+    let run = |dofs: &str, theory: &str| {
+        let m = model(&geared_drive(dofs, theory));
+        let sim = common::first_simulation(&m).clone();
+        let settings = Settings {
+            rtol: Some(1e-8),
+            atol: Some(1e-10),
+            sensitivities: Sensitivities::Off,
+        };
+        simulate::simulate(&m, &sim, &settings).unwrap()
+    };
+    let theories = [", beam = timoshenko", ", beam = euler_bernoulli"];
+    let [t, e] = theories.map(|th| run("spatial", th));
+    let force = |r: &simulate::Run| r.outputs[1].values.clone();
+    assert_ne!(
+        force(&t),
+        force(&e),
+        "the mesh force sees the shaft's bending"
+    );
+    let [t, e] = theories.map(|th| run("torsional", th));
+    for (a, b) in t.outputs.iter().zip(&e.outputs) {
+        assert_eq!(a.values, b.values, "{}", a.label);
+    }
+}
