@@ -176,21 +176,7 @@ impl<'a> Elab<'a> {
                 return;
             }
         }
-        let beam = match beam {
-            Got::Ok("timoshenko") => Some(BeamTheory::Timoshenko),
-            Got::Ok(_) => Some(BeamTheory::EulerBernoulli),
-            Got::Absent => match (&length, &diameter, &bore) {
-                (Some(l), Some(d), Some(bo)) => Some(default_theory(l, d, bo)),
-                _ => None,
-            },
-            Got::Bad => None,
-        };
-        if let (Some(BeamTheory::Timoshenko), Some(m)) = (beam, &material) {
-            if !self.poisson_in_range(&mut p, m) {
-                self.finish(p);
-                return;
-            }
-        }
+        let beam = self.beam_theory(&mut p, beam, [&length, &diameter, &bore], &material);
         self.finish(p);
         let (Some(a), Some(bn), Some(length), Some(diameter), Some(bore), Some(n), Some(material)) =
             (na, nb, length, diameter, bore, elements, material)
@@ -214,6 +200,27 @@ impl<'a> Elab<'a> {
             material,
             beam,
         });
+    }
+
+    /// The shaft's `beam`, or the default for its slenderness; `None` when it is wrong or its
+    /// material cannot be a Timoshenko shaft's (both reported).
+    fn beam_theory(
+        &mut self,
+        p: &mut Props<'a>,
+        word: Got<&str>,
+        [length, diameter, bore]: [&Option<Param>; 3],
+        material: &Option<Material>,
+    ) -> Option<BeamTheory> {
+        let theory = match word {
+            Got::Ok("timoshenko") => BeamTheory::Timoshenko,
+            Got::Ok(_) => BeamTheory::EulerBernoulli,
+            Got::Absent => default_theory(length.as_ref()?, diameter.as_ref()?, bore.as_ref()?),
+            Got::Bad => return None,
+        };
+        match material {
+            Some(m) if theory == BeamTheory::Timoshenko && !self.poisson_in_range(p, m) => None,
+            _ => Some(theory),
+        }
     }
 
     /// Cowper's shear coefficient takes Poisson's ratio `nu = E / (2 G) - 1` of an isotropic
