@@ -454,10 +454,11 @@ constant speed. A drive without a motor has none: bound the run's `final(OUTPUT)
     c(
         "E0434",
         "no physical Poisson's ratio",
-        "A Timoshenko shaft (`beam = timoshenko`, or a squat shaft by default) takes its shear
-coefficient from Poisson's ratio `nu = E / (2 G) - 1` of its material (Cowper 1966). An
-isotropic material has `nu` of at most 0.5 (steel 0.3, cast iron 0.26); a larger one comes from
-a slip in `E` or `G`, such as `G = 8.1 GPa` for 81 GPa. Check both values and their units.",
+        "A shaft's material has Poisson's ratio `nu = E / (2 G) - 1` above 0.5, which no isotropic
+material has (steel 0.3, cast iron 0.26): it comes from a slip in `E` or `G`, such as
+`G = 8.1 GPa` for 81 GPa, and would give the shaft a wrong torsional stiffness and, in a
+Timoshenko shaft, a wrong shear coefficient (Cowper 1966 takes it from `nu`). Check both values
+and their units.",
     ),
     c(
         "E0427",

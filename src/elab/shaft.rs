@@ -176,14 +176,19 @@ impl<'a> Elab<'a> {
                 return;
             }
         }
-        let beam = self.beam_theory(&mut p, beam, [&length, &diameter, &bore], &material);
+        let beam = beam_theory(beam, [&length, &diameter, &bore]);
+        let physical = material
+            .as_ref()
+            .is_none_or(|m| self.poisson_in_range(&mut p, m));
         self.finish(p);
         let (Some(a), Some(bn), Some(length), Some(diameter), Some(bore), Some(n), Some(material)) =
             (na, nb, length, diameter, bore, elements, material)
         else {
             return;
         };
-        let Some(beam) = beam else { return };
+        let (Some(beam), true) = (beam, physical) else {
+            return;
+        };
         let idx = self.m.shafts.len();
         let name = Self::name_of(b);
         let nodes = self.shaft_nodes(b, idx, (a, bn), n as usize);
@@ -202,30 +207,10 @@ impl<'a> Elab<'a> {
         });
     }
 
-    /// The shaft's `beam`, or the default for its slenderness; `None` when it is wrong or its
-    /// material cannot be a Timoshenko shaft's (both reported).
-    fn beam_theory(
-        &mut self,
-        p: &mut Props<'a>,
-        word: Got<&str>,
-        [length, diameter, bore]: [&Option<Param>; 3],
-        material: &Option<Material>,
-    ) -> Option<BeamTheory> {
-        let theory = match word {
-            Got::Ok("timoshenko") => BeamTheory::Timoshenko,
-            Got::Ok(_) => BeamTheory::EulerBernoulli,
-            Got::Absent => default_theory(length.as_ref()?, diameter.as_ref()?, bore.as_ref()?),
-            Got::Bad => return None,
-        };
-        match material {
-            Some(m) if theory == BeamTheory::Timoshenko && !self.poisson_in_range(p, m) => None,
-            _ => Some(theory),
-        }
-    }
-
-    /// Cowper's shear coefficient takes Poisson's ratio `nu = E / (2 G) - 1` of an isotropic
-    /// material, at most 1/2; a larger one is a slip in `E` or `G` (a factor 10 in `G` makes
-    /// `nu` about 12). `E` and `G` are positive, so `nu > -1` holds already.
+    /// Poisson's ratio `nu = E / (2 G) - 1` of an isotropic material is at most 1/2; a larger
+    /// one is a slip in `E` or `G` (a factor 10 in `G` makes `nu` about 12), which would give a
+    /// Timoshenko shaft its shear coefficient and any shaft its torsion. `E` and `G` are
+    /// positive, so `nu > -1` holds already.
     fn poisson_in_range(&mut self, p: &mut Props<'a>, m: &Material) -> bool {
         let nu = m.e.value / (2.0 * m.g.value) - 1.0;
         if nu <= MAX_POISSON {
@@ -291,6 +276,24 @@ impl<'a> Elab<'a> {
 
 /// Poisson's ratio of an isotropic material lies in (-1, 1/2].
 const MAX_POISSON: f64 = 0.5;
+
+/// The shaft's `beam`, or without it the default for its slenderness; `None` when the word is
+/// wrong (reported) or the slenderness unknown.
+fn beam_theory(
+    word: Got<&str>,
+    [length, diameter, bore]: [&Option<Param>; 3],
+) -> Option<BeamTheory> {
+    match word {
+        Got::Ok("timoshenko") => Some(BeamTheory::Timoshenko),
+        Got::Ok(_) => Some(BeamTheory::EulerBernoulli),
+        Got::Absent => Some(default_theory(
+            length.as_ref()?,
+            diameter.as_ref()?,
+            bore.as_ref()?,
+        )),
+        Got::Bad => None,
+    }
+}
 
 /// The theory of a shaft without a `beam` key: Timoshenko where the shaft is squat.
 fn default_theory(length: &Param, outer: &Param, inner: &Param) -> BeamTheory {
@@ -393,7 +396,7 @@ fn e0434_poisson_out_of_range(owner: &str, span: Span, (e, g, nu): (f64, f64, f6
             fmt_num(g),
         ),
     )
-    .note("a Timoshenko shaft's shear coefficient needs nu = E / (2 G) - 1 of at most 0.5 (steel's is 0.3)")
+    .note("an isotropic material's nu = E / (2 G) - 1 is at most 0.5 (steel's is 0.3); a Timoshenko shaft's shear coefficient is made from it")
     .help("check `E` and `G` and their units (steel: E = 210 GPa, G = 81 GPa)")
 }
 

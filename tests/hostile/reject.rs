@@ -477,6 +477,29 @@ fn shaft_and_design_cases() -> Vec<Case> {
             "W0411",
             shafts("145 mm", "500 m"),
         ),
+        error(
+            "a shaft's beam theory misspelled",
+            "E0210",
+            shafts("145 mm", "0.5 m").replace(
+                "diameter = 145 mm, material = steel",
+                "diameter = 145 mm, material = steel, beam = timoshenko_beam",
+            ),
+        ),
+        error(
+            "G a tenth of steel's in a slender shaft: nu = 12",
+            "E0434",
+            shafts("145 mm", "5 m").replace(
+                "diameter = 145 mm, material = steel",
+                "diameter = 145 mm, material = steel, G = 8.1 GPa",
+            ),
+        ),
+        clean(
+            "a slender shaft named Timoshenko",
+            shafts("145 mm", "5 m").replace(
+                "diameter = 145 mm, material = steel",
+                "diameter = 145 mm, material = steel, beam = timoshenko",
+            ),
+        ),
         clean(
             "shafts of 140 mm and 600 mm",
             shafts("600 mm", "0.5 m").replace("diameter = 150 mm", "diameter = 600 mm"),
