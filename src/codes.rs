@@ -571,6 +571,16 @@ their synchronous speeds, so one would run far from its rated slip and brake the
 the pole pairs, the supply frequencies and the ratio of the gears between them.",
     ),
     c(
+        "W0414",
+        "a shaft's beam theory switches within the bounds",
+        "A shaft without a `beam` key is Timoshenko where its slenderness `L / r_g` is below 75,
+else Euler-Bernoulli. A design variable moves this shaft's length or diameters so that, somewhere
+within the variable's bounds, the slenderness crosses 75 (a first-order estimate at the bounds):
+there the default theory switches and the bending frequencies step by about 1 %, a jump an
+optimization or a sensitivity check would see. Write `beam = timoshenko` (the more accurate
+theory at any slenderness) or `beam = euler_bernoulli` in the shaft.",
+    ),
+    c(
         "W0405",
         "no analysis",
         "The file asks for no analysis (`simulate`, `modes`, `sensitivity`, `optimize`).

@@ -558,3 +558,35 @@ fn spatial_transient_with_a_squat_shaft_has_exact_sensitivities() {
         assert_eq!(a.values, b.values, "{}", a.label);
     }
 }
+
+/// W0414 where a design variable carries a shaft's default theory across the rule, and
+/// neither where the shaft names its theory nor where its bounds stay on one side.
+#[test]
+fn a_default_theory_that_the_bounds_switch_is_flagged() {
+    let line = |bounds: &str, theory: &str| {
+        format!(
+            "import materials.steel
+design d_line = 150 mm in {bounds}
+drive d {{
+    rigid a {{ inertia = 1 kg*m^2 }}
+    rigid b {{ inertia = 2 kg*m^2 }}
+    shaft line: a -- b {{ length = 3 m, diameter = d_line, material = steel{theory} }}
+}}
+modes free {{ count = 2 }}"
+        )
+    };
+    let mut checked = 0;
+    for (bounds, theory, flagged) in [
+        ("120 mm .. 200 mm", "", true),
+        ("120 mm .. 200 mm", ", beam = timoshenko", false),
+        ("120 mm .. 155 mm", "", false),
+        ("120 mm .. 200 mm", ", beam = euler_bernoulli", false),
+    ] {
+        let (_, c) = common::check_text(&line(bounds, theory));
+        assert!(!c.has_errors());
+        let warned = c.diagnostics.iter().any(|d| d.code == "W0414");
+        assert_eq!(warned, flagged, "{bounds}{theory}");
+        checked += 1;
+    }
+    assert_eq!(checked, 4);
+}

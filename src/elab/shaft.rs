@@ -176,6 +176,9 @@ impl<'a> Elab<'a> {
                 return;
             }
         }
+        if let (true, Some(l), Some(d), Some(bo)) = (beam.is_absent(), &length, &diameter, &bore) {
+            self.warn_theory_switch(&p.owner, b, [l, d, bo]);
+        }
         let beam = beam_theory(beam, [&length, &diameter, &bore]);
         let physical = material
             .as_ref()
@@ -205,6 +208,28 @@ impl<'a> Elab<'a> {
             material,
             beam,
         });
+    }
+
+    /// A shaft whose default theory its design variables' bounds would switch (first-order
+    /// estimate of the slenderness at the corners of the bounds, exact for a variable that
+    /// scales one length): the bending frequencies would step by about 1 % where it switches.
+    fn warn_theory_switch(&mut self, owner: &str, b: Blk<'a>, sizes: [&Param; 3]) {
+        let (s, grad) = slenderness(sizes);
+        let (mut lo, mut hi) = (s, s);
+        let mut movers = Vec::new();
+        for (id, g) in &grad {
+            let Some(dv) = self.m.designs.get(id.0).filter(|_| *g != 0.0) else {
+                continue;
+            };
+            let [a, c] = [dv.lower, dv.upper].map(|bound| g * (bound - dv.nominal));
+            lo += a.min(c);
+            hi += a.max(c);
+            movers.push(format!("`{}`", dv.name));
+        }
+        if lo < BeamTheory::SQUAT && hi >= BeamTheory::SQUAT {
+            let span = b.name.as_ref().map_or(b.kind.span, |n| n.span);
+            self.warn(w0414_theory_switches(owner, span, (lo, hi), &movers));
+        }
     }
 
     /// Poisson's ratio `nu = E / (2 G) - 1` of an isotropic material is at most 1/2; a larger
@@ -297,14 +322,30 @@ fn beam_theory(
 
 /// The theory of a shaft without a `beam` key: Timoshenko where the shaft is squat.
 fn default_theory(length: &Param, outer: &Param, inner: &Param) -> BeamTheory {
-    let (d, b) = (outer.value, inner.value);
-    // r_g = sqrt(I / A) = sqrt(D^2 + d^2) / 4 for a circular tube.
-    let gyration = (d * d + b * b).sqrt() / 4.0;
-    if length.value / gyration < BeamTheory::SQUAT {
+    if slenderness([length, outer, inner]).0 < BeamTheory::SQUAT {
         BeamTheory::Timoshenko
     } else {
         BeamTheory::EulerBernoulli
     }
+}
+
+/// `L / r_g` with `r_g = sqrt(I / A) = sqrt(D^2 + d^2) / 4` for a circular tube, and its
+/// derivatives by design variable.
+fn slenderness([length, outer, inner]: [&Param; 3]) -> (f64, Vec<(DesignId, f64)>) {
+    let (d, b) = (outer.value, inner.value);
+    let gyration = (d * d + b * b).sqrt() / 4.0;
+    let s = length.value / gyration;
+    let mut grad = Vec::new();
+    for (id, g) in &length.grad {
+        add_grad(&mut grad, *id, g / gyration);
+    }
+    // d r_g = (D dD + d dd) / (16 r_g), and d s = -s / r_g d r_g.
+    for (p, v) in [(outer, d), (inner, b)] {
+        for (id, g) in &p.grad {
+            add_grad(&mut grad, *id, -s * v * g / (16.0 * gyration * gyration));
+        }
+    }
+    (s, grad)
 }
 
 /// A shaft's diameter grows with the cube root of its torque, so within one drive (gear
@@ -398,6 +439,29 @@ fn e0434_poisson_out_of_range(owner: &str, span: Span, (e, g, nu): (f64, f64, f6
     )
     .note("an isotropic material's nu = E / (2 G) - 1 is at most 0.5 (steel's is 0.3); a Timoshenko shaft's shear coefficient is made from it")
     .help("check `E` and `G` and their units (steel: E = 210 GPa, G = 81 GPa)")
+}
+
+/// `(lowest, highest)` slenderness over the bounds.
+fn w0414_theory_switches(
+    owner: &str,
+    span: Span,
+    (lo, hi): (f64, f64),
+    movers: &[String],
+) -> Diagnostic {
+    Diagnostic::warning(
+        "W0414",
+        format!("the beam theory of {owner} switches within its design variables' bounds"),
+    )
+    .primary(
+        span,
+        format!(
+            "L / r_g from {lo:.1} to {hi:.1} over the bounds of {}; Timoshenko below {}",
+            movers.join(", "),
+            BeamTheory::SQUAT
+        ),
+    )
+    .note("where the default theory switches, the shaft's bending frequencies step by about 1 %, which an optimization sees as a jump")
+    .help("name the theory, `beam = timoshenko` (or `euler_bernoulli`), so it stays as the design moves")
 }
 
 fn w0411_out_of_scale(
