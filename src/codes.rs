@@ -452,6 +452,15 @@ nothing: name a fuller set, or leave `verify` out.",
 constant speed. A drive without a motor has none: bound the run's `final(OUTPUT)` instead.",
     ),
     c(
+        "E0434",
+        "no physical Poisson's ratio",
+        "A shaft's material has Poisson's ratio `nu = E / (2 G) - 1` above 0.5, which no isotropic
+material has (steel 0.3, cast iron 0.26): it comes from a slip in `E` or `G`, such as
+`G = 8.1 GPa` for 81 GPa, and would give the shaft a wrong torsional stiffness and, in a
+Timoshenko shaft, a wrong shear coefficient (Cowper 1966 takes it from `nu`). Check both values
+and their units.",
+    ),
+    c(
         "E0427",
         "objective of mixed units",
         "A `peaks(...)` or `integral(...)` objective names outputs of different units, such as a
@@ -560,6 +569,16 @@ value is negative, so `80 % .. 120 %` of -5 kN*m is -4 kN*m .. -6 kN*m: drivec t
 speeds (2 pi f / p): the ratio between their rotors differs by more than 5 % from the ratio of
 their synchronous speeds, so one would run far from its rated slip and brake the other. Check
 the pole pairs, the supply frequencies and the ratio of the gears between them.",
+    ),
+    c(
+        "W0414",
+        "a shaft's beam theory switches within the bounds",
+        "A shaft without a `beam` key is Timoshenko where its slenderness `L / r_g` is below 75,
+else Euler-Bernoulli. A design variable moves this shaft's length or diameters so that, somewhere
+within the variable's bounds, the slenderness crosses 75 (a first-order estimate at the bounds):
+there the default theory switches and the bending frequencies step by about 1 %, a jump an
+optimization or a sensitivity check would see. Write `beam = timoshenko` (the more accurate
+theory at any slenderness) or `beam = euler_bernoulli` in the shaft.",
     ),
     c(
         "W0405",
