@@ -13,15 +13,35 @@
 //! elements", J. Eng. Ind. 98(2); Nelson 1980 for the Timoshenko form).
 
 use super::elements::{self, Mat12};
+use super::timoshenko;
 use super::{scatter, DofMap, Entries};
 use crate::ad::Scalar;
-use crate::model::{Model, NodeId};
+use crate::model::{BeamTheory, Model, NodeId, Shaft};
 use nalgebra::{Matrix6, SVector, Vector3};
+
+/// A shaft element's `phi`: its Timoshenko element's, 0 for an Euler-Bernoulli shaft.
+fn shear_ratio(s: &Shaft, l: f64) -> f64 {
+    match s.beam {
+        BeamTheory::EulerBernoulli => 0.0,
+        BeamTheory::Timoshenko => {
+            let m = &s.material;
+            let section = timoshenko::Section::circular(
+                m.e.value,
+                m.g.value,
+                m.rho.value,
+                s.outer_diameter.value,
+                s.inner_diameter.value,
+            );
+            timoshenko::shear_ratio(&section, l)
+        }
+    }
+}
 
 /// `G` per unit reference speed over `dofs`: every rigid body and every shaft element,
 /// weighted by its node's spin (0 where nothing drives it: a part no motor turns does not
-/// spin). Euler-Bernoulli sections (`phi = 0`). The carrier frame's Coriolis and centripetal
-/// terms of planetary sets are not included.
+/// spin), a shaft's sections turning as its beam theory has them (`phi` of its Timoshenko
+/// element, 0 for Euler-Bernoulli). The carrier frame's Coriolis and centripetal terms of
+/// planetary sets are not included.
 pub fn assemble(model: &Model, dofs: &DofMap) -> Entries {
     let spin = |n: NodeId| model.nodes[n.0].spin.unwrap_or(0.0);
     let mut out = Entries::default();
@@ -48,7 +68,7 @@ pub fn assemble(model: &Model, dofs: &DofMap) -> Entries {
         for w in s.nodes.windows(2) {
             let mut map = dofs.node(w[0]).to_vec();
             map.extend(dofs.node(w[1]));
-            let g = beam(s.material.rho.value, polar, l, 0.0) * spin(w[0]);
+            let g = beam(s.material.rho.value, polar, l, shear_ratio(s, l)) * spin(w[0]);
             scatter(&mut out, &g, &map, value, false);
         }
     }
@@ -199,6 +219,34 @@ mod tests {
                 "phi {phi}: {mz} vs {want}"
             );
         }
+    }
+
+    /// The sections of the Timoshenko element turn as its mass has them: the rotary inertia
+    /// from [`rotation_shape`] with the element's `phi` is its rotary mass, in both planes.
+    #[test]
+    fn the_rotation_field_is_the_timoshenko_elements() {
+        let mut compared = 0;
+        for (outer, inner, l) in [(0.2, 0.0, 0.1), (0.3, 0.18, 0.05), (0.06, 0.0, 0.4)] {
+            let s = timoshenko::Section::circular(210e9, 81e9, 7850.0, outer, inner);
+            let phi = timoshenko::shear_ratio(&s, l);
+            let m = rotary_inertia(s.rho, s.i, l, phi);
+            for (sign, idx) in [(1.0, [1, 5, 7, 11]), (-1.0, [2, 4, 8, 10])] {
+                let rotary = timoshenko::bending(&s, l, sign).rotary;
+                let scale = rotary.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                for a in 0..4 {
+                    for b in 0..4 {
+                        let got = m[(idx[a], idx[b])];
+                        assert!(
+                            (got - rotary[(a, b)]).abs() <= 1e-12 * scale,
+                            "phi {phi}: {got} vs {}",
+                            rotary[(a, b)]
+                        );
+                        compared += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(compared, 96);
     }
 
     #[test]
