@@ -196,8 +196,8 @@ drive long_rotor {
         labels.push(content.to_string());
         texts += 1;
     }
-    // 0 .. 12000 rpm in steps of 2000 and 0 .. 190 Hz in steps of 20 or 50.
-    for tick in ["0", "2000", "4000", "10000", "50", "100"] {
+    // 0 .. 11459 rpm in steps of 2000 and 0 .. 190 Hz in steps of 20.
+    for tick in ["0", "2000", "4000", "10000", "20", "100", "180"] {
         assert!(
             labels.iter().any(|l| l == tick),
             "no tick {tick}: {labels:?}"
@@ -209,4 +209,114 @@ drive long_rotor {
         "{} critical, {texts} texts",
         c.critical.len()
     );
+}
+
+/// The sensitivities of the rigid rotor's tilt critical speeds to its tilt stiffness and its
+/// polar and diametral inertias against the closed form's derivatives: with
+/// `W = sqrt(k_t / D)`, `D = n^2 J_d -/+ n J_p` (forward, backward), `dW/dk_t = W / (2 k_t)`,
+/// `dW/dJ_d = -n^2 W / (2 D)` and `dW/dJ_p = +/- n W / (2 D)`.
+#[test]
+fn critical_speed_sensitivities_are_the_closed_forms_derivatives() {
+    let (jp, jd, kt): (f64, f64, f64) = (0.3, 0.5, 2.0e5);
+    let text = format!(
+        "import motors.sc15_400v
+design k_t = {kt} N*m/rad in 50 % .. 200 %
+design J_p = {jp} kg*m^2 in 50 % .. 150 %
+design J_d = {jd} kg*m^2 in 50 % .. 150 %
+drive long_rotor {{
+    dofs = spatial
+    rigid rotor {{ inertia = J_p, inertia_y = J_d, inertia_z = J_d, mass = 120 kg }}
+    spring b1: rotor -- ground {{ radial = 4e7 N/m, axial = 9e7 N/m, tilt = k_t }}
+    motor m1: sc15_400v {{ rotor = rotor }}
+}}
+"
+    );
+    let model = common::model(&text);
+    let speeds: Vec<f64> = (0..25).map(|i| 50.0 * f64::from(i)).collect();
+    let c = drivec::modal::campbell::campbell(&model, DofSet::Spatial, 5, &speeds, &[1.0, 2.0])
+        .unwrap();
+    let mut compared = 0;
+    for n in [1.0f64, 2.0] {
+        for forward in [true, false] {
+            let d = n * n * jd - if forward { n * jp } else { -n * jp };
+            let w = (kt / d).sqrt();
+            let want = [
+                w / (2.0 * kt),
+                if forward { 1.0 } else { -1.0 } * n * w / (2.0 * d),
+                -n * n * w / (2.0 * d),
+            ];
+            let hit = c
+                .critical
+                .iter()
+                .find(|x| (x.speed - w).abs() <= 1e-7 * w && c.excitations[x.excitation].order == n)
+                .expect("the critical speed");
+            assert_eq!(hit.sensitivities.len(), 3);
+            for ((_, got), want) in hit.sensitivities.iter().zip(want) {
+                assert!(
+                    (got - want).abs() <= 1e-6 * want.abs(),
+                    "n {n}, forward {forward}: {got} vs {want}"
+                );
+                compared += 1;
+            }
+        }
+    }
+    assert_eq!(compared, 12);
+}
+
+/// An overhung disc on a squat (Timoshenko) shaft between two bearings: the sensitivities of
+/// its critical speeds to the shaft's diameter (stiffness, mass and gyroscopic matrix of the
+/// beam) and to the disc's inertias against central differences of whole Campbell solves.
+#[test]
+fn critical_speed_sensitivities_of_a_shaft_match_central_differences() {
+    let text = "import motors.sc15_400v
+import materials.steel
+design d_s = 0.06 m in 50 % .. 150 %
+design J_disc = 0.9 kg*m^2 in 50 % .. 150 %
+design J_dia = 0.5 kg*m^2 in 50 % .. 150 %
+drive overhung {
+    dofs = planar
+    rigid rotor { inertia = 0.05 kg*m^2, mass = 20 kg }
+    node nb {}
+    rigid disc { inertia = J_disc, inertia_y = J_dia, inertia_z = J_dia, mass = 60 kg }
+    shaft s1: rotor -- nb { length = 0.3 m, diameter = d_s, material = steel, elements = 3 }
+    shaft s2: nb -- disc { length = 0.25 m, diameter = d_s, material = steel, elements = 2 }
+    bearing b1 on rotor { radial = 2e8 N/m }
+    bearing b2 on nb { radial = 2e8 N/m }
+    motor m1: sc15_400v { rotor = rotor }
+}
+";
+    let speeds: Vec<f64> = (0..21).map(|i| 40.0 * f64::from(i)).collect();
+    let run = |text: &str| {
+        let model = common::model(text);
+        drivec::modal::campbell::campbell(&model, DofSet::Planar, 4, &speeds, &[1.0]).unwrap()
+    };
+    let base = run(text);
+    assert!(
+        !base.critical.is_empty(),
+        "no critical speed below 800 rad/s"
+    );
+    // The critical speeds are converged to 1e-9, so a step of 1e-3 keeps the differences'
+    // noise at 1e-6 and their truncation near 1e-6 too.
+    let h = 1e-3;
+    let mut compared = 0;
+    for (k, name) in ["d_s", "J_disc", "J_dia"].into_iter().enumerate() {
+        let (up, down) = (
+            run(&common::with_design(text, name, 1.0 + h)),
+            run(&common::with_design(text, name, 1.0 - h)),
+        );
+        let nominal = common::model(text).designs[k].nominal;
+        for (i, x) in base.critical.iter().enumerate() {
+            let (u, d) = (&up.critical[i], &down.critical[i]);
+            assert_eq!((u.mode, u.excitation), (x.mode, x.excitation));
+            let fd = (u.speed - d.speed) / (2.0 * h * nominal);
+            let got = x.sensitivities[k].1;
+            assert!(
+                (got - fd).abs() <= 1e-5 * x.speed / nominal,
+                "{name}, critical {i} at {} rad/s: {got} vs {fd}",
+                x.speed
+            );
+            compared += 1;
+        }
+    }
+    assert!(compared >= 6, "compared {compared}");
 }

@@ -14,65 +14,109 @@
 
 use super::elements::{self, Mat12};
 use super::timoshenko;
-use super::{scatter, DofMap, Entries};
-use crate::ad::Scalar;
-use crate::model::{BeamTheory, Model, NodeId, Shaft};
-use nalgebra::{Matrix6, SVector, Vector3};
+use super::{designs_of, scatter, seed, DofMap, Entries};
+use crate::ad::{Dual, Scalar};
+use crate::model::{BeamTheory, DesignId, Model, NodeId, Param};
+use nalgebra::{Matrix3, Matrix6, SMatrix, SVector, Vector3};
 
-/// A shaft element's `phi`: its Timoshenko element's, 0 for an Euler-Bernoulli shaft.
-fn shear_ratio(s: &Shaft, l: f64) -> f64 {
-    match s.beam {
-        BeamTheory::EulerBernoulli => 0.0,
-        BeamTheory::Timoshenko => {
-            let m = &s.material;
-            let section = timoshenko::Section::circular(
-                m.e.value,
-                m.g.value,
-                m.rho.value,
-                s.outer_diameter.value,
-                s.inner_diameter.value,
-            );
-            timoshenko::shear_ratio(&section, l)
-        }
-    }
+/// `G` per unit reference speed and its derivatives per design variable.
+pub struct Gyroscopic {
+    pub g: Entries,
+    /// Indexed by `DesignId`; the spins are held (see [`changes_a_ratio`]).
+    pub dg: Vec<Entries>,
+}
+
+/// Whether design variable `d` moves a gear's radius, and with it the spins of the parts
+/// beyond that gear: [`assemble`]'s derivatives hold the spins fixed, so they leave that
+/// part of `dG/db` out.
+pub fn changes_a_ratio(model: &Model, d: DesignId) -> bool {
+    model.gears.iter().any(|g| g.radius.derivative(d) != 0.0)
 }
 
 /// `G` per unit reference speed over `dofs`: every rigid body and every shaft element,
 /// weighted by its node's spin (0 where nothing drives it: a part no motor turns does not
 /// spin), a shaft's sections turning as its beam theory has them (`phi` of its Timoshenko
-/// element, 0 for Euler-Bernoulli). The carrier frame's Coriolis and centripetal terms of
-/// planetary sets are not included.
-pub fn assemble(model: &Model, dofs: &DofMap) -> Entries {
+/// element, 0 for Euler-Bernoulli); with its exact derivatives (dual numbers) at fixed spins.
+/// The carrier frame's Coriolis and centripetal terms of planetary sets are not included.
+pub fn assemble(model: &Model, dofs: &DofMap) -> Gyroscopic {
     let spin = |n: NodeId| model.nodes[n.0].spin.unwrap_or(0.0);
-    let mut out = Entries::default();
-    let value = |v: &f64| *v;
+    let mut out = Gyroscopic {
+        g: Entries::default(),
+        dg: vec![Entries::default(); model.designs.len()],
+    };
+    let zero = Param::constant(0.0);
     for r in &model.rigids {
-        let inertia = Vector3::new(
-            r.inertia.value,
-            r.inertia_y.as_ref().map_or(0.0, |p| p.value),
-            r.inertia_z.as_ref().map_or(0.0, |p| p.value),
-        );
-        let polar = match &r.orientation {
-            Some([a, b, c]) => {
-                let rot = elements::rotation(a.value, b.value, c.value);
-                (rot * nalgebra::Matrix3::from_diagonal(&inertia) * rot.transpose())[(0, 0)]
-            }
-            None => inertia[0],
+        let iy = r.inertia_y.as_ref().unwrap_or(&zero);
+        let iz = r.inertia_z.as_ref().unwrap_or(&zero);
+        let angles: [&Param; 3] = match &r.orientation {
+            Some([a, b, c]) => [a, b, c],
+            None => [&zero, &zero, &zero],
         };
+        let rotated = r.orientation.is_some();
+        let params = [&r.inertia, iy, iz, angles[0], angles[1], angles[2]];
+        let s = Dual::cst(spin(r.node));
         let map = dofs.node(r.node);
-        scatter(&mut out, &disc(polar * spin(r.node)), &map, value, false);
+        add(&mut out, &params, &map, &|p: &[Dual]| {
+            let inertia = Vector3::new(p[0], p[1], p[2]);
+            let polar = if rotated {
+                let rot = elements::rotation(p[3], p[4], p[5]);
+                (rot * Matrix3::from_diagonal(&inertia) * rot.transpose())[(0, 0)]
+            } else {
+                p[0]
+            };
+            disc(polar * s)
+        });
     }
-    for s in &model.shafts {
-        let (_, _, polar) = elements::section(s.outer_diameter.value, s.inner_diameter.value);
-        let l = s.length.value / s.elements as f64;
-        for w in s.nodes.windows(2) {
+    for sh in &model.shafts {
+        let m = &sh.material;
+        let params = [
+            &m.e,
+            &m.g,
+            &m.rho,
+            &sh.outer_diameter,
+            &sh.inner_diameter,
+            &sh.length,
+        ];
+        let n = Dual::cst(sh.elements as f64);
+        let theory = sh.beam;
+        for w in sh.nodes.windows(2) {
             let mut map = dofs.node(w[0]).to_vec();
             map.extend(dofs.node(w[1]));
-            let g = beam(s.material.rho.value, polar, l, shear_ratio(s, l)) * spin(w[0]);
-            scatter(&mut out, &g, &map, value, false);
+            let s = Dual::cst(spin(w[0]));
+            add(&mut out, &params, &map, &|p: &[Dual]| {
+                let l = p[5] / n;
+                let (_, _, polar) = elements::section(p[3], p[4]);
+                let phi = match theory {
+                    BeamTheory::EulerBernoulli => Dual::cst(0.0),
+                    BeamTheory::Timoshenko => timoshenko::shear_ratio(
+                        &timoshenko::Section::circular(p[0], p[1], p[2], p[3], p[4]),
+                        l,
+                    ),
+                };
+                beam(p[2], polar, l, phi) * s
+            });
         }
     }
     out
+}
+
+/// Adds a part's `G` and, per design variable its parameters depend on, its derivative.
+fn add<const N: usize>(
+    out: &mut Gyroscopic,
+    params: &[&Param],
+    map: &[Option<usize>],
+    f: &dyn Fn(&[Dual]) -> SMatrix<Dual, N, N>,
+) {
+    scatter(&mut out.g, &f(&seed(params, None)), map, |v| v.re, false);
+    for d in designs_of(params, None) {
+        scatter(
+            &mut out.dg[d.0],
+            &f(&seed(params, Some(d))),
+            map,
+            |v| v.eps,
+            false,
+        );
+    }
 }
 
 /// Three-point Gauss-Legendre on [0, 1]: exact for the quartic products of the quadratic

@@ -32,6 +32,11 @@ pub struct Excitation {
 pub struct Critical {
     /// The motor's speed, rad/s.
     pub speed: f64,
+    /// d speed / d b (rad/s per SI unit) for each design variable that moves no gear ratio:
+    /// from `omega(W, b) = n W`, `dW/db = -(d omega/db) / (d omega/dW - n)`. Empty where the
+    /// mode touches the excitation without crossing it (the derivative is not defined).
+    #[serde(skip)]
+    pub sensitivities: Vec<(crate::model::DesignId, f64)>,
     /// The frequency there (Hz): the excitation's and the mode's.
     pub frequency: f64,
     /// The mode's rank at that speed (1-based, elastic modes only).
@@ -94,8 +99,11 @@ pub fn campbell(
                     (speeds[k], db),
                 )?;
                 if let Some((speed, mode)) = found {
+                    let sensitivities =
+                        critical_sensitivities(&spinning, rigid, rank, speed, ex.order)?;
                     critical.push(Critical {
                         speed,
+                        sensitivities,
                         frequency: line(speed),
                         mode: rank + 1,
                         excitation: e,
@@ -114,6 +122,28 @@ pub fn campbell(
         critical,
         rigid_body_modes: rigid,
     })
+}
+
+/// `dW/db` of the critical speed `speed` where mode `rank` meets `order W`.
+fn critical_sensitivities(
+    spinning: &Spinning,
+    rigid: usize,
+    rank: usize,
+    speed: f64,
+    order: f64,
+) -> Result<Vec<(crate::model::DesignId, f64)>, ModalError> {
+    let Some(d) = spinning.derivatives_at(speed, rank, rigid)? else {
+        return Ok(Vec::new());
+    };
+    // In Hz: f(W, b) = order W / (2 pi).
+    let slope = d.by_speed - order / (2.0 * PI);
+    if slope.abs() <= 1e-9 * (order / (2.0 * PI)) {
+        return Ok(Vec::new());
+    }
+    Ok(d.by_design
+        .iter()
+        .map(|&(b, df)| (b, -df / slope))
+        .collect())
 }
 
 /// The orders asked for, then each mesh's tooth passing: gear a's teeth times its spin.

@@ -10,10 +10,12 @@
 
 use super::dense::dense;
 use super::ModalError;
-use crate::assemble::{gyroscopic, Entries, System};
-use crate::model::{Axis, Model};
+use crate::assemble::gyroscopic::{self, Gyroscopic};
+use crate::assemble::{Entries, System};
+use crate::model::{Axis, DesignId, Model};
 use faer::linalg::cholesky::llt::factor::LltError;
 use faer::{Mat, Side};
+use std::f64::consts::PI;
 
 /// Which way a mode's orbit turns relative to the spin of the parts that move in it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -35,10 +37,31 @@ pub struct SpinningMode {
     pub whirl: Whirl,
 }
 
+/// A mode's frequency derivatives at one speed, in Hz per unit.
+#[derive(Clone, Debug)]
+pub struct Derivatives {
+    pub mode: SpinningMode,
+    /// d f / d Omega, Hz per rad/s of the reference speed.
+    pub by_speed: f64,
+    /// d f / d b for the design variables that move no gear ratio.
+    pub by_design: Vec<(DesignId, f64)>,
+}
+
+/// `x^H A x` of a real matrix and a complex vector (columns: real and imaginary parts), as
+/// (real, imaginary).
+fn hermitian(a: &Entries, x: &Mat<f64>) -> (f64, f64) {
+    a.0.iter().fold((0.0, 0.0), |(re, im), &(i, j, v)| {
+        let (ai, bi, aj, bj) = (x[(i, 0)], x[(i, 1)], x[(j, 0)], x[(j, 1)]);
+        (re + v * (ai * aj + bi * bj), im + v * (ai * bj - bi * aj))
+    })
+}
+
 /// A model's spin-dependent system: M, K and G over one DOF set.
 pub struct Spinning {
     pub sys: System,
-    pub g: Entries,
+    pub gyro: Gyroscopic,
+    /// Design variables whose derivatives are exact: those that move no gear's radius.
+    exact: Vec<DesignId>,
     /// The spin of each coordinate's node (per unit reference speed; 0 where nothing drives
     /// it): the sense a forward orbit turns in.
     spins: Vec<f64>,
@@ -48,7 +71,11 @@ pub struct Spinning {
 
 impl Spinning {
     pub fn new(model: &Model, sys: System) -> Spinning {
-        let g = gyroscopic::assemble(model, &sys.dofs);
+        let gyro = gyroscopic::assemble(model, &sys.dofs);
+        let exact = (0..model.designs.len())
+            .map(DesignId)
+            .filter(|&d| !gyroscopic::changes_a_ratio(model, d))
+            .collect();
         let spins = sys
             .dofs
             .dofs
@@ -66,7 +93,8 @@ impl Spinning {
         }
         Spinning {
             sys,
-            g,
+            gyro,
+            exact,
             spins,
             pairs,
         }
@@ -80,6 +108,58 @@ impl Spinning {
         count: usize,
         rigid: usize,
     ) -> Result<Vec<SpinningMode>, ModalError> {
+        Ok(self
+            .solve(omega, count, rigid)?
+            .into_iter()
+            .map(|(mode, _)| mode)
+            .collect())
+    }
+
+    /// Mode `rank`'s (0-based, elastic) frequency derivatives at `omega`: with respect to the
+    /// speed and to each design variable, for a mass-normalized-free eigenvector `x` of the
+    /// gyroscopic problem (its left eigenvector is `x` itself):
+    /// `d lambda / d b = -x^H (lambda^2 dM + lambda Omega dG + dK) x / x^H (2 lambda M + Omega G) x`.
+    pub fn derivatives_at(
+        &self,
+        omega: f64,
+        rank: usize,
+        rigid: usize,
+    ) -> Result<Option<Derivatives>, ModalError> {
+        let solved = self.solve(omega, rank + 1, rigid)?;
+        let Some((mode, x)) = solved.into_iter().nth(rank) else {
+            return Ok(None);
+        };
+        let w = 2.0 * PI * mode.frequency;
+        // x^H M x and x^H K x are real, x^H G x = i gamma for the skew G.
+        let m = hermitian(&self.sys.m, &x).0;
+        let gamma = hermitian(&self.gyro.g, &x).1;
+        let d0 = 2.0 * w * m + omega * gamma;
+        let by_speed = -w * gamma / d0;
+        let design = self
+            .exact
+            .iter()
+            .map(|&d| {
+                let n = hermitian(&self.sys.dk[d.0], &x).0
+                    - w * w * hermitian(&self.sys.dm[d.0], &x).0
+                    - w * omega * hermitian(&self.gyro.dg[d.0], &x).1;
+                (d, n / d0 / (2.0 * PI))
+            })
+            .collect();
+        Ok(Some(Derivatives {
+            mode,
+            by_speed: by_speed / (2.0 * PI),
+            by_design: design,
+        }))
+    }
+
+    /// The lowest `count` elastic modes at `omega` with their displacement eigenvectors
+    /// (real and imaginary parts, the columns of `n x 2`).
+    fn solve(
+        &self,
+        omega: f64,
+        count: usize,
+        rigid: usize,
+    ) -> Result<Vec<(SpinningMode, Mat<f64>)>, ModalError> {
         let n = self.sys.len();
         if n > super::DENSE_LIMIT {
             return Err(ModalError::TooLarge { dofs: n });
@@ -100,7 +180,7 @@ impl Spinning {
             y.transpose().to_owned()
         };
         let k = reduce(&dense(n, &self.sys.k));
-        let g = reduce(&dense(n, &self.g));
+        let g = reduce(&dense(n, &self.gyro.g));
         let a = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
             (true, true) => 0.0,
             (true, false) => f64::from(u8::from(j - n == i)),
@@ -137,10 +217,11 @@ impl Spinning {
                 }
             });
             l.transpose().solve_upper_triangular_in_place(q.as_mut());
-            out.push(SpinningMode {
-                frequency: s[c].im / (2.0 * std::f64::consts::PI),
+            let mode = SpinningMode {
+                frequency: s[c].im / (2.0 * PI),
                 whirl: self.whirl(&q, omega),
-            });
+            };
+            out.push((mode, q));
         }
         Ok(out)
     }

@@ -90,11 +90,63 @@ pub fn table(model: &Model, c: &Campbell, out: &mut dyn Write) -> io::Result<()>
             )?;
         }
     }
+    sensitivity_table(model, c, out)?;
     writeln!(out)?;
     for n in notes(model) {
         writeln!(out, "note: {n}")?;
     }
     Ok(())
+}
+
+/// `(b / W) dW/db` of every critical speed, a column per design variable that has one.
+fn sensitivity_table(model: &Model, c: &Campbell, out: &mut dyn Write) -> io::Result<()> {
+    let designs: Vec<usize> = (0..model.designs.len())
+        .filter(|&d| {
+            c.critical
+                .iter()
+                .any(|x| x.sensitivities.iter().any(|s| s.0 .0 == d))
+        })
+        .collect();
+    let left_out: Vec<&str> = (0..model.designs.len())
+        .filter(|&d| crate::assemble::gyroscopic::changes_a_ratio(model, crate::model::DesignId(d)))
+        .map(|d| model.designs[d].name.as_str())
+        .collect();
+    if !designs.is_empty() && !c.critical.is_empty() {
+        writeln!(out)?;
+        writeln!(
+            out,
+            "relative sensitivities (b/n) dn/db of the critical speeds:"
+        )?;
+        write!(out, "{:>10}  {:>4}", "n [rpm]", "mode")?;
+        for &d in &designs {
+            write!(out, "  {:>12}", short_name(&model.designs[d].name))?;
+        }
+        writeln!(out)?;
+        for x in &c.critical {
+            write!(out, "{:>10.1}  {:>4}", rpm(x.speed), x.mode)?;
+            for &d in &designs {
+                match x.sensitivities.iter().find(|s| s.0 .0 == d) {
+                    Some(&(_, v)) => {
+                        write!(out, "  {:>12.4}", model.designs[d].nominal / x.speed * v)?
+                    }
+                    None => write!(out, "  {:>12}", "-")?,
+                }
+            }
+            writeln!(out)?;
+        }
+    }
+    if !left_out.is_empty() {
+        writeln!(
+            out,
+            "no sensitivity to {}: it changes a gear ratio, which the spins are held at",
+            left_out.join(", ")
+        )?;
+    }
+    Ok(())
+}
+
+fn short_name(name: &str) -> String {
+    name.chars().take(12).collect()
 }
 
 #[derive(Serialize)]
@@ -104,7 +156,16 @@ struct JsonCampbell<'a> {
     speeds_rpm: Vec<f64>,
     #[serde(flatten)]
     campbell: &'a Campbell,
+    /// Per critical speed (in the order of `critical`), `dW/db` in rad/s per SI unit.
+    critical_sensitivities: Vec<Vec<JsonSensitivity<'a>>>,
     notes: Vec<&'static str>,
+}
+
+#[derive(Serialize)]
+struct JsonSensitivity<'a> {
+    design: &'a str,
+    dspeed: f64,
+    relative: f64,
 }
 
 pub fn json(model: &Model, c: &Campbell, out: &mut dyn Write) -> io::Result<()> {
@@ -113,6 +174,20 @@ pub fn json(model: &Model, c: &Campbell, out: &mut dyn Write) -> io::Result<()> 
         dofs: c.set.name(),
         speeds_rpm: c.speeds.iter().map(|w| rpm(*w)).collect(),
         campbell: c,
+        critical_sensitivities: c
+            .critical
+            .iter()
+            .map(|x| {
+                x.sensitivities
+                    .iter()
+                    .map(|&(d, v)| JsonSensitivity {
+                        design: &model.designs[d.0].name,
+                        dspeed: v,
+                        relative: model.designs[d.0].nominal / x.speed * v,
+                    })
+                    .collect()
+            })
+            .collect(),
         notes: notes(model),
     };
     serde_json::to_writer_pretty(&mut *out, &j).map_err(io::Error::other)?;

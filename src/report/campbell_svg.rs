@@ -18,18 +18,19 @@ const LEFT: f64 = 70.0;
 const TOP: f64 = 40.0;
 const BOTTOM: f64 = 50.0;
 
-/// Ticks at 1, 2 or 5 times a power of ten, about `target` of them over `0 ..= hi`.
+/// Ticks at 1, 2 or 5 times a power of ten over `0 ..= hi`, as near `target` intervals as
+/// those steps come.
 pub fn ticks(hi: f64, target: usize) -> Vec<f64> {
     if !(hi > 0.0 && hi.is_finite()) {
         return vec![0.0];
     }
-    let raw = hi / target.max(1) as f64;
-    let power = 10f64.powf(raw.log10().floor());
+    let target = target.max(1) as f64;
+    let power = 10f64.powf((hi / target).log10().floor());
+    let off = |step: f64| (hi / step - target).abs();
     let step = [1.0, 2.0, 5.0, 10.0]
         .into_iter()
         .map(|m| m * power)
-        .find(|s| *s >= raw)
-        .unwrap_or(10.0 * power);
+        .fold(power, |best, s| if off(s) <= off(best) { s } else { best });
     let n = (hi / step + 1e-9).floor() as usize;
     (0..=n).map(|i| step * i as f64).collect()
 }
