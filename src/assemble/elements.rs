@@ -95,9 +95,7 @@ pub fn spring<T: Scalar>(
 
 /// Circular cross-section: area, second moment of area, polar moment.
 pub fn section<T: Scalar>(outer: T, inner: T) -> (T, T, T) {
-    let pi = T::cst(std::f64::consts::PI);
-    let a = pi / T::cst(4.0) * (outer.powi(2) - inner.powi(2));
-    let i = pi / T::cst(64.0) * (outer.powi(4) - inner.powi(4));
+    let (a, i) = timoshenko::circle(outer, inner);
     (a, i, i + i)
 }
 

@@ -31,11 +31,20 @@ pub struct Section<T> {
     pub kappa: T,
 }
 
+/// Area and second moment of area about a diameter of a circular tube.
+pub fn circle<T: Scalar>(outer: T, inner: T) -> (T, T) {
+    let pi = T::cst(std::f64::consts::PI);
+    (
+        pi / T::cst(4.0) * (outer.powi(2) - inner.powi(2)),
+        pi / T::cst(64.0) * (outer.powi(4) - inner.powi(4)),
+    )
+}
+
 impl<T: Scalar> Section<T> {
     /// A circular tube (solid with `inner = 0`) of a material with Young's modulus `e`, shear
     /// modulus `g` and density `rho`, with Cowper's coefficient for its own `nu`.
     pub fn circular(e: T, g: T, rho: T, outer: T, inner: T) -> Section<T> {
-        let (area, i, _) = super::elements::section(outer, inner);
+        let (area, i) = circle(outer, inner);
         Section {
             e,
             g,
