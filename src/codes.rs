@@ -452,6 +452,14 @@ nothing: name a fuller set, or leave `verify` out.",
 constant speed. A drive without a motor has none: bound the run's `final(OUTPUT)` instead.",
     ),
     c(
+        "E0434",
+        "coupled modes without a motor",
+        "`motor = coupled` in a `modes` block asks for the modes of motor and mechanics together,
+linearized at the steady operating point: the motor's electromagnetic stiffness and damping on
+the torsional modes, and the circuits' own modes. A drive without a motor has none of them. Add
+the motor, or compute the mechanical modes alone (`motor = none`, the default).",
+    ),
+    c(
         "E0427",
         "objective of mixed units",
         "A `peaks(...)` or `integral(...)` objective names outputs of different units, such as a
@@ -620,6 +628,47 @@ dense solver computes.",
 kg*m^2 gives shape components of 1e150, and a sensitivity to it squares them. The message names
 the mode and the coordinate where its shape peaks. Check the inertias and stiffnesses there
 against their units.",
+    ),
+    c(
+        "E0456",
+        "coupled modes without a motor",
+        "`drivec modes --motor` (or a block's `motor = coupled`) linearizes the motor with the
+mechanics at the steady operating point. The drive has no motor, so there is nothing to couple:
+compute the mechanical modes alone.",
+    ),
+    c(
+        "E0457",
+        "no operating point to linearize at",
+        "The coupled modes are the eigenvalues of the drive linearized at its steady operating
+point: every motor on, the drive turning as one body at the speed where the motors carry the
+load (the same point a simulation's `initial = steady` starts from). The message gives the steady
+solver's reason: a load the motors cannot carry at any speed, a drive that does not turn as one
+body (parts that turn freely of each other, or a spring to ground), or torque curves that only
+touch.",
+    ),
+    c(
+        "E0458",
+        "linearized drive cannot be solved",
+        "The linearized drive is `B x' = J x` with `B` holding the motors' inductances and the
+mass matrix. It is solved densely, so it may hold at most 3,000 states (currents plus twice the
+coordinates), and `B` must be regular: every coordinate with mass or inertia, every motor with
+positive inductances. Use the torsional DOF set for a large drive.",
+    ),
+    c(
+        "E0459",
+        "coupled eigenproblem without a solution",
+        "The non-symmetric eigensolver did not converge, or two eigenvalues coincide so exactly
+that their eigenvectors are not independent (a defective matrix, whose participation factors and
+sensitivities are not defined). Values many orders of magnitude apart (a stiffness against its
+unit) are the usual cause; identical parallel branches can be another.",
+    ),
+    c(
+        "W0431",
+        "coupled modes without sensitivities",
+        "In the planar and spatial DOF sets a planetary set's stiffness turns with its carrier, and
+the coupled modes freeze it at the operating point's angle (as the mechanical modes do). Their
+eigenvalue sensitivities would need second derivatives through that angle, which are not
+computed: the modes are given without them. The torsional set gives them.",
     ),
     c(
         "W0430",

@@ -9,6 +9,7 @@ pub mod diag;
 pub mod elab;
 pub mod generate;
 pub mod linalg;
+pub mod linearize;
 pub mod modal;
 pub mod model;
 pub mod objective;

@@ -605,6 +605,9 @@ pub struct Modes {
     pub count: usize,
     /// Mode numbers (1-based) to plot.
     pub plot: Vec<usize>,
+    /// `motor = coupled`: the modes of motor and mechanics linearized at the steady operating
+    /// point beside the mechanical ones (`motor = none`, the default: the mechanics alone).
+    pub coupled: bool,
 }
 
 /// An objective: per output (pair) one or more values of `psi = P^2` in a time window.

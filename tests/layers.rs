@@ -29,6 +29,10 @@ const ALLOWED: &[(&str, &[&str])] = &[
     ("assemble", &["ad", "linalg", "model"]),
     ("modal", &["ad", "assemble", "codes", "linalg", "model"]),
     ("simulate", &["ad", "assemble", "linalg", "model", "ode"]),
+    (
+        "linearize",
+        &["ad", "assemble", "modal", "model", "ode", "simulate"],
+    ),
     ("objective", &["model", "simulate"]),
     (
         "study_check",
@@ -53,6 +57,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
         &[
             "assemble",
             "diag",
+            "linearize",
             "modal",
             "model",
             "objective",

@@ -3,8 +3,9 @@
 //! `warn_*` cases, which must produce warnings and no error. `BLESS=1 cargo test --test ui` rewrites the
 //! snapshots; review the diff before committing. A case `NAME.drive` with a `NAME.overlay` beside
 //! it is checked with that overlay. A case `modes_NAME.drive` (or `warn_modes_NAME.drive`) must
-//! check clean; its first `modes` block is then run, and its failure (or its warnings) rendered
-//! as `drivec modes` prints them, with code and help line, is the snapshot.
+//! check clean; its first `modes` block is then run (the coupled modes where it says
+//! `motor = coupled`), and its failure (or its warnings) rendered as `drivec modes` prints them,
+//! with code and help line, is the snapshot.
 
 use drivec::elab::{self, Options, Overlay};
 use drivec::source::SourceDb;
@@ -55,6 +56,23 @@ fn run_modes(path: &Path) -> (String, Vec<&'static str>, bool) {
             _ => None,
         })
         .unwrap_or_else(|| panic!("{} needs a modes block", path.display()));
+    if block.coupled {
+        return match drivec::linearize::coupled_modes(&model, block.dofs, block.count) {
+            Err(e) => (
+                format!("error[{}]: {e}\n  = help: {}\n", e.code(), e.hint()),
+                vec![e.code()],
+                true,
+            ),
+            Ok(r) => {
+                let out = r
+                    .warnings
+                    .iter()
+                    .map(|w| format!("warning[{}]: {w}\n  = help: {}\n", w.code(), w.hint()))
+                    .collect();
+                (out, r.warnings.iter().map(|w| w.code()).collect(), false)
+            }
+        };
+    }
     match drivec::modal::modes(&model, block.dofs, block.count) {
         Err(e) => (
             format!("error[{}]: {e}\n  = help: {}\n", e.code(), e.hint()),

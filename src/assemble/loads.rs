@@ -4,7 +4,7 @@
 //! node's driven sense, a fan opposes the actual rotation.
 
 use super::{AssembleError, DofMap};
-use crate::ad::{Dual, Scalar};
+use crate::ad::{Dual, Dual2, Scalar};
 use crate::model::*;
 
 /// One load, on one coordinate.
@@ -170,6 +170,26 @@ impl Loads {
         let seed = |p: &Param| Dual::new(p.value, p.derivative(d));
         let part = |l: &Load, w: f64| torque(l, t, Dual::cst(w), &seed).eps;
         self.each_summed(v, part, f);
+    }
+
+    /// `f(dof, d(dQ/dq')/db)` for design `d` with the speeds moving at `dv` (the total rate of
+    /// the Jacobian's entry, by hyper-dual numbers), per coordinate of [`Loads::dofs`] in order.
+    pub fn each_speed_derivative_rate(
+        &self,
+        t: f64,
+        (v, dv): (&[f64], &[f64]),
+        d: DesignId,
+        mut f: impl FnMut(usize, f64),
+    ) {
+        let seed = |p: &Param| Dual2::new(p.value, 0.0, p.derivative(d));
+        for &dof in &self.dofs {
+            let w = Dual2::new(v[dof], 1.0, dv[dof]);
+            let on = self.terms.iter().filter(|x| x.dof == dof);
+            f(
+                dof,
+                on.fold(0.0, |s, x| s + torque(&x.load, t, w, &seed).ab),
+            );
+        }
     }
 
     /// Whether any load's torque depends on design variable `d`: most designs are not the

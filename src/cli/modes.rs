@@ -1,4 +1,5 @@
-//! `drivec modes FILE`: natural frequencies and mode shapes.
+//! `drivec modes FILE`: natural frequencies and mode shapes; with `--motor` (or a block's
+//! `motor = coupled`) the electromechanical modes beside them.
 
 use super::args::{BlockName, DofsArg, Format, StyleArgs, SvgFile};
 use super::{checked_model, failure, io, pick, Stop, Style};
@@ -15,6 +16,10 @@ pub struct Args {
     /// Number of modes, at least 1 (default: the block's `count`, else 10).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=100_000))]
     pub count: Option<u32>,
+    /// The modes of motor and mechanics linearized at the steady operating point, beside the
+    /// mechanical ones (as the block's `motor = coupled`).
+    #[arg(long)]
+    pub motor: bool,
     #[command(flatten)]
     pub dofs: DofsArg,
     #[command(flatten)]
@@ -44,6 +49,9 @@ pub fn run(args: &Args, out: Style) -> Result<(), Stop> {
         .map(|c| c as usize)
         .or(block.map(|b| b.count))
         .unwrap_or(10);
+    if args.motor || block.is_some_and(|b| b.coupled) {
+        return coupled((model, set, count), &checked, planned, block, out);
+    }
     let result = drivec::modal::modes(model, set, count)
         .map_err(|e| failure::report(out, "modes", e.code(), &e.to_string(), &e.hint()))?;
     for w in &result.warnings {
@@ -56,5 +64,31 @@ pub fn run(args: &Args, out: Style) -> Result<(), Stop> {
     io::print(|w| match out.format {
         Format::Human => report::table(model, &result, w),
         Format::Json => report::json(model, &result, w),
+    })
+}
+
+/// The electromechanical modes, with the mechanical ones' shapes plotted as without the motor.
+fn coupled(
+    (model, set, count): (&drivec::model::Model, drivec::model::DofSet, usize),
+    checked: &super::CheckedModel,
+    planned: drivec::report::files::Plan<report::ModesFile>,
+    block: Option<&Modes>,
+    out: Style,
+) -> Result<(), Stop> {
+    let result = drivec::linearize::coupled_modes(model, set, count)
+        .map_err(|e| failure::report(out, "modes", e.code(), &e.to_string(), &e.hint()))?;
+    for w in result.uncoupled.warnings.iter() {
+        failure::warn(out, w.code(), &w.to_string(), &w.hint());
+    }
+    for w in &result.warnings {
+        failure::warn(out, w.code(), &w.to_string(), &w.hint());
+    }
+    let plot = report::plotted(block.map_or(&[], |b| &b.plot), &result.uncoupled);
+    io::write_planned(&checked.inputs(), planned, |file, w| {
+        report::write_file(file, model, &result.uncoupled, &plot, w)
+    })?;
+    io::print(|w| match out.format {
+        Format::Human => report::coupled_table(model, &result, w),
+        Format::Json => report::coupled_json(model, &result, w),
     })
 }

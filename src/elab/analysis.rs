@@ -35,6 +35,10 @@ const MODES_KEYS: &[Key] = &[
     key("count", "the number of modes"),
     key("dofs", "`torsional`, `planar` or `spatial`"),
     key("plot", "a list of mode numbers to plot"),
+    key(
+        "motor",
+        "`none` or `coupled` (linearized with the mechanics at the operating point)",
+    ),
 ];
 const SENSITIVITY_KEYS: &[Key] = &[
     key("simulation", "the `simulate` block to run"),
@@ -304,13 +308,30 @@ impl<'a> Elab<'a> {
                 self.err(e0414_plot_list(value.span));
             }
         }
+        let motor_span = p.find("motor").map(|(_, v, _)| v.span);
+        let coupled = match self.choice(&mut p, "motor", &["none", "coupled"]) {
+            Got::Ok("coupled") => self.coupled_modes_motor(b, motor_span),
+            Got::Bad => None,
+            _ => Some(false),
+        };
         self.finish(p);
         Some(Modes {
             name: Self::name_of(b),
             dofs: dofs?,
             count: count? as usize,
             plot: plot?,
+            coupled: coupled?,
         })
+    }
+
+    /// `motor = coupled` needs a motor in the drive.
+    fn coupled_modes_motor(&mut self, b: &'a ast::Block, span: Option<Span>) -> Option<bool> {
+        if self.elements.declared_motors() > 0 {
+            return Some(true);
+        }
+        let span = span.unwrap_or(b.kind.span);
+        self.err(e0434_coupled_without_motor(&Self::name_of(b), span));
+        None
     }
 
     fn which_simulation(
@@ -587,4 +608,18 @@ fn e0414_outputs_list(span: Span) -> Diagnostic {
     Diagnostic::error("E0414", "`outputs` is a list")
         .primary(span, "expected `[...]`")
         .help("write `outputs = [torque(safety), speed(n1)]`")
+}
+
+/// `motor = coupled` in modes block `name` of a drive without a motor.
+fn e0434_coupled_without_motor(name: &str, span: Span) -> Diagnostic {
+    Diagnostic::error(
+        "E0434",
+        format!("modes `{name}` couple a motor, but the drive has none"),
+    )
+    .primary(
+        span,
+        "the coupled modes linearize a motor with the mechanics",
+    )
+    .note("`motor = coupled` adds the motor's currents to the modes at the steady operating point")
+    .help("add a motor to the drive, or compute the mechanical modes alone (`motor = none`)")
 }

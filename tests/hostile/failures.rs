@@ -250,10 +250,37 @@ fn refused_command_lines() -> Vec<Case> {
     ]
 }
 
+/// The coupled modes (`modes --motor`) without a motor or an operating point.
+fn coupled_modes_failures() -> Vec<Case> {
+    let overload = || study_with("fan = 144 N*m at 1459 rpm", "torque = 1000 N*m");
+    let motorless = "drive d {\n    rigid a { inertia = 1 kg*m^2 }\n    rigid b { inertia = 2 kg*m^2 }\n    spring s: a -- b { torsion = 1e4 N*m/rad }\n}\n".to_string();
+    vec![
+        case("modes --motor: no steady point under overload", overload())
+            .args("modes m.drive --motor")
+            .exit(1)
+            .code("E0457")
+            .stderr_has("breakdown torque"),
+        case("modes --motor --format json: no steady point", overload())
+            .args("modes m.drive --motor --format json")
+            .exit(1)
+            .check(json_failure("E0457")),
+        case("modes --motor: a drive without a motor", motorless)
+            .args("modes m.drive --motor")
+            .exit(1)
+            .code("E0456")
+            .stderr_has("no motor"),
+        case("modes --motor: the svg of the mechanical shapes", study())
+            .args("modes m.drive --motor --svg modes.svg")
+            .writes("modes.svg")
+            .exit(0),
+    ]
+}
+
 /// Every code of the commands that compute is asserted by some case here.
 #[test]
 fn every_failure_has_a_code() {
     let mut cases = simulation_failures();
+    cases.extend(coupled_modes_failures());
     cases.extend(optimization_failures());
     cases.extend(refused_command_lines());
     run_all(cases);
