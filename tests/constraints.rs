@@ -2,6 +2,7 @@
 //! whole runs, and the steady operating point against the end of a long run.
 
 use drivec::elab::{self, Options, Parsed};
+use drivec::model::blocks;
 use drivec::model::*;
 use drivec::optimize::constraints::{self, Measured};
 use drivec::simulate;
@@ -46,24 +47,18 @@ fn parsed() -> (Model, Parsed) {
 }
 
 fn block(m: &Model) -> Optimize {
-    m.analyses
-        .iter()
-        .find_map(|a| match a {
-            Analysis::Optimize(o) => Some(o.clone()),
-            _ => None,
-        })
-        .unwrap()
+    blocks::find::<Optimize>(m, None).cloned().unwrap()
 }
 
 /// Every constraint measured at the model `m`, from a run at tight tolerances.
 fn measured(m: &Model, o: &Optimize, vary: &[DesignId]) -> Vec<Vec<Measured>> {
-    let Analysis::Simulate(sim) = &m.analyses[o.simulation] else {
+    let Analysis::Simulate(sim) = &m.analyses[o.simulation.0] else {
         unreachable!()
     };
     let mut sim = sim.clone();
     sim.rtol = 1e-10;
     sim.atol = 1e-12;
-    sim.sensitivities = vary.to_vec();
+    sim.vary = vary.to_vec();
     let index = constraints::outputs_for(&mut sim, &o.constraints);
     let run = simulate::simulate(m, &sim, &Default::default()).unwrap();
     constraints::measure(m, &sim, &run, &index, &o.constraints, vary).unwrap()
@@ -120,14 +115,14 @@ fn every_constraint_kinds_gradient_matches_central_differences_of_whole_runs() {
 fn the_steady_operating_point_is_where_the_run_settles() {
     let (m, _) = parsed();
     let o = block(&m);
-    let Analysis::Simulate(sim) = &m.analyses[o.simulation] else {
+    let Analysis::Simulate(sim) = &m.analyses[o.simulation.0] else {
         unreachable!()
     };
     let mut long = sim.clone();
     long.until = 6.0;
     long.rtol = 1e-9;
     long.atol = 1e-11;
-    long.sensitivities.clear();
+    long.vary.clear();
     let run = simulate::simulate(&m, &long, &Default::default()).unwrap();
     let op = simulate::operating_point(&m, &long).unwrap();
     let mut compared = 0;
@@ -158,19 +153,12 @@ fn study_with_efficiency() -> (Model, Parsed, Optimize) {
         panic!("{}", drivec::diag::render_plain(&db, &c.diagnostics));
     }
     let m = c.model.unwrap();
-    let o = m
-        .analyses
-        .iter()
-        .find_map(|a| match a {
-            Analysis::Optimize(o) if o.name == "eff" => Some(o.clone()),
-            _ => None,
-        })
-        .unwrap();
+    let o = blocks::find::<Optimize>(&m, Some("eff")).cloned().unwrap();
     (m, c.parsed.unwrap(), o)
 }
 
 fn efficiency_at(m: &Model, o: &Optimize, vary: &[DesignId]) -> Measured {
-    let Analysis::Simulate(sim) = &m.analyses[o.simulation] else {
+    let Analysis::Simulate(sim) = &m.analyses[o.simulation.0] else {
         unreachable!()
     };
     let mut sim = sim.clone();

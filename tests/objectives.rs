@@ -6,6 +6,7 @@
 mod common;
 
 use common::{model, with_design};
+use drivec::model::blocks;
 use drivec::model::*;
 use drivec::objective::{self, Measure, NormalizedBy};
 use drivec::optimize::drive;
@@ -24,12 +25,8 @@ fn two_inertia(until: &str, rtol: &str, extra: &str) -> String {
 }
 
 fn first_study(m: &Model) -> Sensitivity {
-    m.analyses
-        .iter()
-        .find_map(|a| match a {
-            Analysis::Sensitivity(s) => Some(s.clone()),
-            _ => None,
-        })
+    blocks::find::<Sensitivity>(m, None)
+        .cloned()
         .expect("a sensitivity block")
 }
 
@@ -50,10 +47,10 @@ fn sine_run(amp: f64, f: f64, span: f64) -> Run {
             label: "torque(shaft)".into(),
             unit: "N*m".into(),
             values: unit.iter().map(|s| amp * s).collect(),
-            sens: vec![unit],
+            sensitivities: vec![unit],
         }],
         times,
-        designs: vec![DesignId(0)],
+        vary: vec![DesignId(0)],
         stats: Default::default(),
         leading_errors: vec![0, 0],
         peaks: vec![vec![]],
@@ -188,7 +185,7 @@ fn separation_counts_distinct_peaks() {
     // The same run as the study's (its sensitivities take part in the step size control).
     let m = model(&two_inertia("0.6 s", "1e-6", &block("")));
     let b = first_study(&m);
-    let Analysis::Simulate(sim) = &m.analyses[b.simulation] else {
+    let Analysis::Simulate(sim) = &m.analyses[b.simulation.0] else {
         unreachable!()
     };
     let (sim, index) = objective::simulation_for(sim, &b.objective, &b.vary);
@@ -228,14 +225,7 @@ fn a_normalized_optimization_compares_relative_values() {
     );
     let (_, checked) = common::check_text(&text);
     let (m, parsed) = (checked.model.unwrap(), checked.parsed.unwrap());
-    let block = m
-        .analyses
-        .iter()
-        .find_map(|a| match a {
-            Analysis::Optimize(o) => Some(o.clone()),
-            _ => None,
-        })
-        .unwrap();
+    let block = blocks::find::<Optimize>(&m, None).cloned().unwrap();
     let started = std::time::Instant::now();
     let r = drive::optimize(&parsed, &m, &block, &mut |_| {}, &mut |_| {}).unwrap();
     eprintln!(

@@ -17,7 +17,7 @@ mod rates;
 pub use error::{LinearError, LinearWarning, MAX_STATES};
 pub use point::Coupling;
 
-use crate::modal::{self, Modes};
+use crate::modal::{self, ModeSet};
 use crate::model::{DesignId, DofSet, Model};
 use faer::c64;
 use point::Point;
@@ -109,7 +109,7 @@ pub struct CoupledModes {
     pub operating: Vec<Operating>,
     /// By undamped natural frequency.
     pub modes: Vec<CoupledMode>,
-    pub uncoupled: Modes,
+    pub uncoupled: ModeSet,
     pub warnings: Vec<LinearWarning>,
 }
 

@@ -5,7 +5,7 @@
 use super::eigen::Eigen;
 use super::point::Point;
 use super::{CoupledMode, Damped, Kind, ELECTRICAL};
-use crate::modal::Modes;
+use crate::modal::ModeSet;
 use faer::c64;
 
 /// An eigenvalue below this fraction of the largest is the drive's free angle.
@@ -78,7 +78,7 @@ fn correlation(p: &Point, e: &Eigen, i: usize, phi: &[f64]) -> f64 {
 
 /// The coupled modes worth showing: every mode that is not mechanical, and for each
 /// mechanics-only mode the coupled one that continues it; by natural frequency.
-pub fn modes(p: &Point, e: &Eigen, uncoupled: &Modes) -> Vec<CoupledMode> {
+pub fn modes(p: &Point, e: &Eigen, uncoupled: &ModeSet) -> Vec<CoupledMode> {
     let cands = candidates(p, e);
     let mut paired: Vec<Option<(usize, f64)>> = vec![None; cands.len()];
     for (j, m) in uncoupled.modes.iter().enumerate() {
@@ -126,7 +126,7 @@ pub fn modes(p: &Point, e: &Eigen, uncoupled: &Modes) -> Vec<CoupledMode> {
 
 /// Each mode's counterpart in the mechanics without the motor's coupling (`removed`): the
 /// mechanical eigenvalue whose shape best matches the same mechanics-only mode.
-pub fn without_motor(p: &Point, removed: &Eigen, uncoupled: &Modes, modes: &mut [CoupledMode]) {
+pub fn without_motor(p: &Point, removed: &Eigen, uncoupled: &ModeSet, modes: &mut [CoupledMode]) {
     let cands = candidates(p, removed);
     for m in modes.iter_mut() {
         let Some((j, _)) = m.uncoupled else { continue };
