@@ -373,6 +373,55 @@ fn two_inertia() -> String {
         + "\ndesign T_fan = 144 N*m in 50 % .. 150 %\ndesign f_s = 50 Hz in 90 % .. 110 %\n"
 }
 
+/// `dJ/db` and `dB/db` (the operating point's motion included) against central differences of
+/// the linearization at `b +- h`, entry by entry, for every design variable of the paper study
+/// and of the two-inertia drive with its fan torque and supply frequency as designs.
+#[test]
+fn linearization_rates_match_central_differences() {
+    let study = std::fs::read_to_string("examples/paper_study.drive").unwrap();
+    let mut compared = 0;
+    for text in [study, two_inertia()] {
+        let (model, parsed) = checked(&text);
+        let nominal = linearize::linearized(&model, DofSet::Torsional).unwrap();
+        let n = nominal.states;
+        for (d, design) in model.designs.iter().enumerate() {
+            let b = design.nominal;
+            let h = 1e-6 * b.abs();
+            let at = |v: f64| {
+                let m = parsed.model_at(&[(DesignId(d), v)]).unwrap();
+                linearize::linearized(&m, DofSet::Torsional).unwrap()
+            };
+            let (plus, minus) = (at(b + h), at(b - h));
+            let (dj, db) = &nominal.rates[d];
+            for (exact, p, m, base) in [
+                (dj, &plus.j, &minus.j, &nominal.j),
+                (db, &plus.b, &minus.b, &nominal.b),
+            ] {
+                for r in 0..n {
+                    // Rounding of the row's entries, over 2h, is the differences' floor.
+                    let row = (0..n).map(|c| base[r * n + c].abs()).fold(0.0, f64::max);
+                    for c in 0..n {
+                        let k = r * n + c;
+                        let fd = (p[k] - m[k]) / (2.0 * h);
+                        let err = (fd - exact[k]).abs();
+                        assert!(
+                            err <= 1e-5 * exact[k].abs() + 1e-12 * row / h,
+                            "{}: d/d {} of entry ({r}, {c}): {} exact, {fd} by differences",
+                            model.name,
+                            design.name,
+                            exact[k]
+                        );
+                        if exact[k] != 0.0 {
+                            compared += 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert!(compared >= 400, "compared {compared} nonzero entries");
+}
+
 /// `d lambda / db` of every reported mode against central differences of whole eigen-solves
 /// (each an elaboration at `b +- h`, a new operating point and a new linearization), for every
 /// design variable of the paper study and of the two-inertia drive.

@@ -88,7 +88,7 @@ fn coupled(
         report::write_file(file, model, &result.uncoupled, &plot, w)
     })?;
     io::print(|w| match out.format {
-        Format::Human => report::coupled_table(model, &result, w),
-        Format::Json => report::coupled_json(model, &result, w),
+        Format::Human => drivec::report::coupled_modes::table(model, &result, w),
+        Format::Json => drivec::report::coupled_modes::json(model, &result, w),
     })
 }

@@ -121,6 +121,41 @@ pub fn eigenvalues(model: &Model, set: DofSet, c: Coupling) -> Result<Vec<c64>, 
     Ok(eigen::solve(len, &j, &b, eigen::Left::Not)?.values)
 }
 
+/// `J` and `B` at the operating point with their total rates `(dJ/db, dB/db)` to every design
+/// variable, dense and row-major: what the sensitivities are formed from (for tests).
+pub struct Linearized {
+    pub states: usize,
+    pub j: Vec<f64>,
+    pub b: Vec<f64>,
+    pub rates: Vec<(Vec<f64>, Vec<f64>)>,
+}
+
+/// The linearization of `model` in `set` at its operating point, with every rate.
+pub fn linearized(model: &Model, set: DofSet) -> Result<Linearized, LinearError> {
+    let mut p = point::operating_point(model, set)?;
+    let len = checked_len(&p)?;
+    let (j, b) = point::linearized(&mut p, Coupling::Full);
+    let dense = |e: &rates::Entries| {
+        let mut m = vec![0.0; len * len];
+        for &(r, c, v) in e {
+            m[r * len + c] += v;
+        }
+        m
+    };
+    let rates = (0..model.designs.len())
+        .map(|d| {
+            let (dj, db) = rates::rates(&p, DesignId(d));
+            (dense(&dj), dense(&db))
+        })
+        .collect();
+    Ok(Linearized {
+        states: len,
+        j,
+        b,
+        rates,
+    })
+}
+
 fn checked_len(p: &Point) -> Result<usize, LinearError> {
     let len = p.states();
     if len > MAX_STATES {

@@ -3,6 +3,7 @@
 pub mod chart;
 pub mod compare;
 pub mod constraints;
+pub mod coupled_modes;
 pub mod fig12;
 pub mod files;
 pub mod matrices;
