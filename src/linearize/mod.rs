@@ -11,7 +11,7 @@
 mod eigen;
 mod error;
 mod pairing;
-pub mod point;
+mod point;
 mod rates;
 
 pub use error::{LinearError, LinearWarning, MAX_STATES};

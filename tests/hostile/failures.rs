@@ -272,6 +272,7 @@ fn coupled_modes_failures() -> Vec<Case> {
         case("modes --motor: the svg of the mechanical shapes", study())
             .args("modes m.drive --motor --svg modes.svg")
             .writes("modes.svg")
+            .stdout_has("electromechanical modes of drive")
             .exit(0),
     ]
 }
