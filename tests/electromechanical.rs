@@ -244,7 +244,13 @@ fn motor_alone(motor: &str, inertia: f64, slip: f64) -> (Model, Machine, f64) {
     let bare = format!(
         "import motors.{motor}\ndrive d {{\n  rigid r {{ inertia = {inertia} kg*m^2 }}\n  motor m: {motor} {{ rotor = r }}\n}}\n"
     );
-    let (model, _) = checked(&bare);
+    with_fan(&bare, inertia, slip)
+}
+
+/// The drive `bare` (a motor `m` on the rigid `r`), with the fan that its motor carries at
+/// slip `slip`.
+fn with_fan(bare: &str, inertia: f64, slip: f64) -> (Model, Machine, f64) {
+    let (model, _) = checked(bare);
     let mut machine = Machine::of(&model.motors[0], inertia);
     let omega = (1.0 - slip) * machine.ws / machine.p;
     let torque = machine.torque_at(omega);
@@ -271,21 +277,51 @@ fn motor_alone_matches_an_independent_linearization() {
     let mut compared = 0;
     for (name, inertia, slip) in cases {
         let (model, machine, omega) = motor_alone(name, inertia, slip);
-        let ours = linearize::eigenvalues(&model, DofSet::Torsional, Coupling::Full).unwrap();
-        let theirs = machine.eigenvalues(omega);
-        assert_eq!(ours.len(), theirs.len(), "{name}");
-        let scale = theirs.iter().map(|l| l.norm()).fold(0.0, f64::max);
-        for t in &theirs {
-            let nearest = ours
-                .iter()
-                .map(|o| (o - t).norm())
-                .fold(f64::INFINITY, f64::min);
-            assert!(
-                nearest <= 1e-6 * scale.max(1.0) + 1e-5 * t.norm(),
-                "{name}: eigenvalue {t} (nearest of drivec's off by {nearest:.3e}); drivec: {ours:?}"
-            );
-            compared += 1;
-        }
+        compared += compare_eigenvalues(name, &model, &machine, omega);
+    }
+    assert!(compared >= 24, "compared {compared}");
+}
+
+/// Each eigenvalue of the test's own linearization has drivec's beside it; how many.
+fn compare_eigenvalues(name: &str, model: &Model, machine: &Machine, omega: f64) -> usize {
+    let ours = linearize::eigenvalues(model, DofSet::Torsional, Coupling::Full).unwrap();
+    let theirs = machine.eigenvalues(omega);
+    assert_eq!(ours.len(), theirs.len(), "{name}");
+    let scale = theirs.iter().map(|l| l.norm()).fold(0.0, f64::max);
+    for t in &theirs {
+        let nearest = ours
+            .iter()
+            .map(|o| (o - t).norm())
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            nearest <= 1e-6 * scale.max(1.0) + 1e-5 * t.norm(),
+            "{name}: eigenvalue {t} (nearest of drivec's off by {nearest:.3e}); drivec: {ours:?}"
+        );
+    }
+    theirs.len()
+}
+
+/// Source: the 3, 50, 500 and 2250 hp machines of Krause, Wasynczuk and Sudhoff, "Analysis of
+/// Electric Machinery and Drive Systems", 2nd ed., 2002 (their parameter table, copied to
+/// tests/data/krause_machines.csv), each on its rotor inertia with a fan it carries at its
+/// rated speed, against the independent linearization above.
+#[test]
+fn krause_machines_match_an_independent_linearization() {
+    let table = std::fs::read_to_string("tests/data/krause_machines.csv").unwrap();
+    let mut compared = 0;
+    for line in table.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        let (hp, volts, rpm, rs, xls, xm, xlr, rr, j) =
+            (v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8]);
+        let w = 2.0 * std::f64::consts::PI * 60.0;
+        let bare = format!(
+            "drive d {{\n  rigid r {{ inertia = {j} kg*m^2 }}\n  motor m: single_cage {{\n    pole_pairs = 2\n    Rs = {rs} ohm, Ls = {} H, Lm = {} H, Rr = {rr} ohm, Lr = {} H\n    rotor = r\n    supply {{ voltage = {volts} V, frequency = 60 Hz, connection = star }}\n  }}\n}}\n",
+            xls / w,
+            xm / w,
+            xlr / w
+        );
+        let (model, machine, omega) = with_fan(&bare, j, 1.0 - rpm / 1800.0);
+        compared += compare_eigenvalues(&format!("{hp} hp"), &model, &machine, omega);
     }
     assert!(compared >= 24, "compared {compared}");
 }
