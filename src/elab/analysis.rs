@@ -330,7 +330,7 @@ impl<'a> Elab<'a> {
             return Some(true);
         }
         let span = span.unwrap_or(b.kind.span);
-        self.err(e0434_coupled_without_motor(&Self::name_of(b), span));
+        self.err(e0435_coupled_without_motor(&Self::name_of(b), span));
         None
     }
 
@@ -611,9 +611,9 @@ fn e0414_outputs_list(span: Span) -> Diagnostic {
 }
 
 /// `motor = coupled` in modes block `name` of a drive without a motor.
-fn e0434_coupled_without_motor(name: &str, span: Span) -> Diagnostic {
+fn e0435_coupled_without_motor(name: &str, span: Span) -> Diagnostic {
     Diagnostic::error(
-        "E0434",
+        "E0435",
         format!("modes `{name}` couple a motor, but the drive has none"),
     )
     .primary(

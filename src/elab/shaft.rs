@@ -28,6 +28,7 @@ const SHAFT_KEYS: &[Key] = &[
     key("G", "the shear modulus in Pa"),
     key("rho", "the density in kg/m^3"),
     key("elements", "the number of beam elements"),
+    key("beam", "`timoshenko` or `euler_bernoulli`"),
 ];
 
 const MATERIAL_KEYS: &[Key] = &[
@@ -141,6 +142,7 @@ impl<'a> Elab<'a> {
         let diameter = self.num(&mut p, "diameter", Dim::LENGTH, Check::Positive);
         let bore = self.num(&mut p, "bore", Dim::LENGTH, Check::NonNegative);
         let elements = self.int(&mut p, "elements", 1);
+        let beam = self.choice(&mut p, "beam", &["timoshenko", "euler_bernoulli"]);
         let material = self.material(&mut p);
         let length = match (length, na, nb) {
             (Got::Absent, Some(a), Some(bn)) => match self.distance(a, bn) {
@@ -174,10 +176,20 @@ impl<'a> Elab<'a> {
                 return;
             }
         }
+        if let (true, Some(l), Some(d), Some(bo)) = (beam.is_absent(), &length, &diameter, &bore) {
+            self.warn_theory_switch(&p.owner, b, [l, d, bo]);
+        }
+        let beam = beam_theory(beam, [&length, &diameter, &bore]);
+        let physical = material
+            .as_ref()
+            .is_none_or(|m| self.poisson_in_range(&mut p, m));
         self.finish(p);
         let (Some(a), Some(bn), Some(length), Some(diameter), Some(bore), Some(n), Some(material)) =
             (na, nb, length, diameter, bore, elements, material)
         else {
+            return;
+        };
+        let (Some(beam), true) = (beam, physical) else {
             return;
         };
         let idx = self.m.shafts.len();
@@ -194,7 +206,51 @@ impl<'a> Elab<'a> {
             outer_diameter: diameter,
             inner_diameter: bore,
             material,
+            beam,
         });
+    }
+
+    /// A shaft whose default theory its design variables' bounds would switch (first-order
+    /// estimate of the slenderness at the corners of the bounds, exact for a variable that
+    /// scales one length): the bending frequencies would step by about 1 % where it switches.
+    fn warn_theory_switch(&mut self, owner: &str, b: Blk<'a>, sizes: [&Param; 3]) {
+        let (s, grad) = slenderness(sizes);
+        let (mut lo, mut hi) = (s, s);
+        let mut movers = Vec::new();
+        for (id, g) in &grad {
+            let Some(dv) = self.m.designs.get(id.0).filter(|_| *g != 0.0) else {
+                continue;
+            };
+            let [a, c] = [dv.lower, dv.upper].map(|bound| g * (bound - dv.nominal));
+            lo += a.min(c);
+            hi += a.max(c);
+            movers.push(format!("`{}`", dv.name));
+        }
+        if lo < BeamTheory::SQUAT && hi >= BeamTheory::SQUAT {
+            let span = b.name.as_ref().map_or(b.kind.span, |n| n.span);
+            self.warn(w0414_theory_switches(owner, span, (lo, hi), &movers));
+        }
+    }
+
+    /// Poisson's ratio `nu = E / (2 G) - 1` of an isotropic material is at most 1/2; a larger
+    /// one is a slip in `E` or `G` (a factor 10 in `G` makes `nu` about 12), which would give a
+    /// Timoshenko shaft its shear coefficient and any shaft its torsion. `E` and `G` are
+    /// positive, so `nu > -1` holds already.
+    fn poisson_in_range(&mut self, p: &mut Props<'a>, m: &Material) -> bool {
+        let nu = m.e.value / (2.0 * m.g.value) - 1.0;
+        if nu <= MAX_POISSON {
+            return true;
+        }
+        let span = ["G", "E", "material"]
+            .iter()
+            .find_map(|k| p.find(k).map(|(_, v, _)| v.span))
+            .unwrap_or(p.span);
+        self.err(e0434_poisson_out_of_range(
+            &p.owner,
+            span,
+            (m.e.value, m.g.value, nu),
+        ));
+        false
     }
 
     /// The nodes of shaft `idx` from end to end: its ends and, between them, the interior
@@ -241,6 +297,55 @@ impl<'a> Elab<'a> {
         }
         Some(Param { value: l, grad })
     }
+}
+
+/// Poisson's ratio of an isotropic material lies in (-1, 1/2].
+const MAX_POISSON: f64 = 0.5;
+
+/// The shaft's `beam`, or without it the default for its slenderness; `None` when the word is
+/// wrong (reported) or the slenderness unknown.
+fn beam_theory(
+    word: Got<&str>,
+    [length, diameter, bore]: [&Option<Param>; 3],
+) -> Option<BeamTheory> {
+    match word {
+        Got::Ok("timoshenko") => Some(BeamTheory::Timoshenko),
+        Got::Ok(_) => Some(BeamTheory::EulerBernoulli),
+        Got::Absent => Some(default_theory(
+            length.as_ref()?,
+            diameter.as_ref()?,
+            bore.as_ref()?,
+        )),
+        Got::Bad => None,
+    }
+}
+
+/// The theory of a shaft without a `beam` key: Timoshenko where the shaft is squat.
+fn default_theory(length: &Param, outer: &Param, inner: &Param) -> BeamTheory {
+    if slenderness([length, outer, inner]).0 < BeamTheory::SQUAT {
+        BeamTheory::Timoshenko
+    } else {
+        BeamTheory::EulerBernoulli
+    }
+}
+
+/// `L / r_g` with `r_g = sqrt(I / A) = sqrt(D^2 + d^2) / 4` for a circular tube, and its
+/// derivatives by design variable.
+fn slenderness([length, outer, inner]: [&Param; 3]) -> (f64, Vec<(DesignId, f64)>) {
+    let (d, b) = (outer.value, inner.value);
+    let gyration = (d * d + b * b).sqrt() / 4.0;
+    let s = length.value / gyration;
+    let mut grad = Vec::new();
+    for (id, g) in &length.grad {
+        add_grad(&mut grad, *id, g / gyration);
+    }
+    // d r_g = (D dD + d dd) / (16 r_g), and d s = -s / r_g d r_g.
+    for (p, v) in [(outer, d), (inner, b)] {
+        for (id, g) in &p.grad {
+            add_grad(&mut grad, *id, -s * v * g / (16.0 * gyration * gyration));
+        }
+    }
+    (s, grad)
 }
 
 /// A shaft's diameter grows with the cube root of its torque, so within one drive (gear
@@ -315,6 +420,48 @@ fn e0402_bore_too_large(owner: &str, span: Span, (bore, diameter): (f64, f64)) -
     )
     .primary(span, format!("bore {bore} m, diameter {diameter} m"))
     .help("the bore (inner diameter) must be smaller than the outer diameter")
+}
+
+/// `(E, G, nu)`, in Pa and plain.
+fn e0434_poisson_out_of_range(owner: &str, span: Span, (e, g, nu): (f64, f64, f64)) -> Diagnostic {
+    use super::wording::fmt_num;
+    Diagnostic::error(
+        "E0434",
+        format!("the material of {owner} has no physical Poisson's ratio"),
+    )
+    .primary(
+        span,
+        format!(
+            "E = {} Pa and G = {} Pa make nu = E / (2 G) - 1 = {nu:.2}",
+            fmt_num(e),
+            fmt_num(g),
+        ),
+    )
+    .note("an isotropic material's nu = E / (2 G) - 1 is at most 0.5 (steel's is 0.3); a Timoshenko shaft's shear coefficient is made from it")
+    .help("check `E` and `G` and their units (steel: E = 210 GPa, G = 81 GPa)")
+}
+
+/// `(lowest, highest)` slenderness over the bounds.
+fn w0414_theory_switches(
+    owner: &str,
+    span: Span,
+    (lo, hi): (f64, f64),
+    movers: &[String],
+) -> Diagnostic {
+    Diagnostic::warning(
+        "W0414",
+        format!("the beam theory of {owner} switches within its design variables' bounds"),
+    )
+    .primary(
+        span,
+        format!(
+            "L / r_g from {lo:.1} to {hi:.1} over the bounds of {}; Timoshenko below {}",
+            movers.join(", "),
+            BeamTheory::SQUAT
+        ),
+    )
+    .note("where the default theory switches, the shaft's bending frequencies step by about 1 %, which an optimization sees as a jump")
+    .help("name the theory, `beam = timoshenko` (or `euler_bernoulli`), so it stays as the design moves")
 }
 
 fn w0411_out_of_scale(
