@@ -655,6 +655,9 @@ pub struct Modes {
     pub speeds: Vec<f64>,
     /// Excitation orders per revolution of the first motor's rotor, for the critical speeds.
     pub orders: Vec<f64>,
+    /// `motor = coupled`: the modes of motor and mechanics linearized at the steady operating
+    /// point beside the mechanical ones (`motor = none`, the default: the mechanics alone).
+    pub coupled: bool,
 }
 
 /// An objective: per output (pair) one or more values of `psi = P^2` in a time window.

@@ -36,6 +36,10 @@ const MODES_KEYS: &[Key] = &[
     key("dofs", "`torsional`, `planar` or `spatial`"),
     key("plot", "a list of mode numbers to plot"),
     key(
+        "motor",
+        "`none` or `coupled` (linearized with the mechanics at the operating point)",
+    ),
+    key(
         "speeds",
         "a speed or a range of speeds of the motor's rotor",
     ),
@@ -312,6 +316,19 @@ impl<'a> Elab<'a> {
         }
         let speeds = self.speeds(&mut p);
         let orders = self.orders(&mut p);
+        let motor_span = p.find("motor").map(|(_, v, _)| v.span);
+        let coupled = match self.choice(&mut p, "motor", &["none", "coupled"]) {
+            Got::Ok("coupled") => self.coupled_modes_motor(b, motor_span),
+            Got::Bad => None,
+            _ => Some(false),
+        };
+        let coupled = match (coupled, &speeds, motor_span) {
+            (Some(true), Some(s), Some(span)) if !s.is_empty() => {
+                self.err(super::speeds::e0436_coupled_at_speeds(span));
+                None
+            }
+            _ => coupled,
+        };
         self.finish(p);
         Some(Modes {
             name: Self::name_of(b),
@@ -320,7 +337,18 @@ impl<'a> Elab<'a> {
             plot: plot?,
             speeds: speeds?,
             orders: orders?,
+            coupled: coupled?,
         })
+    }
+
+    /// `motor = coupled` needs a motor in the drive.
+    fn coupled_modes_motor(&mut self, b: &'a ast::Block, span: Option<Span>) -> Option<bool> {
+        if self.elements.declared_motors() > 0 {
+            return Some(true);
+        }
+        let span = span.unwrap_or(b.kind.span);
+        self.err(e0435_coupled_without_motor(&Self::name_of(b), span));
+        None
     }
 
     fn which_simulation(
@@ -597,4 +625,18 @@ fn e0414_outputs_list(span: Span) -> Diagnostic {
     Diagnostic::error("E0414", "`outputs` is a list")
         .primary(span, "expected `[...]`")
         .help("write `outputs = [torque(safety), speed(n1)]`")
+}
+
+/// `motor = coupled` in modes block `name` of a drive without a motor.
+fn e0435_coupled_without_motor(name: &str, span: Span) -> Diagnostic {
+    Diagnostic::error(
+        "E0435",
+        format!("modes `{name}` couple a motor, but the drive has none"),
+    )
+    .primary(
+        span,
+        "the coupled modes linearize a motor with the mechanics",
+    )
+    .note("`motor = coupled` adds the motor's currents to the modes at the steady operating point")
+    .help("add a motor to the drive, or compute the mechanical modes alone (`motor = none`)")
 }

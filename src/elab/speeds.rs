@@ -93,6 +93,12 @@ impl<'a> Elab<'a> {
     }
 }
 
+pub(crate) fn e0436_coupled_at_speeds(span: Span) -> Diagnostic {
+    Diagnostic::error("E0436", "`motor = coupled` and `speeds` in one modes block")
+        .primary(span, "the coupled modes are at the operating point")
+        .help("the coupled modes and the Campbell diagram are separate analyses: give each its own `modes` block")
+}
+
 fn e0401_negative_speed(span: Span) -> Diagnostic {
     Diagnostic::error("E0401", "a speed of a Campbell diagram is negative")
         .primary(span, "below zero")

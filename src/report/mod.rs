@@ -5,6 +5,7 @@ pub mod campbell_svg;
 pub mod chart;
 pub mod compare;
 pub mod constraints;
+pub mod coupled_modes;
 pub mod fig12;
 pub mod files;
 pub mod matrices;

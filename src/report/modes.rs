@@ -1,5 +1,6 @@
 //! The modal report: a table of frequencies with the element and node that carry most of each
-//! mode's energy and the relative sensitivities of the frequencies, and the same as JSON.
+//! mode's energy and the relative sensitivities of the frequencies, and the same as JSON (the
+//! electromechanical modes beside them are `coupled_modes.rs`'s).
 
 use super::files::Plan;
 use crate::modal::ModeSet;
@@ -81,7 +82,7 @@ pub fn table(model: &Model, modes: &ModeSet, out: &mut dyn Write) -> io::Result<
     Ok(())
 }
 
-fn truncate(s: &str, n: usize) -> String {
+pub(super) fn truncate(s: &str, n: usize) -> String {
     s.chars().take(n).collect()
 }
 
@@ -119,10 +120,10 @@ struct JsonMode<'a> {
 }
 
 #[derive(Serialize)]
-struct JsonWarning {
-    code: &'static str,
-    message: String,
-    help: String,
+pub(super) struct JsonWarning {
+    pub code: &'static str,
+    pub message: String,
+    pub help: String,
 }
 
 #[derive(Serialize)]
