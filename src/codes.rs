@@ -469,6 +469,14 @@ the torsional modes, and the circuits' own modes. A drive without a motor has no
 the motor, or compute the mechanical modes alone (`motor = none`, the default).",
     ),
     c(
+        "E0436",
+        "coupled modes at speeds",
+        "A `modes` block asks for the electromechanical modes (`motor = coupled`, or `drivec
+modes --motor`) and for the modes at speeds (`speeds`, a Campbell diagram). The coupled modes are
+linearized at the one steady operating point; the Campbell diagram spins the mechanics alone
+over a range of speeds. Give each its own `modes` block.",
+    ),
+    c(
         "E0427",
         "objective of mixed units",
         "A `peaks(...)` or `integral(...)` objective names outputs of different units, such as a

@@ -269,6 +269,17 @@ fn coupled_modes_failures() -> Vec<Case> {
             .exit(1)
             .code("E0456")
             .stderr_has("no motor"),
+        case(
+            "modes --motor on a block with speeds",
+            format!(
+                "{}\nmodes spinning {{ speeds = 0 rpm .. 1500 rpm, steps = 3 }}\n",
+                study()
+            ),
+        )
+        .args("modes m.drive --analysis spinning --motor")
+        .exit(1)
+        .code("E0436")
+        .stderr_has("separate analyses"),
         case("modes --motor: the svg of the mechanical shapes", study())
             .args("modes m.drive --motor --svg modes.svg")
             .writes("modes.svg")
