@@ -58,9 +58,14 @@ drive rotor_on_bearing {{
                 assert_eq!(got.whirl, *whirl, "at {w} rad/s, {f} Hz");
                 compared += 1;
             }
+            // The axial mode has no lateral motion at all: it does not whirl.
+            if (f - (kx / m).sqrt() / two_pi).abs() <= 1e-9 * f {
+                assert_eq!(got.whirl, Whirl::None, "the axial mode at {w} rad/s");
+                compared += 1;
+            }
         }
     }
-    assert_eq!(compared, 4 * 5 + 3 * 2);
+    assert_eq!(compared, 4 * 5 + 3 * 2 + 4);
 }
 
 /// The critical speeds of the same rigid rotor with `J_p < J_d` (a long rotor), where a tilt

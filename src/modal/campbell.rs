@@ -7,7 +7,7 @@
 //! grid where a mode's frequency minus the excitation changes sign, by the secant method on
 //! fresh eigen-solves, to [`CRITICAL_TOL`] relative.
 
-use super::whirl::{Spinning, SpinningMode};
+use super::whirl::{Derivatives, Spinning, SpinningMode};
 use super::{rigid, ModalError};
 use crate::assemble;
 use crate::model::{DofSet, Model};
@@ -98,18 +98,20 @@ pub fn campbell(
                     (speeds[k - 1], da),
                     (speeds[k], db),
                 )?;
-                if let Some((speed, mode)) = found {
-                    let sensitivities =
-                        critical_sensitivities(&spinning, rigid, rank, speed, ex.order)?;
-                    critical.push(Critical {
-                        speed,
-                        sensitivities,
-                        frequency: line(speed),
-                        mode: rank + 1,
-                        excitation: e,
-                        whirl: mode.whirl,
-                    });
-                }
+                let Some(speed) = found else { continue };
+                // The whirl and the sensitivities at the crossing, from one solve with
+                // eigenvectors.
+                let Some(d) = spinning.derivatives_at(speed, rank, rigid)? else {
+                    continue;
+                };
+                critical.push(Critical {
+                    speed,
+                    sensitivities: critical_sensitivities(&d, ex.order),
+                    frequency: line(speed),
+                    mode: rank + 1,
+                    excitation: e,
+                    whirl: d.mode.whirl,
+                });
             }
         }
     }
@@ -124,26 +126,17 @@ pub fn campbell(
     })
 }
 
-/// `dW/db` of the critical speed `speed` where mode `rank` meets `order W`.
-fn critical_sensitivities(
-    spinning: &Spinning,
-    rigid: usize,
-    rank: usize,
-    speed: f64,
-    order: f64,
-) -> Result<Vec<(crate::model::DesignId, f64)>, ModalError> {
-    let Some(d) = spinning.derivatives_at(speed, rank, rigid)? else {
-        return Ok(Vec::new());
-    };
+/// `dW/db` at a critical speed where the mode of derivatives `d` meets `order W`.
+fn critical_sensitivities(d: &Derivatives, order: f64) -> Vec<(crate::model::DesignId, f64)> {
     // In Hz: f(W, b) = order W / (2 pi).
     let slope = d.by_speed - order / (2.0 * PI);
     if slope.abs() <= 1e-9 * (order / (2.0 * PI)) {
-        return Ok(Vec::new());
+        return Vec::new();
     }
-    Ok(d.by_design
+    d.by_design
         .iter()
         .map(|&(b, df)| (b, -df / slope))
-        .collect())
+        .collect()
 }
 
 /// The orders asked for, then each mesh's tooth passing: gear a's teeth times its spin.
@@ -178,20 +171,19 @@ fn crossing(
     line: impl Fn(f64) -> f64,
     (mut lo, mut dlo): (f64, f64),
     (mut hi, mut dhi): (f64, f64),
-) -> Result<Option<(f64, SpinningMode)>, ModalError> {
-    let at = |w: f64| -> Result<Option<SpinningMode>, ModalError> {
-        Ok(spinning.modes_at(w, rank + 1, rigid)?.get(rank).cloned())
-    };
+) -> Result<Option<f64>, ModalError> {
     let mut best = None;
     for _ in 0..SECANT_STEPS {
         let mut w = hi - dhi * (hi - lo) / (dhi - dlo);
         if !(w > lo && w < hi) {
             w = 0.5 * (lo + hi);
         }
-        let Some(mode) = at(w)? else { return Ok(None) };
-        let d = mode.frequency - line(w);
+        let Some(f) = spinning.frequency_at(w, rank, rigid)? else {
+            return Ok(None);
+        };
+        let d = f - line(w);
         let done = (hi - lo) <= CRITICAL_TOL * hi || d == 0.0;
-        best = Some((w, mode));
+        best = Some(w);
         if done {
             break;
         }

@@ -25,10 +25,16 @@ pub enum Whirl {
     Backward,
     /// Lateral orbits of both senses (neither carries three quarters of the orbits' sum).
     Mixed,
-    /// Too little lateral motion to whirl (under 1 % of the mode's orbits at its largest), or
-    /// the drive stands still.
+    /// Too little lateral motion to whirl (its lateral coordinates carry under
+    /// [`LATERAL_SHARE`] of its kinetic energy: a torsional or axial mode), or the drive stands
+    /// still.
     None,
 }
+
+/// A mode whirls when its lateral coordinates (translations across the axis and tilts) carry
+/// at least this share of its kinetic energy: a torsional mode that the meshes couple to a
+/// little lateral motion is not called a whirl.
+pub const LATERAL_SHARE: f64 = 0.1;
 
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct SpinningMode {
@@ -67,6 +73,75 @@ pub struct Spinning {
     spins: Vec<f64>,
     /// Lateral coordinate pairs `(y, z)` and `(tilt_y, tilt_z)` of one node.
     pairs: Vec<(usize, usize)>,
+    /// `M`'s entries between lateral coordinates: the kinetic energy of a mode's lateral part.
+    lateral_mass: Entries,
+    /// `M = L L^T`, `L^-1 K L^-T` and `L^-1 G L^-T`, the same at every speed.
+    reduced: Result<Reduced, ModalError>,
+}
+
+struct Reduced {
+    l: Mat<f64>,
+    k: Mat<f64>,
+    g: Mat<f64>,
+}
+
+impl Reduced {
+    fn new(sys: &System, g: &Entries) -> Result<Reduced, ModalError> {
+        let n = sys.len();
+        if n > super::DENSE_LIMIT {
+            return Err(ModalError::TooLarge { dofs: n });
+        }
+        let m = dense(n, &sys.m);
+        let llt = m.llt(Side::Lower).map_err(|e| {
+            let LltError::NonPositivePivot { index } = e;
+            ModalError::MassSingular {
+                coordinate: sys.dofs.describe(index),
+            }
+        })?;
+        let l = llt.L().to_owned();
+        let reduce = |a: &Mat<f64>| {
+            let mut x = a.clone();
+            l.solve_lower_triangular_in_place(x.as_mut());
+            let mut y = x.transpose().to_owned();
+            l.solve_lower_triangular_in_place(y.as_mut());
+            y.transpose().to_owned()
+        };
+        let (k, g) = (reduce(&dense(n, &sys.k)), reduce(&dense(n, g)));
+        Ok(Reduced { l, k, g })
+    }
+
+    /// The first-order form at `omega`, `[[0, I], [-K~, -omega G~]]`.
+    fn first_order(&self, sys: &System, omega: f64) -> Result<Mat<f64>, ModalError> {
+        let n = self.k.nrows();
+        let a = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+            (true, true) => 0.0,
+            (true, false) => f64::from(u8::from(j - n == i)),
+            (false, true) => -self.k[(i - n, j)],
+            (false, false) => -omega * self.g[(i - n, j - n)],
+        });
+        let not_finite = (0..2 * n).find(|&i| (0..2 * n).any(|j| !a[(i, j)].is_finite()));
+        match not_finite {
+            Some(i) => Err(ModalError::Overflow {
+                coordinate: sys.dofs.describe(i % n),
+            }),
+            None => Ok(a),
+        }
+    }
+}
+
+/// The columns of the lowest elastic modes among eigenvalues `s`: the `2 rigid` nearest zero
+/// are the rigid-body modes; of each elastic pair `+/- i omega` the one with positive
+/// imaginary part, by frequency.
+fn elastic(s: &[faer::c64], rigid: usize) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..s.len()).collect();
+    order.sort_by(|&x, &y| s[x].norm().total_cmp(&s[y].norm()).then(x.cmp(&y)));
+    let mut out: Vec<usize> = order[(2 * rigid).min(s.len())..]
+        .iter()
+        .copied()
+        .filter(|&c| s[c].im > 0.0)
+        .collect();
+    out.sort_by(|&x, &y| s[x].im.total_cmp(&s[y].im).then(x.cmp(&y)));
+    out
 }
 
 impl Spinning {
@@ -91,12 +166,28 @@ impl Spinning {
                 }
             }
         }
+        let reduced = Reduced::new(&sys, &gyro.g);
+        let mut lateral = vec![false; sys.len()];
+        for &(i, j) in &pairs {
+            lateral[i] = true;
+            lateral[j] = true;
+        }
+        let lateral_mass = Entries(
+            sys.m
+                .0
+                .iter()
+                .copied()
+                .filter(|&(i, j, _)| lateral[i] && lateral[j])
+                .collect(),
+        );
         Spinning {
             sys,
             gyro,
             exact,
             spins,
             pairs,
+            lateral_mass,
+            reduced,
         }
     }
 
@@ -160,65 +251,28 @@ impl Spinning {
         count: usize,
         rigid: usize,
     ) -> Result<Vec<(SpinningMode, Mat<f64>)>, ModalError> {
-        let n = self.sys.len();
-        if n > super::DENSE_LIMIT {
-            return Err(ModalError::TooLarge { dofs: n });
-        }
-        let m = dense(n, &self.sys.m);
-        let llt = m.llt(Side::Lower).map_err(|e| {
-            let LltError::NonPositivePivot { index } = e;
-            ModalError::MassSingular {
-                coordinate: self.sys.dofs.describe(index),
-            }
-        })?;
-        let l = llt.L();
-        let reduce = |a: &Mat<f64>| {
-            let mut x = a.clone();
-            l.solve_lower_triangular_in_place(x.as_mut());
-            let mut y = x.transpose().to_owned();
-            l.solve_lower_triangular_in_place(y.as_mut());
-            y.transpose().to_owned()
-        };
-        let k = reduce(&dense(n, &self.sys.k));
-        let g = reduce(&dense(n, &self.gyro.g));
-        let a = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
-            (true, true) => 0.0,
-            (true, false) => f64::from(u8::from(j - n == i)),
-            (false, true) => -k[(i - n, j)],
-            (false, false) => -omega * g[(i - n, j - n)],
-        });
-        let not_finite = (0..2 * n).find(|&i| (0..2 * n).any(|j| !a[(i, j)].is_finite()));
-        if let Some(i) = not_finite {
-            return Err(ModalError::Overflow {
-                coordinate: self.sys.dofs.describe(i % n),
-            });
-        }
-        let evd = a.eigen().map_err(|_| ModalError::NoConvergence)?;
+        let r = self.reduced.as_ref().map_err(Clone::clone)?;
+        let n = r.k.nrows();
+        let evd = r
+            .first_order(&self.sys, omega)?
+            .eigen()
+            .map_err(|_| ModalError::NoConvergence)?;
         let (s, u) = (evd.S(), evd.U());
-        // The rigid-body modes are the 2 r eigenvalues nearest zero; of each elastic pair
-        // +/- i omega the one with positive imaginary part.
-        let mut order: Vec<usize> = (0..2 * n).collect();
-        order.sort_by(|&x, &y| s[x].norm().total_cmp(&s[y].norm()).then(x.cmp(&y)));
-        let mut elastic: Vec<usize> = order[(2 * rigid).min(2 * n)..]
-            .iter()
-            .copied()
-            .filter(|&c| s[c].im > 0.0)
-            .collect();
-        elastic.sort_by(|&x, &y| s[x].im.total_cmp(&s[y].im).then(x.cmp(&y)));
+        let values: Vec<faer::c64> = (0..2 * n).map(|i| s[i]).collect();
         let mut out = Vec::new();
-        for &c in elastic.iter().take(count) {
+        for &c in elastic(&values, rigid).iter().take(count) {
             // q = L^-T y for the real and imaginary parts of the mode's displacement part.
-            let mut q = Mat::<f64>::from_fn(n, 2, |r, part| {
-                let z = u[(r, c)];
+            let mut q = Mat::<f64>::from_fn(n, 2, |row, part| {
+                let z = u[(row, c)];
                 if part == 0 {
                     z.re
                 } else {
                     z.im
                 }
             });
-            l.transpose().solve_upper_triangular_in_place(q.as_mut());
+            r.l.transpose().solve_upper_triangular_in_place(q.as_mut());
             let mode = SpinningMode {
-                frequency: s[c].im / (2.0 * PI),
+                frequency: values[c].im / (2.0 * PI),
                 whirl: self.whirl(&q, omega),
             };
             out.push((mode, q));
@@ -226,19 +280,36 @@ impl Spinning {
         Ok(out)
     }
 
+    /// The frequency (Hz) of elastic mode `rank` at `omega` from the eigenvalues alone
+    /// (no eigenvectors: about a third of the work), as [`Spinning::modes_at`] orders them.
+    pub fn frequency_at(
+        &self,
+        omega: f64,
+        rank: usize,
+        rigid: usize,
+    ) -> Result<Option<f64>, ModalError> {
+        let r = self.reduced.as_ref().map_err(Clone::clone)?;
+        let values = r
+            .first_order(&self.sys, omega)?
+            .eigenvalues()
+            .map_err(|_| ModalError::NoConvergence)?;
+        Ok(elastic(&values, rigid)
+            .get(rank)
+            .map(|&c| values[c].im / (2.0 * PI)))
+    }
+
     /// The sense of the mode's orbits, each `Im(q_y conj q_z)` (positive: turning from y to z,
     /// about +x) against the spin of its node.
     fn whirl(&self, q: &Mat<f64>, omega: f64) -> Whirl {
-        let (mut with, mut against, mut largest) = (0.0f64, 0.0f64, 0.0f64);
-        for c in 0..q.nrows() {
-            largest = largest.max(q[(c, 0)].hypot(q[(c, 1)]));
+        let total = hermitian(&self.sys.m, q).0;
+        let lateral = hermitian(&self.lateral_mass, q).0;
+        if lateral < LATERAL_SHARE * total || lateral.is_nan() {
+            return Whirl::None;
         }
-        let mut orbits = 0.0;
+        let (mut with, mut against) = (0.0f64, 0.0f64);
         for &(i, j) in &self.pairs {
             // Im((a + i b)(c - i d)) = b c - a d
             let turn = q[(i, 1)] * q[(j, 0)] - q[(i, 0)] * q[(j, 1)];
-            let size = q[(i, 0)].hypot(q[(i, 1)]) * q[(j, 0)].hypot(q[(j, 1)]);
-            orbits += size;
             let sense = turn * (self.spins[i] * omega).signum();
             if self.spins[i] * omega == 0.0 {
                 continue;
@@ -249,7 +320,7 @@ impl Spinning {
                 against -= sense;
             }
         }
-        if orbits <= 1e-4 * largest * largest || with + against == 0.0 {
+        if with + against == 0.0 {
             return Whirl::None;
         }
         if with >= 0.75 * (with + against) {
