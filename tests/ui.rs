@@ -52,35 +52,44 @@ fn run_modes(path: &Path) -> (String, Vec<&'static str>, bool) {
     let block = blocks::find::<drivec::model::Modes>(&model, None)
         .unwrap_or_else(|| panic!("{} needs a modes block", path.display()));
     if block.coupled {
-        return match drivec::linearize::coupled_modes(&model, block.dofs, block.count) {
-            Err(e) => (
-                format!("error[{}]: {e}\n  = help: {}\n", e.code(), e.hint()),
-                vec![e.code()],
-                true,
-            ),
-            Ok(r) => {
-                let out = r
-                    .warnings
-                    .iter()
-                    .map(|w| format!("warning[{}]: {w}\n  = help: {}\n", w.code(), w.hint()))
-                    .collect();
-                (out, r.warnings.iter().map(|w| w.code()).collect(), false)
-            }
-        };
+        let r = drivec::linearize::coupled_modes(&model, block.dofs, block.count);
+        return rendered(
+            r.as_ref().map(|r| &r.warnings),
+            |e| (e.code(), e.to_string(), e.hint()),
+            |w| (w.code(), w.to_string(), w.hint()),
+        );
     }
-    match drivec::modal::modes(&model, block.dofs, block.count) {
-        Err(e) => (
-            format!("error[{}]: {e}\n  = help: {}\n", e.code(), e.hint()),
-            vec![e.code()],
-            true,
-        ),
-        Ok(r) => {
-            let out = r
-                .warnings
+    let r = drivec::modal::modes(&model, block.dofs, block.count);
+    rendered(
+        r.as_ref().map(|r| &r.warnings),
+        |e| (e.code(), e.to_string(), e.hint()),
+        |w| (w.code(), w.to_string(), w.hint()),
+    )
+}
+
+/// A modes run's failure, or its warnings, as `drivec modes` prints them: the text, the
+/// codes, and whether it failed.
+fn rendered<E, W>(
+    result: Result<&Vec<W>, &E>,
+    error: impl Fn(&E) -> (&'static str, String, String),
+    warning: impl Fn(&W) -> (&'static str, String, String),
+) -> (String, Vec<&'static str>, bool) {
+    match result {
+        Err(e) => {
+            let (code, text, help) = error(e);
+            (
+                format!("error[{code}]: {text}\n  = help: {help}\n"),
+                vec![code],
+                true,
+            )
+        }
+        Ok(ws) => {
+            let parts: Vec<_> = ws.iter().map(warning).collect();
+            let out = parts
                 .iter()
-                .map(|w| format!("warning[{}]: {w}\n  = help: {}\n", w.code(), w.hint()))
+                .map(|(code, text, help)| format!("warning[{code}]: {text}\n  = help: {help}\n"))
                 .collect();
-            (out, r.warnings.iter().map(|w| w.code()).collect(), false)
+            (out, parts.iter().map(|p| p.0).collect(), false)
         }
     }
 }

@@ -4,6 +4,27 @@ mod common;
 
 use drivec::assemble;
 use drivec::modal::whirl::{Spinning, Whirl};
+
+/// A rigid rotor on one bearing that holds its translations and tilts, driven by a motor, in
+/// the spatial set: `(J_p, J_d, k_t)` are written as given (numbers with units, or design
+/// variables declared in `head`).
+fn rotor_on_a_bearing(
+    head: &str,
+    (jp, jd, kt): (&str, &str, &str),
+    (m, k, kx): (f64, f64, f64),
+) -> String {
+    format!(
+        "import motors.sc15_400v
+{head}
+drive rotor_on_bearing {{
+    dofs = spatial
+    rigid rotor {{ inertia = {jp}, inertia_y = {jd}, inertia_z = {jd}, mass = {m} kg }}
+    spring b1: rotor -- ground {{ radial = {k} N/m, axial = {kx} N/m, tilt = {kt} }}
+    motor m1: sc15_400v {{ rotor = rotor }}
+}}
+"
+    )
+}
 use drivec::model::DofSet;
 
 /// A rigid rotor on a bearing that holds its translations and tilts (Friswell, Penny, Garvey &
@@ -16,15 +37,14 @@ use drivec::model::DofSet;
 fn a_rigid_rotor_whirls_forward_and_backward_as_its_closed_form() {
     let (jp, jd, m, k, kt, kx): (f64, f64, f64, f64, f64, f64) =
         (0.8, 0.5, 120.0, 4.0e7, 2.0e5, 9.0e7);
-    let text = format!(
-        "import motors.sc15_400v
-drive rotor_on_bearing {{
-    dofs = spatial
-    rigid rotor {{ inertia = {jp} kg*m^2, inertia_y = {jd} kg*m^2, inertia_z = {jd} kg*m^2, mass = {m} kg }}
-    spring b1: rotor -- ground {{ radial = {k} N/m, axial = {kx} N/m, tilt = {kt} N*m/rad }}
-    motor m1: sc15_400v {{ rotor = rotor }}
-}}
-"
+    let text = rotor_on_a_bearing(
+        "",
+        (
+            &format!("{jp} kg*m^2"),
+            &format!("{jd} kg*m^2"),
+            &format!("{kt} N*m/rad"),
+        ),
+        (m, k, kx),
     );
     let model = common::model(&text);
     let sys = assemble::assemble(&model, DofSet::Spatial).unwrap();
@@ -76,15 +96,14 @@ drive rotor_on_bearing {{
 fn the_rigid_rotors_critical_speeds_are_its_closed_form() {
     let (jp, jd, m, k, kt, kx): (f64, f64, f64, f64, f64, f64) =
         (0.3, 0.5, 120.0, 4.0e7, 2.0e5, 9.0e7);
-    let text = format!(
-        "import motors.sc15_400v
-drive long_rotor {{
-    dofs = spatial
-    rigid rotor {{ inertia = {jp} kg*m^2, inertia_y = {jd} kg*m^2, inertia_z = {jd} kg*m^2, mass = {m} kg }}
-    spring b1: rotor -- ground {{ radial = {k} N/m, axial = {kx} N/m, tilt = {kt} N*m/rad }}
-    motor m1: sc15_400v {{ rotor = rotor }}
-}}
-"
+    let text = rotor_on_a_bearing(
+        "",
+        (
+            &format!("{jp} kg*m^2"),
+            &format!("{jd} kg*m^2"),
+            &format!("{kt} N*m/rad"),
+        ),
+        (m, k, kx),
     );
     let model = common::model(&text);
     let speeds: Vec<f64> = (0..25).map(|i| 50.0 * f64::from(i)).collect();
@@ -165,15 +184,12 @@ fn at_rest_and_in_torsion_the_spinning_modes_are_the_modes_at_rest() {
 /// the canvas, and one circle per critical speed.
 #[test]
 fn the_campbell_svg_has_ticks_and_keeps_its_labels_inside() {
-    let text = "import motors.sc15_400v
-drive long_rotor {
-    dofs = spatial
-    rigid rotor { inertia = 0.3 kg*m^2, inertia_y = 0.5 kg*m^2, inertia_z = 0.5 kg*m^2, mass = 120 kg }
-    spring b1: rotor -- ground { radial = 4e7 N/m, axial = 9e7 N/m, tilt = 2e5 N*m/rad }
-    motor m1: sc15_400v { rotor = rotor }
-}
-";
-    let model = common::model(text);
+    let text = rotor_on_a_bearing(
+        "",
+        ("0.3 kg*m^2", "0.5 kg*m^2", "2e5 N*m/rad"),
+        (120.0, 4e7, 9e7),
+    );
+    let model = common::model(&text);
     let speeds: Vec<f64> = (0..13).map(|i| 100.0 * f64::from(i)).collect();
     let c = drivec::modal::campbell::campbell(&model, DofSet::Spatial, 5, &speeds, &[1.0, 2.0])
         .unwrap();
@@ -223,18 +239,14 @@ drive long_rotor {
 #[test]
 fn critical_speed_sensitivities_are_the_closed_forms_derivatives() {
     let (jp, jd, kt): (f64, f64, f64) = (0.3, 0.5, 2.0e5);
-    let text = format!(
-        "import motors.sc15_400v
-design k_t = {kt} N*m/rad in 50 % .. 200 %
+    let text = rotor_on_a_bearing(
+        &format!(
+            "design k_t = {kt} N*m/rad in 50 % .. 200 %
 design J_p = {jp} kg*m^2 in 50 % .. 150 %
-design J_d = {jd} kg*m^2 in 50 % .. 150 %
-drive long_rotor {{
-    dofs = spatial
-    rigid rotor {{ inertia = J_p, inertia_y = J_d, inertia_z = J_d, mass = 120 kg }}
-    spring b1: rotor -- ground {{ radial = 4e7 N/m, axial = 9e7 N/m, tilt = k_t }}
-    motor m1: sc15_400v {{ rotor = rotor }}
-}}
-"
+design J_d = {jd} kg*m^2 in 50 % .. 150 %"
+        ),
+        ("J_p", "J_d", "k_t"),
+        (120.0, 4e7, 9e7),
     );
     let model = common::model(&text);
     let speeds: Vec<f64> = (0..25).map(|i| 50.0 * f64::from(i)).collect();
