@@ -473,6 +473,14 @@ has a different length than the outputs, or a reference has another dimension th
 The message says which; `normalize = start` takes the references from the start point instead.",
     ),
     c(
+        "E0434",
+        "a rigid mesh with a damping",
+        "`stiffness = rigid` makes a mesh a constraint: its gears' pitch points move together
+along the line of action, so the mesh never deflects and the drive loses one coordinate. A
+damping acts on a deflection the mesh does not have. Remove `damping`, or give the mesh its
+stiffness (`stiffness = 1.6e9 N/m`) to model the contact's compliance and damping.",
+    ),
+    c(
         "W0401",
         "unused design variable",
         "A design variable binds no parameter: varying it changes nothing, and its
@@ -644,6 +652,17 @@ or run the analysis in another DOF set.",
         "sparse matrix construction failed",
         "The sparse matrix library refused the assembled entries. This cannot happen for a model
 that checks; report it with the file that gives it.",
+    ),
+    c(
+        "E0462",
+        "a rigid mesh removes a coordinate the simulation needs",
+        "A rigid mesh (`stiffness = rigid`) eliminates one of its gears' rotations: that gear turns
+as the other one's ratio says. drivec eliminates a gear's rotation that no motor, load or
+planetary set acts on; when both gears' nodes carry one (two motors' rotors geared rigidly, a
+motor's rotor on one gear and a load on the other), the simulation has no coordinate of its own
+for one of them. `drivec modes` still computes the modes. Put the motor or the load on a node
+joined to the gear's node by a shaft or a spring (its real coupling), or give the mesh its
+stiffness.",
     ),
     c(
         "E0501",

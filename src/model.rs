@@ -355,8 +355,12 @@ pub struct Mesh {
     pub name: String,
     pub a: GearId,
     pub b: GearId,
+    /// Zero for a rigid mesh.
     pub stiffness: Param,
     pub damping: Option<Param>,
+    /// `stiffness = rigid`: no deflection along the line of action, a constraint `w . q = 0`
+    /// that assembly eliminates instead of a stiffness.
+    pub rigid: bool,
     pub kind: MeshKind,
     pub turning: Turning,
     /// Nominal (normal) pressure angle and helix angle of the pair.

@@ -3,7 +3,7 @@
 //! about z). The paper orders a node `[u, v, psi, w, theta, phi]`, which is
 //! `[x, y, tilt_z, z, tilt_y, torsion]` here.
 
-use crate::model::{Axis, DofSet, Model, NodeId};
+use crate::model::{Axis, DofSet, Model, NodeId, Param};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct DofMap {
@@ -13,6 +13,27 @@ pub struct DofMap {
     index: Vec<[Option<usize>; 6]>,
     /// Every node's name, so that what reads the matrices can name a coordinate.
     names: Vec<String>,
+    /// The coordinates rigid meshes eliminated, in the order of the full set.
+    eliminated: Vec<Eliminated>,
+}
+
+/// A coordinate a rigid mesh eliminated: a combination of the coordinates kept.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Eliminated {
+    pub node: NodeId,
+    pub axis: Axis,
+    /// The rigid mesh whose constraint eliminated it.
+    pub mesh: String,
+    /// `q = sum c_j q_j` over kept coordinates `j`, each `c_j` with its design derivatives.
+    pub terms: Vec<(usize, Param)>,
+}
+
+/// A physical coordinate in the coordinates a system keeps: itself, or what a rigid mesh
+/// made of it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Coordinate {
+    Kept(usize),
+    Combination(Vec<(usize, Param)>),
 }
 
 impl DofMap {
@@ -45,7 +66,43 @@ impl DofMap {
             dofs,
             index,
             names,
+            eliminated: Vec::new(),
         }
+    }
+
+    /// The coordinates `kept` (by index in this map) renumbered in order, the others
+    /// described by `eliminated`, whose terms are in the new numbering.
+    pub fn reduced(&self, kept: &[bool], eliminated: Vec<Eliminated>) -> DofMap {
+        let mut index = vec![[None; 6]; self.index.len()];
+        let mut dofs = Vec::new();
+        for (&(node, axis), _) in self.dofs.iter().zip(kept).filter(|(_, k)| **k) {
+            index[node.0][axis.index()] = Some(dofs.len());
+            dofs.push((node, axis));
+        }
+        DofMap {
+            set: self.set,
+            dofs,
+            index,
+            names: self.names.clone(),
+            eliminated,
+        }
+    }
+
+    /// What rigid meshes eliminated (empty without them).
+    pub fn eliminated(&self) -> &[Eliminated] {
+        &self.eliminated
+    }
+
+    /// A node's coordinate along `axis`, kept or eliminated; `None` where the set has none.
+    pub fn coordinate(&self, node: NodeId, axis: Axis) -> Option<Coordinate> {
+        if let Some(i) = self.get(node, axis) {
+            return Some(Coordinate::Kept(i));
+        }
+        let e = self
+            .eliminated
+            .iter()
+            .find(|e| e.node == node && e.axis == axis)?;
+        Some(Coordinate::Combination(e.terms.clone()))
     }
 
     /// Coordinate `i` in words: "`rotor` (torsion)".

@@ -2,13 +2,14 @@
 //! to every design variable (element formulas evaluated with dual numbers, never finite
 //! differences). Reads the [`Model`] only, never the AST.
 
+pub mod constraints;
 mod dofs;
 pub mod elements;
 pub mod loads;
 pub mod motor;
 pub mod planetary;
 
-pub use dofs::DofMap;
+pub use dofs::{Coordinate, DofMap, Eliminated};
 
 use crate::ad::{Dual, Dual2, Scalar};
 use crate::model::*;
@@ -24,6 +25,13 @@ pub enum AssembleError {
     NotYet { what: String },
     /// faer refused the triplets (it cannot for valid indices; kept typed, not a panic).
     Sparse(String),
+    /// A rigid mesh eliminated a coordinate the simulation reads by index: `what` ("the
+    /// rotor of motor `m1`") on node `node`, eliminated by mesh `mesh`.
+    Eliminated {
+        what: String,
+        node: String,
+        mesh: String,
+    },
 }
 
 impl fmt::Display for AssembleError {
@@ -31,6 +39,10 @@ impl fmt::Display for AssembleError {
         match self {
             AssembleError::NotYet { what } => write!(f, "{what} cannot be assembled yet"),
             AssembleError::Sparse(e) => write!(f, "sparse matrix construction failed: {e}"),
+            AssembleError::Eliminated { what, node, mesh } => write!(
+                f,
+                "rigid mesh `{mesh}` eliminates the rotation of `{node}`, {what}, which the simulation needs as a coordinate of its own"
+            ),
         }
     }
 }
@@ -43,6 +55,20 @@ impl AssembleError {
         match self {
             AssembleError::NotYet { .. } => "E0460",
             AssembleError::Sparse(_) => "E0461",
+            AssembleError::Eliminated { .. } => "E0462",
+        }
+    }
+
+    /// What to do about it, in a line.
+    pub fn hint(&self) -> String {
+        match self {
+            AssembleError::NotYet { .. } => {
+                "leave that part out of the model, or run the analysis in another DOF set".into()
+            }
+            AssembleError::Sparse(_) => "report it with the file that gives it".into(),
+            AssembleError::Eliminated { mesh, .. } => format!(
+                "put the motor or load on a node joined to the gear's by a shaft or spring, or give mesh `{mesh}` a stiffness"
+            ),
         }
     }
 }
@@ -212,7 +238,11 @@ pub fn assemble_scoped<'m>(
         a.planetaries();
     }
     a.rayleigh();
-    Ok(a.sys)
+    let mut sys = a.sys;
+    if let Some(r) = constraints::reduction(model, &sys.dofs, scope.vary) {
+        r.apply(&mut sys);
+    }
+    Ok(sys)
 }
 
 /// The designs any of `params` depends on, among `only` if given.
@@ -444,7 +474,7 @@ impl Asm<'_> {
 
     fn meshes(&mut self) {
         let model = self.model;
-        for me in &model.meshes {
+        for me in model.meshes.iter().filter(|m| !m.rigid) {
             let (ga, gb) = (&model.gears[me.a.0], &model.gears[me.b.0]);
             let map = self.two(ga.node, Some(gb.node));
             let geometry = MeshGeometry::new(model, me);

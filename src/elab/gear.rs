@@ -35,7 +35,7 @@ const GEAR_KEYS: &[Key] = &[
 const MESH_KEYS: &[Key] = &[
     key(
         "stiffness",
-        "the mesh stiffness along the line of action, in N/m",
+        "the mesh stiffness along the line of action, in N/m, or `rigid`",
     ),
     key("damping", "the mesh damping in N*s/m"),
     key("kind", "`external` or `internal`"),
@@ -173,11 +173,23 @@ impl<'a> Elab<'a> {
             }
         }
         let mut p = self.block_props(b, MESH_KEYS, &[]);
-        let k = self.num(&mut p, "stiffness", Dim::STIFFNESS, Check::Positive);
-        let k = p.req("stiffness", k);
+        let rigid = rigid_word(&mut p);
+        let k = match rigid {
+            Some(_) => Some(Param::constant(0.0)),
+            None => {
+                let k = self.num(&mut p, "stiffness", Dim::STIFFNESS, Check::Positive);
+                p.req("stiffness", k)
+            }
+        };
+        let damping_span = p.find("damping").map(|(_, v, _)| v.span);
         let c = self
             .num(&mut p, "damping", Dim::DAMPING, Check::NonNegative)
             .ok();
+        if let (Some(at), Some(damped)) = (rigid, damping_span) {
+            self.err(e0434_rigid_damped(b, at, damped));
+            self.finish(p);
+            return;
+        }
         let kind = match self.choice(&mut p, "kind", &["external", "internal"]) {
             Got::Ok("internal") => MeshKind::Internal,
             _ => MeshKind::External,
@@ -241,6 +253,7 @@ impl<'a> Elab<'a> {
             b: gb,
             stiffness: k,
             damping: c,
+            rigid: rigid.is_some(),
             kind,
             turning,
             pressure_angle: pa,
@@ -439,6 +452,32 @@ fn e0405_no_pressure_angle(name: &str, span: Span) -> Diagnostic {
         "a base radius gives the pitch radius only with the pressure angle",
     )
     .help("add `pressure_angle = 20 deg` to the gear or to its mesh")
+}
+
+/// The span of `stiffness = rigid`, the word that makes a mesh a constraint. The word is
+/// the key's own: a constant cannot be named `rigid`, which declares rigid elements.
+fn rigid_word(p: &mut Props<'_>) -> Option<Span> {
+    if !p.has("stiffness") {
+        return None;
+    }
+    let (_, value, _) = p.find("stiffness")?;
+    match &value.kind {
+        ast::ExprKind::Name(path) if path.parts.len() == 1 && path.parts[0].name == "rigid" => {
+            Some(value.span)
+        }
+        _ => None,
+    }
+}
+
+fn e0434_rigid_damped(b: &ast::Block, rigid: Span, damping: Span) -> Diagnostic {
+    Diagnostic::error(
+        "E0434",
+        format!("rigid {} is given a damping", Elab::owner(b)),
+    )
+    .primary(damping, "a rigid mesh does not deflect, so nothing is damped")
+    .secondary(rigid, "made rigid here")
+    .note("a rigid mesh is the constraint that its gears' pitch points move together along the line of action; damping acts on a deflection it does not have")
+    .help("remove `damping`, or give the mesh its stiffness (`stiffness = 1.6e9 N/m`) to damp its deflection")
 }
 
 fn e0413_same_node(b: &ast::Block, span: Span) -> Diagnostic {

@@ -69,6 +69,7 @@ impl Coupled {
         rtol: f64,
         atol: f64,
     ) -> Result<Coupled, crate::assemble::AssembleError> {
+        crate::assemble::constraints::kept_for_simulation(model, &sys.dofs)?;
         let n = sys.len();
         let nd = model.designs.len();
         let mut motors = Vec::new();

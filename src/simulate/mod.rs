@@ -211,6 +211,7 @@ pub fn simulate_with(
 /// What the user can do about a failure.
 pub fn hint(e: &SimError) -> String {
     let h = match e {
+        SimError::Assemble(a @ AssembleError::Eliminated { .. }) => return a.hint(),
         SimError::Steady(_) => {
             "a steady start needs a drive that turns freely as one body, with motors switched on at the start that can carry the load; otherwise use `initial = rest`"
         }

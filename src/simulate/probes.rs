@@ -9,31 +9,62 @@
 
 use super::motor_part::MotorPart;
 use crate::ad::{Dual, Scalar};
-use crate::assemble::{DofMap, MeshGeometry};
+use crate::assemble::{Coordinate, DofMap, MeshGeometry};
 use crate::model::*;
 use std::f64::consts::PI;
+
+/// A coordinate in the state: one entry, or the combination of entries a rigid mesh made
+/// of an eliminated coordinate (its coefficients with their design derivatives).
+enum At {
+    One(usize),
+    Sum(Vec<(usize, Param)>),
+}
+
+impl At {
+    fn new(c: Coordinate, offset: usize) -> At {
+        match c {
+            Coordinate::Kept(i) => At::One(offset + i),
+            Coordinate::Combination(terms) => {
+                At::Sum(terms.into_iter().map(|(i, c)| (offset + i, c)).collect())
+            }
+        }
+    }
+
+    fn read<T: Scalar>(&self, y: &dyn Fn(usize) -> T, p: &dyn Fn(&Param) -> T) -> T {
+        match self {
+            At::One(i) => y(*i),
+            At::Sum(terms) => {
+                let mut sum = T::default();
+                for (i, c) in terms {
+                    sum += p(c) * y(*i);
+                }
+                sum
+            }
+        }
+    }
+}
 
 enum Formula {
     /// `k (x_a - x_b)` over one axis of two nodes (b may be ground).
     Spring {
         k: Param,
-        a: Option<usize>,
-        b: Option<usize>,
+        a: Option<At>,
+        b: Option<At>,
     },
     /// `k w . q` over two nodes' coordinates.
     Line {
         k: Param,
         geometry: MeshGeometry,
-        map: Vec<Option<usize>>,
+        map: Vec<Option<At>>,
     },
     /// The radial force of a bearing: `k |(x_a - x_b, y_a - y_b)|`.
     Radial {
         k: [Param; 2],
-        a: [Option<usize>; 2],
-        b: [Option<usize>; 2],
+        a: [Option<At>; 2],
+        b: [Option<At>; 2],
     },
-    /// A coordinate's displacement or velocity (state index).
-    State(usize),
+    /// A coordinate's displacement or velocity.
+    State(At),
     /// The air-gap torque of motor `i`.
     Torque(usize),
     /// The RMS line current of one circuit of motor `i`.
@@ -58,8 +89,8 @@ pub fn probes(
     offsets: (usize, usize),
 ) -> Result<Vec<Probe>, Unsupported> {
     let (iq, iv) = offsets;
-    let dof = |n: NodeId, ax: Axis| dofs.get(n, ax).map(|d| iq + d);
-    let need = |d: Option<usize>, what: &str| {
+    let dof = |n: NodeId, ax: Axis| dofs.coordinate(n, ax).map(|c| At::new(c, iq));
+    let need = |d: Option<At>, what: &str| {
         d.ok_or_else(|| Unsupported(format!("{what}: the DOF set has no such coordinate")))
     };
     let mut out = Vec::new();
@@ -92,12 +123,17 @@ pub fn probes(
             Quantity::MotorTorque(i) => (Formula::Torque(i.0), "N*m"),
             Quantity::MeshForce(i) => {
                 let me = &model.meshes[i.0];
+                if me.rigid {
+                    return Err(Unsupported(format!(
+                        "{}: the force of rigid mesh `{}` (the constraint's force)",
+                        o.label, me.name
+                    )));
+                }
                 let (ga, gb) = (&model.gears[me.a.0], &model.gears[me.b.0]);
-                let map: Vec<Option<usize>> = dofs
-                    .node(ga.node)
-                    .iter()
-                    .chain(dofs.node(gb.node).iter())
-                    .map(|d| d.map(|d| iq + d))
+                // `w` runs over both nodes' six coordinates in axis order.
+                let map: Vec<Option<At>> = [ga.node, gb.node]
+                    .into_iter()
+                    .flat_map(|n| Axis::ALL.map(|ax| dof(n, ax)))
                     .collect();
                 let geometry = MeshGeometry::new(model, me);
                 (
@@ -168,8 +204,8 @@ pub fn probes(
                 )
             }
             Quantity::Speed(n) => {
-                let d = need(dofs.get(*n, Axis::Torsion), &o.label)?;
-                (Formula::State(iv + d), "rad/s")
+                let c = dofs.coordinate(*n, Axis::Torsion).map(|c| At::new(c, iv));
+                (Formula::State(need(c, &o.label)?), "rad/s")
             }
             Quantity::Angle(n) => {
                 let d = need(dof(*n, Axis::Torsion), &o.label)?;
@@ -233,24 +269,24 @@ impl Probe {
         p: &dyn Fn(&Param) -> T,
         lm: &dyn Fn(&MotorPart) -> T,
     ) -> T {
-        let at = |i: Option<usize>| i.map_or(T::default(), y);
+        let at = |i: &Option<At>| i.as_ref().map_or(T::default(), |a| a.read(y, p));
         match &self.formula {
-            Formula::Spring { k, a, b } => p(k) * (at(*a) - at(*b)),
+            Formula::Spring { k, a, b } => p(k) * (at(a) - at(b)),
             Formula::Line { k, geometry, map } => {
                 let gp: Vec<T> = geometry.params().iter().map(|x| p(x)).collect();
                 let w = geometry.line(&gp);
                 let mut d = T::default();
                 for (wi, m) in w.iter().zip(map) {
-                    d += *wi * at(*m);
+                    d += *wi * at(m);
                 }
                 p(k) * d
             }
             Formula::Radial { k, a, b } => {
-                let fy = p(&k[0]) * (at(a[0]) - at(b[0]));
-                let fz = p(&k[1]) * (at(a[1]) - at(b[1]));
+                let fy = p(&k[0]) * (at(&a[0]) - at(&b[0]));
+                let fz = p(&k[1]) * (at(&a[1]) - at(&b[1]));
                 (fy * fy + fz * fz).sqrt()
             }
-            Formula::State(i) => y(*i),
+            Formula::State(i) => i.read(y, p),
             Formula::Torque(m) => {
                 let mp = &motors[*m];
                 let (mut mx, mut my) = (T::default(), T::default());
