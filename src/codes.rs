@@ -481,6 +481,14 @@ damping acts on a deflection the mesh does not have. Remove `damping`, or give t
 stiffness (`stiffness = 1.6e9 N/m`) to model the contact's compliance and damping.",
     ),
     c(
+        "E0435",
+        "`rigid` declared as a name",
+        "`stiffness = rigid` makes a mesh rigid: `rigid` is a word of the language there. A
+constant or design variable of that name would make `stiffness = rigid` read as two things at
+once, a stiffness value and the rigid constraint, so the declaration is an error. Rename it
+(`k_rigid`) and write the new name where a stiffness is meant.",
+    ),
+    c(
         "W0401",
         "unused design variable",
         "A design variable binds no parameter: varying it changes nothing, and its

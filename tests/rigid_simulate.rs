@@ -64,7 +64,10 @@ fn an_eliminated_wheel_turns_by_the_ratio() {
     let mut compared = 0;
     for (p, w) in pinion.iter().zip(&wheel) {
         // An external pair of radii 30 mm and 60 mm: the wheel turns back at half speed.
-        assert!((w + 0.5 * p).abs() <= 1e-12 * p.abs().max(1.0), "{w} vs {p}");
+        assert!(
+            (w + 0.5 * p).abs() <= 1e-12 * p.abs().max(1.0),
+            "{w} vs {p}"
+        );
         compared += usize::from(p.abs() > 1.0);
     }
     assert!(compared > 10, "{compared}");

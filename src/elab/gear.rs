@@ -173,7 +173,7 @@ impl<'a> Elab<'a> {
             }
         }
         let mut p = self.block_props(b, MESH_KEYS, &[]);
-        let rigid = rigid_word(&mut p);
+        let rigid = self.rigid_word(&mut p);
         let k = match rigid {
             Some(_) => Some(Param::constant(0.0)),
             None => {
@@ -454,19 +454,37 @@ fn e0405_no_pressure_angle(name: &str, span: Span) -> Diagnostic {
     .help("add `pressure_angle = 20 deg` to the gear or to its mesh")
 }
 
-/// The span of `stiffness = rigid`, the word that makes a mesh a constraint. The word is
-/// the key's own: a constant cannot be named `rigid`, which declares rigid elements.
-fn rigid_word(p: &mut Props<'_>) -> Option<Span> {
-    if !p.has("stiffness") {
-        return None;
-    }
-    let (_, value, _) = p.find("stiffness")?;
-    match &value.kind {
-        ast::ExprKind::Name(path) if path.parts.len() == 1 && path.parts[0].name == "rigid" => {
-            Some(value.span)
+impl<'a> Elab<'a> {
+    /// The span of `stiffness = rigid`, the word that makes a mesh a constraint. A declared
+    /// name `rigid` (a constant, a design variable) would make the word ambiguous: E0435.
+    fn rigid_word(&mut self, p: &mut Props<'a>) -> Option<Span> {
+        if !p.has("stiffness") {
+            return None;
         }
-        _ => None,
+        let (_, value, module) = p.find("stiffness")?;
+        let ast::ExprKind::Name(path) = &value.kind else {
+            return None;
+        };
+        if path.parts.len() != 1 || path.parts[0].name != "rigid" {
+            return None;
+        }
+        if let Some(sym) = self.lookup(module, path) {
+            self.err(e0435_rigid_declared(
+                value.span,
+                sym.name.span,
+                sym.kind.article(),
+            ));
+        }
+        Some(value.span)
     }
+}
+
+fn e0435_rigid_declared(used: Span, declared: Span, what: &str) -> Diagnostic {
+    Diagnostic::error("E0435", "`rigid` is declared as a name and is the word of a rigid mesh")
+        .primary(used, "`stiffness = rigid` makes the mesh rigid")
+        .secondary(declared, format!("but `rigid` is declared here as {what}"))
+        .note("a mesh's `stiffness = rigid` is a word of the language; a name `rigid` would make it read as that name's value")
+        .help("rename the declaration (`k_rigid`) and write that name where a stiffness is meant")
 }
 
 fn e0434_rigid_damped(b: &ast::Block, rigid: Span, damping: Span) -> Diagnostic {
