@@ -31,6 +31,27 @@ fn json_failure(code: &'static str) -> impl Fn(&Outcome) -> Result<(), String> {
     }
 }
 
+/// A motor on a rigid pair's pinion and the load on its wheel, with `output`.
+fn rigid_pair(output: &str) -> String {
+    format!(
+        "import motors.sc15_400v
+drive geared {{
+    rigid motor {{ inertia = 0.1 kg*m^2 }}
+    rigid pinion {{ inertia = 0.02 kg*m^2 }}
+    spring coupling: motor -- pinion {{ torsion = 2e4 N*m/rad }}
+    gear z1 on pinion {{ teeth = 21, module = 3 mm, pressure_angle = 20 deg }}
+    rigid wheel {{ inertia = 1.8 kg*m^2 }}
+    gear z2 on wheel {{ teeth = 86, module = 3 mm }}
+    mesh m12: z1 -- z2 {{ stiffness = rigid }}
+    motor m1: sc15_400v {{ rotor = pinion }}
+    load mill on wheel {{ torque = 100 N*m }}
+}}
+simulate run {{ until = 0.05 s, outputs = [{output}] }}
+modes free {{ count = 2 }}
+"
+    )
+}
+
 fn simulation_failures() -> Vec<Case> {
     let budget = || study_with("until = 1 s", "until = 1 s, max_steps = 10");
     let singular = || study_with("Lm = 54.6 mH", "Lm = 1e30 H");
@@ -121,6 +142,23 @@ fn simulation_failures() -> Vec<Case> {
         .exit(1)
         .code("E0508")
         .stderr_has("out of `vary`"),
+        case("simulate: a rigid mesh between motor and load", rigid_pair("speed(wheel)"))
+            .args("simulate m.drive")
+            .exit(1)
+            .code("E0462")
+            .stderr_has("rigid mesh `m12`")
+            .stderr_has("give mesh `m12` a stiffness"),
+        case("modes: a rigid mesh between motor and load", rigid_pair("speed(wheel)"))
+            .args("modes m.drive")
+            .exit(0),
+        case(
+            "simulate: the force of a rigid mesh",
+            rigid_pair("force(m12)").replacen("rotor = pinion", "rotor = motor", 1),
+        )
+        .args("simulate m.drive")
+        .exit(1)
+        .code("E0501")
+        .stderr_has("rigid mesh `m12`"),
         case("simulate: no output file after a failure", budget())
             .args("simulate m.drive --out run --svg plot.svg")
             .exit(1)
