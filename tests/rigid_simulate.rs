@@ -142,3 +142,20 @@ fn a_rigid_mesh_force_is_refused_with_its_code() {
     assert_eq!(e.code(), "E0501", "{e}");
     assert!(e.to_string().contains("rigid mesh `m12`"), "{e}");
 }
+
+/// The planar set: the constraint ties the gears' lateral motion along the line of action as
+/// well as their rotations, so the bearings carry the mesh's reaction. Sensitivities of
+/// torques, speeds (the eliminated wheel's too) and bearing forces to the coupling and the
+/// wheel's radius against extrapolated central differences of whole runs.
+#[test]
+fn planar_sensitivities_through_a_rigid_mesh_match_central_differences() {
+    let text = std::fs::read_to_string("tests/data/rigid_planar.drive").unwrap();
+    let m = model(&text);
+    let sys = drivec::assemble::assemble(&m, DofSet::Planar).unwrap();
+    assert_eq!(sys.dofs.eliminated().len(), 1);
+    assert_eq!(sys.dofs.eliminated()[0].axis, Axis::Torsion);
+    let sim = first_simulation(&m).clone();
+    assert_eq!(sim.dofs, DofSet::Planar);
+    let (worst, compared) = common::trajectory_differences(&text, &sim, &["k_c", "z_out"]);
+    eprintln!("planar rigid mesh: largest deviation {worst:.2e}, {compared} compared");
+}

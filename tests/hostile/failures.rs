@@ -142,15 +142,21 @@ fn simulation_failures() -> Vec<Case> {
         .exit(1)
         .code("E0508")
         .stderr_has("out of `vary`"),
-        case("simulate: a rigid mesh between motor and load", rigid_pair("speed(wheel)"))
-            .args("simulate m.drive")
-            .exit(1)
-            .code("E0462")
-            .stderr_has("rigid mesh `m12`")
-            .stderr_has("give mesh `m12` a stiffness"),
-        case("modes: a rigid mesh between motor and load", rigid_pair("speed(wheel)"))
-            .args("modes m.drive")
-            .exit(0),
+        case(
+            "simulate: a rigid mesh between motor and load",
+            rigid_pair("speed(wheel)"),
+        )
+        .args("simulate m.drive")
+        .exit(1)
+        .code("E0462")
+        .stderr_has("rigid mesh `m12`")
+        .stderr_has("give mesh `m12` a stiffness"),
+        case(
+            "modes: a rigid mesh between motor and load",
+            rigid_pair("speed(wheel)"),
+        )
+        .args("modes m.drive")
+        .exit(0),
         case(
             "simulate: the force of a rigid mesh",
             rigid_pair("force(m12)").replacen("rotor = pinion", "rotor = motor", 1),
