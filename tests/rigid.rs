@@ -337,3 +337,106 @@ fn a_loop_of_rigid_meshes_that_closes_leaves_one_rotation() {
         got[0]
     );
 }
+
+/// Two rigid stages on a compound shaft (`z2` and `z3` on one node), so the second
+/// constraint meets a coordinate the first eliminated: `J0 -- k -- a =rigid= b =rigid= c`
+/// turns as one inertia `Ja + Jb / n1^2 + Jc / (n1 n2)^2` against `J0` (Friswell et al.
+/// 2010, geared systems: each stage refers the inertias beyond it by its ratio squared).
+#[test]
+fn two_rigid_stages_refer_the_output_by_the_product_of_the_ratios() {
+    let mut compared = 0;
+    for (z1, z2, z3, z4) in [
+        (20u32, 60u32, 17u32, 85u32),
+        (40, 23, 31, 19),
+        (25, 75, 90, 30),
+    ] {
+        let (j0, ja, jb, jc, k) = (1.5, 0.05, 0.8, 40.0, 3e5);
+        let text = format!(
+            "drive two {{
+    rigid j0 {{ inertia = {j0} kg*m^2 }}
+    rigid a {{ inertia = {ja} kg*m^2 }}
+    spring s: j0 -- a {{ torsion = {k} N*m/rad }}
+    gear z1 on a {{ teeth = {z1}, module = 4 mm, pressure_angle = 20 deg }}
+    rigid b {{ inertia = {jb} kg*m^2 }}
+    gear z2 on b {{ teeth = {z2}, module = 4 mm }}
+    gear z3 on b {{ teeth = {z3}, module = 5 mm, pressure_angle = 20 deg }}
+    rigid c {{ inertia = {jc} kg*m^2 }}
+    gear z4 on c {{ teeth = {z4}, module = 5 mm }}
+    mesh m12: z1 -- z2 {{ stiffness = rigid }}
+    mesh m34: z3 -- z4 {{ stiffness = rigid }}
+}}
+"
+        );
+        let m = model(&text);
+        let sys = assemble::assemble(&m, DofSet::Torsional).unwrap();
+        assert_eq!((sys.len(), sys.dofs.eliminated().len()), (2, 2));
+        let (n1, n2) = (f64::from(z2) / f64::from(z1), f64::from(z4) / f64::from(z3));
+        let je = ja + jb / (n1 * n1) + jc / (n1 * n2).powi(2);
+        let want = hz(k * (1.0 / j0 + 1.0 / je));
+        let got = elastic(&m, DofSet::Torsional, 2);
+        assert!((got[0] - want).abs() <= 1e-12 * want, "{got:?} vs {want}");
+        compared += 1;
+    }
+    assert_eq!(compared, 3);
+}
+
+/// The modes' eigenvalue sensitivities through `T`: d lambda / d(pinion radius) and
+/// d lambda / d(wheel inertia) of a rigid pair against central differences of the
+/// frequencies, in the torsional and planar sets.
+#[test]
+fn eigenvalue_sensitivities_through_a_rigid_mesh_match_central_differences() {
+    let text = |r: f64, j: f64| {
+        format!(
+            "import materials.steel
+design r1 = {r} m in 0.02 m .. 0.2 m
+design J2 = {j} kg*m^2 in 1 kg*m^2 .. 100 kg*m^2
+drive d {{
+    rigid j1 {{ inertia = 2 kg*m^2, mass = 80 kg, position = (0 m, 0 m, 0 m) }}
+    bearing b1 on j1 {{ radial = 2e8 N/m }}
+    rigid pinion {{ inertia = 0.1 kg*m^2, mass = 10 kg, position = (0.5 m, 0 m, 0 m) }}
+    bearing bp on pinion {{ radial = 3e8 N/m }}
+    spring s1: j1 -- pinion {{ torsion = 1e5 N*m/rad, radial = 1e7 N/m }}
+    gear z1 on pinion {{ radius = r1, pressure_angle = 20 deg }}
+    rigid wheel {{ inertia = J2, mass = 60 kg }}
+    bearing bw on wheel {{ radial = 3e8 N/m }}
+    gear z2 on wheel {{ radius = 0.25 m }}
+    mesh m12: z1 -- z2 {{ stiffness = rigid, angle = 90 deg }}
+}}
+"
+        )
+    };
+    let (r, j) = (0.07, 30.0);
+    let mut compared = 0;
+    for set in [DofSet::Torsional, DofSet::Planar] {
+        let modes = |r: f64, j: f64| modal::modes(&model(&text(r, j)), set, 6).unwrap();
+        let base = modes(r, j);
+        for (d, step) in [(0usize, r * 1e-5), (1, j * 1e-5)] {
+            let at = |f: f64| {
+                let (rr, jj) = if d == 0 {
+                    (r + f * step, j)
+                } else {
+                    (r, j + f * step)
+                };
+                modes(rr, jj)
+            };
+            let (p, q) = (at(1.0), at(-1.0));
+            for (k, mode) in base.modes.iter().enumerate().filter(|(_, m)| !m.rigid_body) {
+                let fd = (p.modes[k].lambda - q.modes[k].lambda) / (2.0 * step);
+                let exact = mode
+                    .sensitivities
+                    .iter()
+                    .find(|x| x.0 == DesignId(d))
+                    .unwrap()
+                    .1;
+                assert!(
+                    (exact - fd).abs() <= 1e-5 * fd.abs().max(1e-6 * mode.lambda / step),
+                    "{set:?} mode {} d lambda/d(design {d}): {exact} vs {fd}",
+                    k + 1
+                );
+                compared += usize::from(fd.abs() > 1e-3 * mode.lambda);
+            }
+        }
+    }
+    eprintln!("{compared} significant eigenvalue sensitivities compared");
+    assert!(compared >= 4, "{compared}");
+}
