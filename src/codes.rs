@@ -677,7 +677,8 @@ stiffness.",
         "cannot be simulated yet",
         "The model checks, but the simulation asks for something this version cannot simulate:
 the message names it (an output of a part the simulation's DOF set does not hold, a motor on a
-node without a rotation). Simulate a model without it, or in another DOF set.",
+node without a rotation, the force of a rigid mesh, which is its constraint's reaction).
+Simulate a model without it, or in another DOF set; a rigid mesh given its stiffness has a force.",
     ),
     c(
         "E0502",
