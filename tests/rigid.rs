@@ -60,13 +60,40 @@ fn a_rigid_pair_refers_the_wheel_by_the_ratio_squared() {
             let (j1, jp, j2, k) = values;
             let n = f64::from(z2) / f64::from(z1);
             let want = hz(k * (1.0 / j1 + 1.0 / (jp + j2 / (n * n))));
+            let sys = assemble::assemble(&m, DofSet::Torsional).unwrap();
+            assert_eq!(sys.len(), 2, "one coordinate eliminated");
             let ms = modal::modes(&m, DofSet::Torsional, 2).unwrap();
-            assert_eq!(ms.dofs.len(), 2, "one coordinate eliminated");
             assert_eq!(ms.rigid_body_modes, 1, "the pair turns as one body");
             let got = ms.modes[1].frequency;
             assert!(
                 (got - want).abs() <= 1e-12 * want,
                 "{z1}:{z2} {kind}: {got} Hz, closed form {want} Hz"
+            );
+            // The shapes come back over every node: the wheel turns by the ratio, opposite
+            // ways for an external pair.
+            assert_eq!(ms.dofs.len(), 3);
+            let at = |name: &str| {
+                let node = m.node_by_name(name).unwrap();
+                ms.dofs.iter().position(|d| d.0 == node).unwrap()
+            };
+            let sense = if kind == "external" { -1.0 } else { 1.0 };
+            for mode in &ms.modes {
+                let (p, w) = (mode.shape[at("pinion")], mode.shape[at("wheel")]);
+                assert!((w - sense * p / n).abs() <= 1e-12 * p.abs(), "{w} vs {p}");
+            }
+            // Turning as one body, the wheel holds J2 / n^2 of the inertia seen at the pinion.
+            let wheel = m.node_by_name("wheel").unwrap();
+            let share = ms.modes[0]
+                .kinetic_energy
+                .iter()
+                .find(|x| x.0 == wheel)
+                .unwrap()
+                .1;
+            let referred = j2 / (n * n);
+            let want_share = referred / (j1 + jp + referred);
+            assert!(
+                (share - want_share).abs() <= 1e-12,
+                "{share} vs {want_share}"
             );
             compared += 1;
         }

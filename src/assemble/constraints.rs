@@ -14,7 +14,7 @@
 //! variable, and `dK_r/db = dT^T K T + T^T dK/db T + T^T K dT`.
 
 use super::dofs::{DofMap, Eliminated};
-use super::{designs_of, seed, AssembleError, Entries, MeshGeometry, System};
+use super::{designs_of, seed, AssembleError, Entries, Expansion, MeshGeometry, System};
 use crate::ad::Dual;
 use crate::model::*;
 use std::collections::BTreeMap;
@@ -325,6 +325,11 @@ impl Reduction {
 
     /// Every matrix of `sys` and its derivatives in the reduced coordinates.
     pub fn apply(&self, sys: &mut System) {
+        sys.expansion = Some(Expansion {
+            full: sys.dofs.clone(),
+            t: self.t.clone(),
+            m: sys.m.clone(),
+        });
         let p = |x: &Entries| self.product(x);
         for (d, (dm, (dk, dc))) in (sys.dm.iter_mut())
             .zip(sys.dk.iter_mut().zip(sys.dc.iter_mut()))

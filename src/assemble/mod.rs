@@ -130,6 +130,36 @@ pub struct System {
     /// dM/d(carrier angle), exact (hyper-dual numbers).
     pub dk_dcarrier_db: Vec<Vec<Entries>>,
     pub dm_dcarrier_db: Vec<Vec<Entries>>,
+    /// With rigid meshes, the way back to every coordinate: `None` without them.
+    pub expansion: Option<Expansion>,
+}
+
+/// `q = T q_r` and the mass matrix over the full coordinates, so that what reports motion by
+/// node (mode shapes, kinetic energy) can give an eliminated gear its own.
+#[derive(Clone, Debug)]
+pub struct Expansion {
+    pub full: DofMap,
+    t: Vec<Vec<(usize, f64)>>,
+    pub m: Entries,
+}
+
+impl Expansion {
+    /// `T v_r`
+    pub fn expand(&self, v: &[f64]) -> Vec<f64> {
+        self.t
+            .iter()
+            .map(|row| row.iter().map(|&(j, c)| c * v[j]).sum())
+            .collect()
+    }
+
+    /// `M v` over the full coordinates.
+    pub fn mass_times(&self, v: &[f64]) -> Vec<f64> {
+        let mut mv = vec![0.0; v.len()];
+        for &(i, j, x) in &self.m.0 {
+            mv[i] += x * v[j];
+        }
+        mv
+    }
 }
 
 impl System {
@@ -224,6 +254,7 @@ pub fn assemble_scoped<'m>(
             dc_dcarrier: vec![Entries::default(); model.planetaries.len()],
             dk_dcarrier_db: vec![vec![Entries::default(); nd]; model.planetaries.len()],
             dm_dcarrier_db: vec![vec![Entries::default(); nd]; model.planetaries.len()],
+            expansion: None,
         },
         carrier,
         scope,

@@ -96,16 +96,18 @@ fn strain_shares(sys: &System, forms: &Forms, v: &[f64]) -> Vec<(String, f64)> {
 
 /// Each node's share of `v^T M v`.
 fn kinetic_shares(sys: &System, v: &[f64]) -> Vec<(NodeId, f64)> {
-    let mv = mass_times(sys, v);
-    let nodes = sys
-        .dofs
-        .dofs
-        .iter()
-        .map(|(n, _)| n.0 + 1)
-        .max()
-        .unwrap_or(0);
+    // A gear a rigid mesh eliminated keeps its own kinetic energy: over every coordinate.
+    let (dofs, v, mv) = match &sys.expansion {
+        Some(e) => {
+            let v = e.expand(v);
+            let mv = e.mass_times(&v);
+            (&e.full.dofs, v, mv)
+        }
+        None => (&sys.dofs.dofs, v.to_vec(), mass_times(sys, v)),
+    };
+    let nodes = dofs.iter().map(|(n, _)| n.0 + 1).max().unwrap_or(0);
     let mut per_node = vec![None::<f64>; nodes];
-    for (i, (node, _)) in sys.dofs.dofs.iter().enumerate() {
+    for (i, (node, _)) in dofs.iter().enumerate() {
         *per_node[node.0].get_or_insert(0.0) += v[i] * mv[i];
     }
     let total: f64 = per_node.iter().flatten().sum();
