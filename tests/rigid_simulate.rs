@@ -159,3 +159,41 @@ fn planar_sensitivities_through_a_rigid_mesh_match_central_differences() {
     let (worst, compared) = common::trajectory_differences(&text, &sim, &["k_c", "z_out"]);
     eprintln!("planar rigid mesh: largest deviation {worst:.2e}, {compared} compared");
 }
+
+/// From the steady operating point: the drive turns as one body through the reduced
+/// system's rigid-body rotation (the wheel back at half the pinion's speed), stays there,
+/// and the sensitivities of the steady start through `T` match central differences.
+#[test]
+fn a_steady_start_through_a_rigid_mesh_stays_steady() {
+    let text = geared("stiffness = rigid")
+        .replace("until = 0.3 s", "until = 0.1 s, initial = steady")
+        .replace("grid = 5 ms", "grid = 1 ms");
+    let m = model(&text);
+    let run = simulate::simulate(&m, first_simulation(&m), &Settings::default()).unwrap();
+    let series = |label: &str| {
+        &run.outputs
+            .iter()
+            .find(|s| s.label == label)
+            .unwrap()
+            .values
+    };
+    let (rotor, wheel) = (series("speed(rotor)"), series("speed(wheel)"));
+    let mut compared = 0;
+    for (r, w) in rotor.iter().zip(wheel) {
+        assert!(
+            (r - rotor[0]).abs() <= 1e-6 * rotor[0],
+            "{r} vs {}",
+            rotor[0]
+        );
+        assert!((w + 0.5 * r).abs() <= 1e-6 * r, "{w} vs {r}");
+        compared += 1;
+    }
+    assert!(
+        compared > 10 && rotor[0] > 100.0,
+        "{compared}, {}",
+        rotor[0]
+    );
+    let sim = first_simulation(&m).clone();
+    let (worst, n) = common::trajectory_differences(&text, &sim, &["k_c", "z_out"]);
+    eprintln!("steady start: largest deviation {worst:.2e}, {n} compared");
+}
