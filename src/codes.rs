@@ -482,7 +482,7 @@ has a different length than the outputs, or a reference has another dimension th
 The message says which; `normalize = start` takes the references from the start point instead.",
     ),
     c(
-        "E0434",
+        "E0436",
         "a rigid mesh with a damping",
         "`stiffness = rigid` makes a mesh a constraint: its gears' pitch points move together
 along the line of action, so the mesh never deflects and the drive loses one coordinate. A

@@ -186,7 +186,7 @@ impl<'a> Elab<'a> {
             .num(&mut p, "damping", Dim::DAMPING, Check::NonNegative)
             .ok();
         if let (Some(at), Some(damped)) = (rigid, damping_span) {
-            self.err(e0434_rigid_damped(b, at, damped));
+            self.err(e0436_rigid_damped(b, at, damped));
             self.finish(p);
             return;
         }
@@ -487,9 +487,9 @@ fn e0435_rigid_declared(used: Span, declared: Span, what: &str) -> Diagnostic {
         .help("rename the declaration (`k_rigid`) and write that name where a stiffness is meant")
 }
 
-fn e0434_rigid_damped(b: &ast::Block, rigid: Span, damping: Span) -> Diagnostic {
+fn e0436_rigid_damped(b: &ast::Block, rigid: Span, damping: Span) -> Diagnostic {
     Diagnostic::error(
-        "E0434",
+        "E0436",
         format!("rigid {} is given a damping", Elab::owner(b)),
     )
     .primary(damping, "a rigid mesh does not deflect, so nothing is damped")
