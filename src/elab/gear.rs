@@ -456,7 +456,7 @@ fn e0405_no_pressure_angle(name: &str, span: Span) -> Diagnostic {
 
 impl<'a> Elab<'a> {
     /// The span of `stiffness = rigid`, the word that makes a mesh a constraint. A declared
-    /// name `rigid` (a constant, a design variable) would make the word ambiguous: E0435.
+    /// name `rigid` (a constant, a design variable) would make the word ambiguous: E0437.
     fn rigid_word(&mut self, p: &mut Props<'a>) -> Option<Span> {
         if !p.has("stiffness") {
             return None;
@@ -469,7 +469,7 @@ impl<'a> Elab<'a> {
             return None;
         }
         if let Some(sym) = self.lookup(module, path) {
-            self.err(e0435_rigid_declared(
+            self.err(e0437_rigid_declared(
                 value.span,
                 sym.name.span,
                 sym.kind.article(),
@@ -479,8 +479,8 @@ impl<'a> Elab<'a> {
     }
 }
 
-fn e0435_rigid_declared(used: Span, declared: Span, what: &str) -> Diagnostic {
-    Diagnostic::error("E0435", "`rigid` is declared as a name and is the word of a rigid mesh")
+fn e0437_rigid_declared(used: Span, declared: Span, what: &str) -> Diagnostic {
+    Diagnostic::error("E0437", "`rigid` is declared as a name and is the word of a rigid mesh")
         .primary(used, "`stiffness = rigid` makes the mesh rigid")
         .secondary(declared, format!("but `rigid` is declared here as {what}"))
         .note("a mesh's `stiffness = rigid` is a word of the language; a name `rigid` would make it read as that name's value")
