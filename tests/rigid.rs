@@ -69,16 +69,21 @@ fn a_rigid_pair_refers_the_wheel_by_the_ratio_squared() {
                 (got - want).abs() <= 1e-12 * want,
                 "{z1}:{z2} {kind}: {got} Hz, closed form {want} Hz"
             );
-            // The shapes come back over every node: the wheel turns by the ratio, opposite
-            // ways for an external pair.
-            assert_eq!(ms.dofs.len(), 3);
+            // The shapes are over the kept coordinates; `T v` gives every node's: the wheel
+            // turns by the ratio, opposite ways for an external pair.
+            assert_eq!(ms.dofs.len(), 2);
+            let e = sys
+                .expansion
+                .as_ref()
+                .expect("an expansion with a rigid mesh");
             let at = |name: &str| {
                 let node = m.node_by_name(name).unwrap();
-                ms.dofs.iter().position(|d| d.0 == node).unwrap()
+                e.full.dofs.iter().position(|d| d.0 == node).unwrap()
             };
             let sense = if kind == "external" { -1.0 } else { 1.0 };
             for mode in &ms.modes {
-                let (p, w) = (mode.shape[at("pinion")], mode.shape[at("wheel")]);
+                let full = e.expand(&mode.shape);
+                let (p, w) = (full[at("pinion")], full[at("wheel")]);
                 assert!((w - sense * p / n).abs() <= 1e-12 * p.abs(), "{w} vs {p}");
             }
             // Turning as one body, the wheel holds J2 / n^2 of the inertia seen at the pinion.

@@ -136,7 +136,7 @@ pub struct System {
 }
 
 /// `q = T q_r` and the mass matrix over the full coordinates, so that what reports motion by
-/// node (mode shapes, kinetic energy) can give an eliminated gear its own.
+/// node (kinetic energy shares, a shape over every node) can give an eliminated gear its own.
 #[derive(Clone, Debug)]
 pub struct Expansion {
     pub full: DofMap,

@@ -140,20 +140,9 @@ pub fn solve_with(sys: &System, count: usize, method: Method) -> Result<ModeSet,
         }
     }
     let warnings = inaccurate(sys, &modes).into_iter().collect();
-    // Shapes over every coordinate, a rigid mesh's eliminated gear included (`T v` stays
-    // mass-normalized: `T^T M T` is the reduced mass).
-    let dofs = match &sys.expansion {
-        Some(e) => {
-            for m in &mut modes {
-                m.shape = e.expand(&m.shape);
-            }
-            &e.full
-        }
-        None => &sys.dofs,
-    };
     Ok(ModeSet {
         set: sys.dofs.set,
-        dofs: dofs.dofs.clone(),
+        dofs: sys.dofs.dofs.clone(),
         modes,
         rigid_body_modes: rigid,
         warnings,
