@@ -469,6 +469,14 @@ the torsional modes, and the circuits' own modes. A drive without a motor has no
 the motor, or compute the mechanical modes alone (`motor = none`, the default).",
     ),
     c(
+        "E0436",
+        "coupled modes at speeds",
+        "A `modes` block asks for the electromechanical modes (`motor = coupled`, or `drivec
+modes --motor`) and for the modes at speeds (`speeds`, a Campbell diagram). The coupled modes are
+linearized at the one steady operating point; the Campbell diagram spins the mechanics alone
+over a range of speeds. Give each its own `modes` block.",
+    ),
+    c(
         "E0427",
         "objective of mixed units",
         "A `peaks(...)` or `integral(...)` objective names outputs of different units, such as a
@@ -490,7 +498,7 @@ has a different length than the outputs, or a reference has another dimension th
 The message says which; `normalize = start` takes the references from the start point instead.",
     ),
     c(
-        "E0436",
+        "E0446",
         "a rigid mesh with a damping",
         "`stiffness = rigid` makes a mesh a constraint: its gears' pitch points move together
 along the line of action, so the mesh never deflects and the drive loses one coordinate. A
@@ -498,7 +506,7 @@ damping acts on a deflection the mesh does not have. Remove `damping`, or give t
 stiffness (`stiffness = 1.6e9 N/m`) to model the contact's compliance and damping.",
     ),
     c(
-        "E0437",
+        "E0447",
         "`rigid` declared as a name",
         "`stiffness = rigid` makes a mesh rigid: `rigid` is a word of the language there. A
 constant or design variable of that name would make `stiffness = rigid` read as two things at

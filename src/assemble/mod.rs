@@ -5,6 +5,7 @@
 pub mod constraints;
 mod dofs;
 pub mod elements;
+pub mod gyroscopic;
 pub mod loads;
 pub mod motor;
 pub mod planetary;

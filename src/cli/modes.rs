@@ -49,6 +49,19 @@ pub fn run(args: &Args, out: Style) -> Result<(), Stop> {
         .map(|c| c as usize)
         .or(block.map(|b| b.count))
         .unwrap_or(10);
+    let spinning = block.filter(|b| !b.speeds.is_empty());
+    if let (Some(_), true) = (spinning, args.motor) {
+        return Err(failure::report(
+            out,
+            "modes",
+            "E0436",
+            "--motor asks for the coupled modes at the operating point, and the block for modes at speeds",
+            "the coupled modes and the Campbell diagram are separate analyses: drop --motor, or pick a block without `speeds`",
+        ));
+    }
+    if let Some(b) = spinning {
+        return campbell(args, out, model, b, (set, count), &checked.inputs());
+    }
     if args.motor || block.is_some_and(|b| b.coupled) {
         return coupled((model, set, count), &checked, planned, block, out);
     }
@@ -64,6 +77,27 @@ pub fn run(args: &Args, out: Style) -> Result<(), Stop> {
     io::print(|w| match out.format {
         Format::Human => report::table(model, &result, w),
         Format::Json => report::json(model, &result, w),
+    })
+}
+
+/// A modes block with `speeds`: the spinning drive's Campbell diagram.
+fn campbell(
+    args: &Args,
+    out: Style,
+    model: &drivec::model::Model,
+    block: &Modes,
+    (set, count): (drivec::model::DofSet, usize),
+    inputs: &[&io::Input],
+) -> Result<(), Stop> {
+    let c = drivec::modal::campbell::campbell(model, set, count, &block.speeds, &block.orders)
+        .map_err(|e| failure::report(out, "modes", e.code(), &e.to_string(), &e.hint()))?;
+    let svg: Vec<(PathBuf, ())> = args.svg.file.iter().map(|p| (p.clone(), ())).collect();
+    io::write_planned(inputs, svg, |(), w| {
+        drivec::report::campbell_svg::write(model, &c, w)
+    })?;
+    io::print(|w| match out.format {
+        Format::Human => drivec::report::campbell::table(model, &c, w),
+        Format::Json => drivec::report::campbell::json(model, &c, w),
     })
 }
 

@@ -39,6 +39,12 @@ const MODES_KEYS: &[Key] = &[
         "motor",
         "`none` or `coupled` (linearized with the mechanics at the operating point)",
     ),
+    key(
+        "speeds",
+        "a speed or a range of speeds of the motor's rotor",
+    ),
+    key("steps", "the number of speeds of the range"),
+    key("orders", "a list of excitation orders per revolution"),
 ];
 const SENSITIVITY_KEYS: &[Key] = &[
     key("simulation", "the `simulate` block to run"),
@@ -308,11 +314,20 @@ impl<'a> Elab<'a> {
                 self.err(e0414_plot_list(value.span));
             }
         }
+        let speeds = self.speeds(&mut p);
+        let orders = self.orders(&mut p);
         let motor_span = p.find("motor").map(|(_, v, _)| v.span);
         let coupled = match self.choice(&mut p, "motor", &["none", "coupled"]) {
             Got::Ok("coupled") => self.coupled_modes_motor(b, motor_span),
             Got::Bad => None,
             _ => Some(false),
+        };
+        let coupled = match (coupled, &speeds, motor_span) {
+            (Some(true), Some(s), Some(span)) if !s.is_empty() => {
+                self.err(super::speeds::e0436_coupled_at_speeds(span));
+                None
+            }
+            _ => coupled,
         };
         self.finish(p);
         Some(Modes {
@@ -320,6 +335,8 @@ impl<'a> Elab<'a> {
             dofs: dofs?,
             count: count? as usize,
             plot: plot?,
+            speeds: speeds?,
+            orders: orders?,
             coupled: coupled?,
         })
     }
