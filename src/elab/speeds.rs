@@ -16,6 +16,10 @@ const STEPS: u32 = 21;
 /// At most this many speeds: each is a dense eigen-solve of twice the system's size.
 const MAX_STEPS: u32 = 1000;
 
+/// The fastest speed a Campbell diagram may reach, rad/s (1,000,000 rpm): ten times the
+/// fastest turbomachinery, so that only a slip of units goes beyond.
+const MAX_SPEED: f64 = 1.0e6 * 2.0 * std::f64::consts::PI / 60.0;
+
 impl<'a> Elab<'a> {
     /// The reference (first motor's) speeds, rad/s, ascending; empty without `speeds`.
     pub(crate) fn speeds(&mut self, p: &mut Props<'a>) -> Option<Vec<f64>> {
@@ -39,6 +43,10 @@ impl<'a> Elab<'a> {
             let q = el.eval_dim(e, module, Dim::ANGULAR_SPEED, &owner, "speeds")?;
             if q.v < 0.0 {
                 el.err(e0401_negative_speed(e.span));
+                return None;
+            }
+            if q.v > MAX_SPEED {
+                el.err(e0402_speed_beyond_drives(e.span, q.v));
                 return None;
             }
             Some(q.v)
@@ -103,6 +111,18 @@ fn e0401_negative_speed(span: Span) -> Diagnostic {
     Diagnostic::error("E0401", "a speed of a Campbell diagram is negative")
         .primary(span, "below zero")
         .help("the speeds are of the first motor's rotor in its positive sense, from 0 up")
+}
+
+fn e0402_speed_beyond_drives(span: Span, v: f64) -> Diagnostic {
+    Diagnostic::error(
+        "E0402",
+        format!(
+            "a speed of {:.3e} rpm is beyond any drive",
+            v * 60.0 / (2.0 * std::f64::consts::PI)
+        ),
+    )
+    .primary(span, "above 1,000,000 rpm")
+    .help("check the unit: `rpm` is revolutions per minute, `rad/s` radians per second")
 }
 
 fn e0401_order_not_positive(span: Span) -> Diagnostic {
