@@ -92,18 +92,18 @@ fn rows(cm: &CoupledModes, out: &mut dyn Write) -> io::Result<()> {
         let (wf, wz) = match m.without_motor {
             Some(d) => (
                 format!("{:.4}", d.frequency),
-                format!("{:.6}", d.damping_ratio),
+                unsigned_zero(format!("{:.6}", d.damping_ratio)),
             ),
             None => ("-".into(), "-".into()),
         };
         writeln!(
             out,
-            "{:>5}  {:<12}  {:>12.4}  {:>12.4}  {:>10.6}  {:>8.1} %  {:>6}  {:>12}  {:>6}  {:>12}  {:>10}",
+            "{:>5}  {:<12}  {:>12.4}  {:>12.4}  {:>10}  {:>8.1} %  {:>6}  {:>12}  {:>6}  {:>12}  {:>10}",
             i + 1,
             m.kind.name(),
             m.damped.frequency,
             m.damped.natural,
-            m.damped.damping_ratio,
+            unsigned_zero(format!("{:.6}", m.damped.damping_ratio)),
             100.0 * m.electrical,
             mech,
             mf,
@@ -113,6 +113,15 @@ fn rows(cm: &CoupledModes, out: &mut dyn Write) -> io::Result<()> {
         )?;
     }
     Ok(())
+}
+
+/// A printed number that rounded to zero without its sign: an undamped mode's damping ratio
+/// of -1e-17 is `0.000000`, not `-0.000000`.
+fn unsigned_zero(text: String) -> String {
+    match text.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
+        _ => text,
+    }
 }
 
 /// `(b/f) df/db` and `b dzeta/db` of every mode but the rotation, to every design variable.
@@ -284,4 +293,23 @@ pub fn json(model: &Model, cm: &CoupledModes, out: &mut dyn Write) -> io::Result
     };
     serde_json::to_writer_pretty(&mut *out, &j).map_err(io::Error::other)?;
     writeln!(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::unsigned_zero;
+
+    #[test]
+    fn a_rounded_zero_loses_its_sign_and_nothing_else_does() {
+        let cases = [
+            ("-0.000000", "0.000000"),
+            ("-0.000001", "-0.000001"),
+            ("0.000000", "0.000000"),
+            ("-1.5", "-1.5"),
+        ];
+        for (given, want) in cases {
+            assert_eq!(unsigned_zero(given.to_string()), want);
+        }
+        assert_eq!(cases.len(), 4);
+    }
 }
