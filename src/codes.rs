@@ -296,7 +296,9 @@ ring's. Without teeth, the radii must satisfy r_ring = r_sun + 2 r_planet.",
         "E0409",
         "node without inertia",
         "A `node` gets mass from no rigid element and no shaft. Its
-row of the mass matrix would be zero, and the equations of motion singular.",
+row of the mass matrix would be zero, and the equations of motion singular. In a drive
+analysed in the torsional set alone, a node rigidly meshed (`stiffness = rigid`) to a part with
+inertia is exempt: the constraint makes the two one coordinate.",
     ),
     c(
         "E0410",

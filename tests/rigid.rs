@@ -472,3 +472,40 @@ drive d {{
     eprintln!("{compared} significant eigenvalue sensitivities compared");
     assert!(compared >= 4, "{compared}");
 }
+
+/// A pinion without inertia of its own, as a `node`, rigidly meshed to a wheel: in the
+/// torsional set the two turn as one coordinate with the wheel's inertia, so the closed form
+/// of the rigid pair holds with `J_p = 0`; asked for the planar set, its translations have no
+/// mass, and E0409 says so.
+#[test]
+fn a_massless_pinion_needs_no_inertia_of_its_own_when_rigidly_meshed() {
+    let text = |dofs: &str| {
+        format!(
+            "drive pair {{
+    dofs = {dofs}
+    rigid j1 {{ inertia = 2 kg*m^2, mass = 40 kg }}
+    node pinion {{}}
+    spring s1: j1 -- pinion {{ torsion = 1e5 N*m/rad }}
+    gear z1 on pinion {{ teeth = 20, module = 5 mm, pressure_angle = 20 deg }}
+    rigid wheel {{ inertia = 30 kg*m^2, mass = 300 kg }}
+    gear z2 on wheel {{ teeth = 60, module = 5 mm }}
+    mesh m12: z1 -- z2 {{ stiffness = rigid }}
+}}
+modes free {{ count = 2 }}
+"
+        )
+    };
+    let m = model(&text("torsional"));
+    let (j1, j2, k, n): (f64, f64, f64, f64) = (2.0, 30.0, 1e5, 3.0);
+    let want = hz(k * (1.0 / j1 + n * n / j2));
+    let got = elastic(&m, DofSet::Torsional, 2);
+    assert_eq!(got.len(), 1);
+    assert!(
+        (got[0] - want).abs() <= 1e-12 * want,
+        "{} vs {want}",
+        got[0]
+    );
+    let (_, checked) = common::check_text(&text("planar"));
+    let codes: Vec<&str> = checked.diagnostics.iter().map(|d| d.code).collect();
+    assert!(codes.contains(&"E0409"), "{codes:?}");
+}

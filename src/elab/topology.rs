@@ -176,16 +176,71 @@ impl Elab<'_> {
                 on_shaft[n.0] = true;
             }
         }
+        let massless: Vec<bool> = self
+            .m
+            .nodes
+            .iter()
+            .enumerate()
+            .map(|(i, n)| {
+                n.origin == NodeOrigin::Declared
+                    && !on_shaft[i]
+                    && !self.elements.is_shaft_end(&n.name)
+            })
+            .collect();
+        let held = self.rigidly_meshed_to_inertia(&massless);
         for (i, n) in self.m.nodes.iter().enumerate() {
-            if n.origin == NodeOrigin::Declared
-                && !on_shaft[i]
-                && !self.elements.is_shaft_end(&n.name)
-            {
+            if massless[i] && !held[i] {
                 self.cx
                     .sink
                     .push(e0409_massless(&n.name, self.elements.node_span(NodeId(i))));
             }
         }
+    }
+
+    /// The massless nodes that need no inertia of their own: in a drive analysed in the
+    /// torsional set alone, a rigid mesh eliminates one of its gears' rotations, so the two
+    /// turn as one coordinate with the inertia of both. A group of nodes that rigid meshes tie
+    /// together needs inertia on one of them; in the planar and spatial sets every node's
+    /// translations still need its own.
+    fn rigidly_meshed_to_inertia(&self, massless: &[bool]) -> Vec<bool> {
+        let n = massless.len();
+        let torsional_only = self
+            .elements
+            .dof_sets()
+            .iter()
+            .all(|d| *d == DofSet::Torsional);
+        if !torsional_only {
+            return vec![false; n];
+        }
+        let mut group: Vec<usize> = (0..n).collect();
+        fn root(group: &mut [usize], mut x: usize) -> usize {
+            while group[x] != x {
+                group[x] = group[group[x]];
+                x = group[x];
+            }
+            x
+        }
+        let mut rigid = vec![false; n];
+        for me in self.m.meshes.iter().filter(|me| me.rigid) {
+            let (a, b) = (
+                self.elements.gear_at(me.a).node.0,
+                self.elements.gear_at(me.b).node.0,
+            );
+            rigid[a] = true;
+            rigid[b] = true;
+            let (ra, rb) = (root(&mut group, a), root(&mut group, b));
+            group[ra] = rb;
+        }
+        let mut has_inertia = vec![false; n];
+        for (i, &m) in massless.iter().enumerate() {
+            if !m {
+                let r = root(&mut group, i);
+                has_inertia[r] = true;
+            }
+        }
+        (0..n)
+            .map(|i| rigid[i] && has_inertia[root(&mut group, i)])
+            .collect()
     }
 
     fn connectivity(&mut self, edges: &[Edge]) {
@@ -307,7 +362,7 @@ impl Elab<'_> {
 fn e0409_massless(node: &str, span: Span) -> Diagnostic {
     Diagnostic::error("E0409", format!("node `{node}` has no inertia"))
         .primary(span, "no rigid element and no shaft gives it mass")
-        .note("a massless node makes the mass matrix singular")
+        .note("a massless node makes the mass matrix singular (in the torsional set a rigid mesh to a part with inertia is enough)")
         .help(format!(
             "make it a rigid element (`rigid {node} {{ inertia = ... }}`), or attach a shaft to it"
         ))
