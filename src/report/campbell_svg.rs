@@ -67,10 +67,7 @@ pub fn write(model: &Model, c: &Campbell, out: &mut dyn Write) -> io::Result<()>
     let x = |rpm: f64| LEFT + pw * rpm / x_hi;
     let y = |f: f64| TOP + ph * (1.0 - f / y_hi);
     let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" viewBox="0 0 {W} {H}" font-family="sans-serif" font-size="11">"#
-    );
+    super::svg::open(&mut s, W, H);
     let _ = writeln!(
         s,
         r#"<text x="{LEFT}" y="20" font-size="13">Campbell diagram of drive `{}` ({} DOF set)</text>"#,

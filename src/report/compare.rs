@@ -38,10 +38,7 @@ pub fn svg(title: &str, runs: &[(String, &Run)], out: &mut dyn Write) -> io::Res
     let span = if t1 > t0 { t1 - t0 } else { 1.0 };
     let x = |t: f64| left + pw * (t - t0) / span;
     let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="11">"#
-    );
+    super::svg::open(&mut s, w, h);
     let _ = writeln!(
         s,
         r#"<text x="{left}" y="18" font-size="13">{}</text>"#,

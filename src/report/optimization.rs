@@ -213,10 +213,7 @@ pub fn before_after(r: &OptimizationResult, out: &mut dyn Write) -> io::Result<(
     let t1 = before.times.last().copied().unwrap_or(1.0).max(t0 + 1e-12);
     let x = |t: f64| left + pw * (t - t0) / (t1 - t0);
     let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="11">"#
-    );
+    super::svg::open(&mut s, w, h);
     let _ = writeln!(
         s,
         r##"<text x="{left}" y="18" font-size="13">optimization `{}`: before (grey) and after (blue), largest {} {:.4e} -&gt; {:.4e}</text>"##,

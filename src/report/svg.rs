@@ -11,6 +11,14 @@ const COLORS: [&str; 6] = [
     "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf",
 ];
 
+/// Opens an SVG canvas of `w` x `h` px in the charts' font.
+pub fn open(s: &mut String, w: f64, h: f64) {
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="11">"#
+    );
+}
+
 /// Plots modes `which` (1-based) of `modes`; a mode without torsion at any node is left out.
 pub fn mode_shapes(
     model: &Model,
@@ -40,10 +48,7 @@ pub fn mode_shapes(
     };
     let y = |v: f64| top + ph * (1.0 - v) / 2.0;
     let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="11">"#
-    );
+    open(&mut s, w, h);
     let _ = writeln!(
         s,
         r#"<text x="{left}" y="18" font-size="13">torsional mode shapes of drive `{}` ({} DOF set)</text>"#,
@@ -225,10 +230,7 @@ pub fn time_series(
     let span = if t1 > t0 { t1 - t0 } else { 1.0 };
     let x = |t: f64| left + pw * (t - t0) / span;
     let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="11">"#
-    );
+    open(&mut s, w, h);
     let _ = writeln!(
         s,
         r#"<text x="{left}" y="18" font-size="13">simulation `{}` of drive `{}`</text>"#,
