@@ -307,9 +307,11 @@ mod tests {
             ("0.000000", "0.000000"),
             ("-1.5", "-1.5"),
         ];
+        let mut compared = 0;
         for (given, want) in cases {
             assert_eq!(unsigned_zero(given.to_string()), want);
+            compared += 1;
         }
-        assert_eq!(cases.len(), 4);
+        assert_eq!(compared, 4);
     }
 }
